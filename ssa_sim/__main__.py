@@ -1,0 +1,3 @@
+from ssa_sim.cli import main
+
+raise SystemExit(main())
