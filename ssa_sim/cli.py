@@ -21,7 +21,8 @@ from ssa_sim.errors import InputError  # noqa: E402
 
 COMMAND_MODULES = [
     "ssa_sim.render.commands",  # view, bench render
-    "ssa_sim.vehicles.commands",  # bench dynamics, bench estimator
+    "ssa_sim.vehicles.commands",  # bench dynamics
+    "ssa_sim.estimation.commands",  # bench estimator
     "ssa_sim.vision.commands",  # eval-seg, train-tree, bench segment
     "ssa_sim.sim.commands",  # run, bench loop
     "ssa_sim.sweep.commands",  # sweep, bench sweep
@@ -42,7 +43,7 @@ def build_parser() -> argparse.ArgumentParser:
         try:
             mod = importlib.import_module(name)
         except ModuleNotFoundError as exc:
-            if exc.name == name:  # that part is not written yet
+            if exc.name and name.startswith(exc.name):  # that part is not written yet
                 continue
             raise
         if hasattr(mod, "register"):

@@ -1,0 +1,1 @@
+"""Vehicles behind one interface: JSBSim fixed wing (EasyStar-class) and a kinematic helicopter."""
