@@ -1,0 +1,145 @@
+"""Plots of a run: top view of the track (Figures 10-12), height over time, and the camera signal
+against its threshold with the waypoint height (Figure 15).
+
+Every function takes plain arrays (the trajectory columns of ssa_sim.sim.recorder) and writes one PNG
+atomically. Matplotlib runs headless (Agg).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.collections import LineCollection, PolyCollection  # noqa: E402
+
+from ssa_sim.atomic import atomic_file  # noqa: E402
+
+
+def _save(fig, path: Path) -> None:
+    with atomic_file(path, suffix=".png") as tmp:
+        fig.savefig(tmp, dpi=110, format="png", metadata={"Software": None})
+    plt.close(fig)
+
+
+def plot_track(
+    path: str | Path,
+    traj: dict[str, np.ndarray],
+    footprints: Sequence[tuple[np.ndarray, float]],
+    crashes: np.ndarray | None = None,
+    waypoints: np.ndarray | None = None,
+    stars: np.ndarray | None = None,
+    title: str = "",
+) -> None:
+    """Top view: obstacle footprints (grey, shaded by their height), track coloured by height,
+    waypoints as white crosses (stars where the height is forced), crashes as red crosses.
+
+    footprints: sequence of (polygon (K,2) ENU x/y in m, top height m); crashes (N,2) x/y;
+    waypoints (M,2) x/y; stars: (M,) bool.
+    """
+    fig, ax = plt.subplots(figsize=(7.5, 6.5))
+    ax.set_facecolor("#3a3a3a")
+    if footprints:
+        polys = [np.asarray(p, dtype=float)[:, :2] for p, _ in footprints]
+        tops = np.array([h for _, h in footprints], dtype=float)
+        pc = PolyCollection(polys, array=tops, cmap="Greys", edgecolors="#bbbbbb", linewidths=0.4)
+        pc.set_clim(0.0, max(1.0, float(tops.max())) * 1.3)
+        ax.add_collection(pc)
+    x, y, z = traj["x_m"], traj["y_m"], traj["z_m"]
+    if len(x) >= 2:
+        pts = np.stack([x, y], axis=1)
+        segs = np.stack([pts[:-1], pts[1:]], axis=1)
+        lc = LineCollection(segs, array=0.5 * (z[:-1] + z[1:]), cmap="viridis", linewidths=1.8)
+        ax.add_collection(lc)
+        fig.colorbar(lc, ax=ax, label="height (m)", shrink=0.8)
+    if waypoints is not None and len(waypoints):
+        wp = np.asarray(waypoints, dtype=float)
+        ax.plot(wp[:, 0], wp[:, 1], "--", color="#6fa8ff", lw=0.8)
+        ax.scatter(wp[:, 0], wp[:, 1], marker="x", c="white", s=50, zorder=4, label="waypoint")
+        if stars is not None and np.any(stars):
+            s = np.asarray(stars, dtype=bool)
+            ax.scatter(wp[s, 0], wp[s, 1], marker="*", facecolors="none", edgecolors="yellow", s=180,
+                       zorder=4, label="forced height")  # fmt: skip
+    if crashes is not None and len(crashes):
+        c = np.asarray(crashes, dtype=float)
+        ax.scatter(c[:, 0], c[:, 1], marker="x", c="red", s=120, linewidths=2.5, zorder=5,
+                   label=f"crash ({len(c)})")  # fmt: skip
+    ax.set_aspect("equal")
+    ax.autoscale_view()
+    allx = np.concatenate([x, waypoints[:, 0]]) if waypoints is not None and len(waypoints) else x
+    ally = np.concatenate([y, waypoints[:, 1]]) if waypoints is not None and len(waypoints) else y
+    if len(allx):
+        pad = 40.0
+        ax.set_xlim(float(allx.min()) - pad, float(allx.max()) + pad)
+        ax.set_ylim(float(ally.min()) - pad, float(ally.max()) + pad)
+    ax.set_xlabel("east (m)")
+    ax.set_ylabel("north (m)")
+    ax.set_title(title)
+    ax.legend(loc="upper right", fontsize=8, facecolor="#dddddd")
+    _save(fig, Path(path))
+
+
+def plot_height(
+    path: str | Path,
+    traj: dict[str, np.ndarray],
+    crash_times: np.ndarray | None = None,
+    title: str = "",
+) -> None:
+    """Height (true and estimated) and the height reference over time; obstacle tops under the
+    track as a grey area; crashes as red crosses."""
+    t = traj["time_s"]
+    fig, ax = plt.subplots(figsize=(9, 4.2))
+    top = traj.get("obstacle_top_m")
+    if top is not None and len(top):
+        ax.fill_between(t, 0.0, np.nan_to_num(top), color="#999999", alpha=0.6, step="mid",
+                        label="obstacle top under track")  # fmt: skip
+    ax.plot(t, traj["height_ref_m"], color="tab:orange", lw=1.0, ls="--", label="waypoint height")
+    ax.plot(t, traj["est_z_m"], color="tab:green", lw=0.6, alpha=0.7, label="estimated height")
+    ax.plot(t, traj["z_m"], color="tab:blue", lw=1.3, label="height")
+    if crash_times is not None and len(crash_times):
+        zc = np.interp(crash_times, t, traj["z_m"]) if len(t) else np.zeros(len(crash_times))
+        ax.scatter(crash_times, zc, marker="x", c="red", s=90, linewidths=2.2, zorder=5, label="crash")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("height (m)")
+    ax.set_ylim(bottom=0.0)
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="upper left", fontsize=8)
+    fig.tight_layout()
+    _save(fig, Path(path))
+
+
+def plot_signal(
+    path: str | Path,
+    traj: dict[str, np.ndarray],
+    threshold: float,
+    signal_column: str = "adc_s_b",
+    title: str = "",
+) -> None:
+    """Figure 15: left the camera signal (ADC counts of max S_b) against the threshold, right the
+    waypoint height over time (with the aircraft's height for reference)."""
+    t = traj["time_s"]
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))
+    a1.plot(t, traj[signal_column], color="tab:blue", lw=1.0, label="camera signal (max $S_b$)")
+    a1.axhline(threshold, color="black", lw=1.5, label="threshold")
+    a1.set_xlabel("time (s)")
+    a1.set_ylabel("ADC value (0..1024)")
+    a1.legend(loc="upper left", fontsize=8)
+    a1.grid(alpha=0.3)
+    a2.plot(t, traj["height_ref_m"], color="tab:orange", lw=1.5, label="waypoint height")
+    a2.plot(t, traj["z_m"], color="tab:blue", lw=0.8, alpha=0.7, label="aircraft height")
+    top = traj.get("obstacle_top_m")
+    if top is not None and len(top):
+        a2.fill_between(t, 0.0, np.nan_to_num(top), color="#999999", alpha=0.5, step="mid",
+                        label="obstacle top under track")  # fmt: skip
+    a2.set_xlabel("time (s)")
+    a2.set_ylabel("height (m)")
+    a2.legend(loc="upper left", fontsize=8)
+    a2.grid(alpha=0.3)
+    fig.suptitle(title)
+    fig.tight_layout()
+    _save(fig, Path(path))

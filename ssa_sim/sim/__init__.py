@@ -1,0 +1,1 @@
+"""The closed loop: experiments, missions, the multi-rate simulation, results."""

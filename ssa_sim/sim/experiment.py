@@ -1,0 +1,245 @@
+"""Experiment configuration: one YAML file describes one simulation run.
+
+`load_experiment(path, overrides)` reads the file, applies command-line overrides ("dotted.key=value",
+values parsed as YAML), fills in the mission preset and validates everything once, here at the
+boundary. The result is a frozen `ExperimentConfig`; `experiment_to_dict` gives its resolved,
+YAML/JSON-safe form (what `run` writes as config.yaml) and `config_hash` a stable hash of it.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any, Literal
+
+import yaml
+from pydantic import BaseModel, Field, field_validator
+
+from ssa_sim.config import StrictModel, load_yaml, parse_model
+from ssa_sim.errors import ConfigError
+from ssa_sim.sim.mission import MissionConfig, resolve_mission_data
+from ssa_sim.render.camera import CameraModel
+from ssa_sim.ssa.config import SsaConfig
+
+PROJECT_ROOT = Path(__file__).resolve().parents[2]
+
+
+class CameraConfig(StrictModel):
+    """The onboard camera (see ssa_sim.render.camera.CameraModel); angles in degrees for readability."""
+
+    width: int = Field(160, ge=8)
+    height: int = Field(120, ge=8)
+    hfov_deg: float = Field(90.0, gt=0.0, lt=180.0)
+    tilt_deg: float = 0.0
+    offset_body_m: tuple[float, float, float] = (0.15, 0.0, 0.0)
+
+    def model(self) -> CameraModel:
+        return CameraModel(
+            width=self.width,
+            height=self.height,
+            hfov_rad=math.radians(self.hfov_deg),
+            tilt_rad=math.radians(self.tilt_deg),
+            offset_body_m=self.offset_body_m,
+        )
+
+
+class RatesConfig(StrictModel):
+    """Loop rates. physics_hz None = the vehicle's own rate; camera_hz must divide it."""
+
+    physics_hz: float | None = Field(None, gt=0.0)
+    camera_hz: float = Field(30.0, gt=0.0)
+
+
+class StartConfig(StrictModel):
+    """Initial state; None = at the mission's first waypoint, at its start height, facing the next one."""
+
+    position_enu_m: tuple[float, float, float] | None = None
+    yaw_rad: float | None = None
+    speed_mps: float | None = Field(None, ge=0.0)
+
+
+class VehicleConfig(StrictModel):
+    """Which vehicle (ssa_sim.vehicles.make_vehicle) and its parameter overrides."""
+
+    kind: Literal["helicopter", "fixed_wing"]
+    params: dict[str, Any] | None = None
+
+
+class StopConfig(StrictModel):
+    on_complete: bool = True  # stop when the last waypoint is reached
+    max_height_m: float = Field(2000.0, gt=0.0)  # runaway climbs end the run (logged)
+
+
+class CrashConfig(StrictModel):
+    """On a crash: record it; then stop, or put the vehicle `respawn_margin_m` above the obstacle."""
+
+    stop_on_crash: bool = False
+    respawn_margin_m: float = Field(5.0, ge=0.0)
+
+
+class OutputConfig(StrictModel):
+    trajectory_hz: float = Field(10.0, gt=0.0)
+    plots: bool = True
+    video_every: int = Field(1, ge=1)  # with --video, write every n-th camera frame
+
+
+class ExperimentConfig(StrictModel):
+    """One simulation run. Paths are as written (relative to the project root or the working folder)."""
+
+    name: str
+    description: str = ""
+    seed: int = 0
+    world: str
+    vehicle: VehicleConfig
+    condition: Literal["with_state", "no_state"] = "with_state"
+    cruise_speed_mps: float = Field(10.0, gt=0.0)
+    avoidance: bool = True  # False: SSA never commands anything (crash tests, baselines)
+    segmenter: str = "bf_tree"  # a vision segmenter name, or "ground_truth" (the renderer's sky mask)
+    sky: str = "clear"
+    mission: MissionConfig
+    duration_s: float = Field(900.0, gt=0.0)  # simulated time limit
+    start: StartConfig = StartConfig()
+    rates: RatesConfig = RatesConfig()
+    stop: StopConfig = StopConfig()
+    crash: CrashConfig = CrashConfig()
+    camera: CameraConfig = CameraConfig()
+    ssa: SsaConfig = SsaConfig()
+    # Free-form until ssa_sim.sensors lands; then its SensorsConfig.
+    sensors: dict[str, Any] = Field(default_factory=dict)
+    output: OutputConfig = OutputConfig()
+
+    @field_validator("name")
+    @classmethod
+    def _name_is_a_folder_name(cls, v: str) -> str:
+        if not v or "/" in v or v.startswith("."):
+            raise ValueError("name must be a plain folder name")
+        return v
+
+    def world_path(self) -> Path:
+        return resolve_path(self.world)
+
+
+def resolve_path(p: str) -> Path:
+    """An absolute path, or relative to the working folder, else to the project root."""
+    path = Path(p)
+    if path.is_absolute() or path.exists():
+        return path
+    return PROJECT_ROOT / path
+
+
+# ---- overrides -------------------------------------------------------------------------------------
+def parse_override(text: str) -> tuple[list[str], Any]:
+    """'ssa.tau_b=40' -> (['ssa', 'tau_b'], 40); the value is parsed as YAML."""
+    if "=" not in text:
+        raise ConfigError("--set", text, "expected key=value")
+    key, _, raw = text.partition("=")
+    key = key.strip()
+    parts = key.split(".")
+    if not key or any(not p for p in parts):
+        raise ConfigError("--set", text, "expected dotted.key=value")
+    try:
+        value = yaml.safe_load(raw) if raw.strip() else None
+    except yaml.YAMLError:
+        raise ConfigError("--set", key, f"cannot parse value {raw!r}") from None
+    return parts, value
+
+
+def _check_key_path(parts: list[str]) -> None:
+    """Walk the model classes along `parts`; an unknown key raises ConfigError naming the key path."""
+    model: type[BaseModel] | None = ExperimentConfig
+    for depth, part in enumerate(parts):
+        dotted = ".".join(parts[: depth + 1])
+        if model is None:
+            return  # inside a free-form mapping (vehicle_params) or a list: anything goes
+        if part not in model.model_fields:
+            raise ConfigError("--set", dotted, "unknown key")
+        ann = model.model_fields[part].annotation
+        model = _model_in(ann)
+
+
+def _model_in(annotation: Any) -> type[BaseModel] | None:
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    for arg in getattr(annotation, "__args__", ()) or ():
+        if isinstance(arg, type) and issubclass(arg, BaseModel):
+            return arg
+    return None
+
+
+# Top-level keys that may be written as a plain string: `mission: simple`, `vehicle: helicopter`.
+_SHORTHANDS = {"mission": "preset", "vehicle": "kind"}
+
+
+def apply_overrides(data: dict, overrides: Sequence[str]) -> dict:
+    """Return a copy of `data` with each 'dotted.key=value' applied (nested mappings created)."""
+    data = json.loads(json.dumps(data, default=str)) if data else {}
+    for text in overrides:
+        parts, value = parse_override(text)
+        _check_key_path(parts)
+        node = data
+        for part in parts[:-1]:
+            if node is data and isinstance(node.get(part), str) and part in _SHORTHANDS:
+                node[part] = {_SHORTHANDS[part]: node[part]}
+            if not isinstance(node.get(part), dict):
+                node[part] = {}
+            node = node[part]
+        node[parts[-1]] = value
+    return data
+
+
+# ---- loading ---------------------------------------------------------------------------------------
+def load_experiment(path: str | Path, overrides: Sequence[str] = ()) -> ExperimentConfig:
+    """Read an experiment YAML, apply overrides, resolve the mission preset and validate."""
+    path = Path(path)
+    data = load_yaml(path)
+    if not isinstance(data, dict):
+        raise ConfigError(path, None, "expected a mapping")
+    return experiment_from_dict(data, path, overrides)
+
+
+def experiment_from_dict(data: dict, source: str | Path, overrides: Sequence[str] = ()) -> ExperimentConfig:
+    data = apply_overrides(data, overrides)
+    if "mission" not in data:
+        raise ConfigError(source, "mission", "required key is missing")
+    data["mission"] = resolve_mission_data(data["mission"], source)
+    if isinstance(data.get("vehicle"), str):
+        data["vehicle"] = {"kind": data["vehicle"]}
+    _sync_condition(data, source)
+    cfg = parse_model(ExperimentConfig, data, source)
+    if not cfg.world_path().is_file():
+        raise ConfigError(source, "world", f"world file not found: {cfg.world}")
+    return cfg
+
+
+def _sync_condition(data: dict, source: str | Path) -> None:
+    """`condition` is the one switch; ssa.use_state follows it (a contradicting value is an error)."""
+    cond = data.get("condition", "with_state")
+    if cond not in ("with_state", "no_state"):
+        return  # parse_model reports it
+    ssa = data.get("ssa")
+    if ssa is None:
+        ssa = data["ssa"] = {}
+    if not isinstance(ssa, dict):
+        return
+    want = cond == "with_state"
+    if "use_state" in ssa and ssa["use_state"] is not want:
+        raise ConfigError(source, "ssa.use_state", f"contradicts condition: {cond} (set condition only)")
+    ssa["use_state"] = want
+
+
+def experiment_to_dict(cfg: ExperimentConfig) -> dict:
+    """The resolved configuration as plain YAML/JSON-safe data (tuples become lists)."""
+    return json.loads(cfg.model_dump_json())
+
+
+def config_hash(cfg: ExperimentConfig) -> str:
+    """Stable hash (sha256, 16 hex digits) of the resolved configuration."""
+    text = json.dumps(experiment_to_dict(cfg), sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]
+
+
+def dump_experiment_yaml(cfg: ExperimentConfig) -> str:
+    return yaml.safe_dump(experiment_to_dict(cfg), sort_keys=False)
