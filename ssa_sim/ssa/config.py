@@ -1,0 +1,98 @@
+"""Configuration of the SSA perception and the ascend-only policies (paper sections 4.1, 4.3.1, 5.1).
+
+Angles are given in degrees here because these models are what a user writes in an experiment YAML;
+the `*_rad` properties convert them once, and the code uses radians only. Pixel counts are in pixels
+of the camera image (160x120 by default), ADC values in counts of the 10-bit link (0..1024).
+
+The thresholds have no values in the paper; the defaults are starting points to be tuned in the loop.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Literal
+
+from pydantic import Field, model_validator
+
+from ssa_sim.config import StrictModel
+
+
+def default_centre_bins(n_bins: int) -> tuple[int, ...]:
+    """The bins around the flight direction: the two middle bins for even B, the three middle for odd B
+    (B = 1: the only bin)."""
+    if n_bins <= 2:
+        return tuple(range(n_bins))
+    mid = n_bins // 2
+    return (mid - 1, mid) if n_bins % 2 == 0 else (mid - 1, mid, mid + 1)
+
+
+class FixedWingConfig(StrictModel):
+    """The fixed wing of sections 4.3.1 and 5.1: camera -> autopilot over two ADC channels, one way."""
+
+    # Autopilot side: raise the next waypoint when the max-S_b channel exceeds this many counts.
+    threshold_counts: int = Field(32, ge=0, le=1024)
+    # Optional second rule on the S_all channel (the paper's experiment uses only max S_b): None = off.
+    threshold_all_counts: int | None = Field(None, ge=0, le=1024)
+    attitude_window_deg: float = Field(5.0, gt=0.0, le=90.0)  # |roll|, |pitch| <= this to act
+    raise_step_m: float = Field(0.5, gt=0.0)  # per camera frame
+    # increment: waypoint += step (the paper's experiment); to_aircraft_height: the waypoint first jumps
+    # to the aircraft's (estimated) height, then keeps rising by the step (the paper's suggestion, 5.2).
+    raise_mode: Literal["increment", "to_aircraft_height"] = "increment"
+    # Camera side of the link.
+    adc_vref_v: float = Field(3.3, gt=0.0)
+    adc_max_counts: int = Field(1024, ge=1)
+    # Which bins the camera takes the maximum S_b over: all bins (the text of section 5.1) or the centre
+    # bins (the rotorcraft rule).
+    sb_source: Literal["all", "centre"] = "all"
+    # Full scale (pixels mapped to adc_vref_v). None: the number of pixels above the level horizon in the
+    # largest bin (max S_b) / in all bins (S_all), so that the signals always fall in range.
+    full_scale_sb_px: float | None = Field(None, gt=0.0)
+    full_scale_all_px: float | None = Field(None, gt=0.0)
+
+    @property
+    def attitude_window_rad(self) -> float:
+        return math.radians(self.attitude_window_deg)
+
+
+class SsaConfig(StrictModel):
+    """Perception (bins, filter, thresholds) and the rotorcraft / fixed-wing policies."""
+
+    n_bins: int = Field(10, ge=1, le=1000)
+    # earth: bins orthogonal to the projected horizon (relative yaw in a plane parallel to the ground);
+    # body: vertical image columns above the horizon (relative yaw in the body frame).
+    bin_mode: Literal["earth", "body"] = "earth"
+    # False = the no-state condition: the horizon is projected at pitch = roll = 0, and the rotorcraft
+    # only climbs while the autopilot's |pitch|, |roll| are below no_state_gate_deg.
+    use_state: bool = True
+    filter_tau_s: float = Field(0.3, ge=0.0)  # first-order low-pass time constant of the bin sums; 0 = off
+    tau_all_px: float = Field(300.0, gt=0.0)  # threshold on the (filtered) S_all
+    tau_b_px: float = Field(30.0, gt=0.0)  # threshold on each (filtered) centre bin S_b
+    centre_bins: tuple[int, ...] | None = None  # None: default_centre_bins(n_bins)
+    no_state_gate_deg: float = Field(3.0, gt=0.0, le=90.0)
+    # Refuse a climb when the expected fraction of misclassified obstacle pixels among the triggering
+    # mass (summed leaf uncertainty / obstacle pixel count) exceeds this; None = never refuse.
+    uncertainty_limit: float | None = Field(0.4, gt=0.0, le=1.0)
+    climb_rate_mps: float = Field(1.0, gt=0.0)
+    slow_speed_mps: float = Field(0.2, ge=0.0)  # rotorcraft horizontal speed while ascending
+    fixed_wing: FixedWingConfig = FixedWingConfig()
+
+    @model_validator(mode="after")
+    def _check_centre_bins(self) -> SsaConfig:
+        if self.centre_bins is not None:
+            cb = self.centre_bins
+            if not cb:
+                raise ValueError("centre_bins must list at least one bin")
+            if len(set(cb)) != len(cb):
+                raise ValueError("centre_bins must not repeat a bin")
+            bad = [b for b in cb if not 0 <= b < self.n_bins]
+            if bad:
+                raise ValueError(f"centre_bins {bad} outside 0..{self.n_bins - 1}")
+        return self
+
+    @property
+    def centre_bins_resolved(self) -> tuple[int, ...]:
+        return self.centre_bins if self.centre_bins is not None else default_centre_bins(self.n_bins)
+
+    @property
+    def no_state_gate_rad(self) -> float:
+        return math.radians(self.no_state_gate_deg)

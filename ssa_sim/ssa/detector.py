@@ -1,0 +1,150 @@
+"""Low-pass filtering of the bin sums and the thresholds tau_all / tau_b (paper section 4.1).
+
+The filter is first order with time constant `filter_tau_s`, discretised exactly for a sum held over the
+frame interval: y += k (x - y), k = 1 - exp(-dt / tau). It starts from zero after `reset()`, so a step
+of height 1 reads 1 - exp(-t / tau) after t seconds. Its lag is what makes the rotorcraft climb a little
+beyond the height at which the obstacle sinks below the horizon, so that the body clears it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ssa_sim.render.camera import CameraModel
+from ssa_sim.ssa.bins import BinMeasurement, HorizonBinner
+from ssa_sim.ssa.config import SsaConfig
+from ssa_sim.ssa.horizon import HorizonLine
+
+
+@dataclass(frozen=True)
+class Detection:
+    """The detector's output for one camera frame. Bin arrays have shape (B,); counts in pixels.
+
+    bins_raw / bins: obstacle pixels per bin, this frame / low-pass filtered.
+    s_all_raw / s_all: their sums. s_b_max: max filtered S_b over the centre bins; s_b_max_any: over all.
+    uncertainty_bins: summed leaf uncertainty of all pixels above the horizon per bin (this frame);
+        uncertainty_sum: its total (the paper's "sum of uncertainties over all bins").
+    obstacle_uncertainty_bins: filtered summed uncertainty of the obstacle pixels per bin.
+    uncertain_fraction: filtered obstacle uncertainty / filtered obstacle count over the mass that
+        triggers (all bins if S_all > tau_all, else the centre bins above tau_b, else all bins): the
+        expected fraction of misclassified pixels in the detection; 0 when there is no obstacle mass.
+    above_all: s_all > tau_all. above_centre: s_b_max > tau_b. above_threshold: either.
+    theta_r_rad / theta_r_centre_rad: elevation above the horizon of the highest obstacle pixel (all bins /
+        centre bins) this frame; None when there is none.
+    horizon: the horizon used. measurement: the raw BinMeasurement (bin geometry, for display).
+    """
+
+    bins_raw: np.ndarray
+    bins: np.ndarray
+    s_all_raw: float
+    s_all: float
+    s_b_max: float
+    s_b_max_any: float
+    uncertainty_bins: np.ndarray
+    uncertainty_sum: float
+    obstacle_uncertainty_bins: np.ndarray
+    uncertain_fraction: float
+    above_all: bool
+    above_centre: bool
+    above_threshold: bool
+    theta_r_rad: float | None
+    theta_r_centre_rad: float | None
+    horizon: HorizonLine
+    measurement: BinMeasurement
+
+
+def _finite_or_none(x: float) -> float | None:
+    return float(x) if math.isfinite(x) else None
+
+
+class Detector:
+    """Filters BinMeasurements and applies the thresholds of an SsaConfig."""
+
+    def __init__(self, cfg: SsaConfig):
+        self.cfg = cfg
+        self.centre = np.array(cfg.centre_bins_resolved, dtype=np.int64)
+        self.reset()
+
+    def reset(self) -> None:
+        n = self.cfg.n_bins
+        self._bins = np.zeros(n)
+        self._obs_unc = np.zeros(n)
+
+    def gain(self, dt_s: float) -> float:
+        """Filter gain k for a frame interval dt_s (1 = no filtering)."""
+        if dt_s < 0 or not math.isfinite(dt_s):
+            raise ValueError(f"dt_s must be a finite, non-negative time step, got {dt_s}")
+        tau = self.cfg.filter_tau_s
+        return 1.0 if tau <= 0.0 else -math.expm1(-dt_s / tau)
+
+    def update(self, meas: BinMeasurement, dt_s: float) -> Detection:
+        """Feed one frame's bins (taken dt_s after the previous one) and return the detection."""
+        cfg = self.cfg
+        if meas.counts.shape != self._bins.shape:
+            raise ValueError(f"measurement has {meas.counts.shape[0]} bins, detector {cfg.n_bins}")
+        k = self.gain(dt_s)
+        self._bins += k * (meas.counts - self._bins)
+        self._obs_unc += k * (meas.obstacle_uncertainty - self._obs_unc)
+        bins = self._bins.copy()
+        obs_unc = self._obs_unc.copy()
+        s_all = float(bins.sum())
+        centre_vals = bins[self.centre]
+        s_b_max = float(centre_vals.max())
+        above_all = s_all > cfg.tau_all_px
+        above_centre = s_b_max > cfg.tau_b_px
+        if above_all or not above_centre:
+            mass, unc = s_all, float(obs_unc.sum())
+        else:
+            hot = self.centre[centre_vals > cfg.tau_b_px]
+            mass, unc = float(bins[hot].sum()), float(obs_unc[hot].sum())
+        frac = min(1.0, max(0.0, unc / mass)) if mass > 1e-9 else 0.0
+        top = meas.top_elevation_rad
+        return Detection(
+            bins_raw=meas.counts,
+            bins=bins,
+            s_all_raw=meas.s_all,
+            s_all=s_all,
+            s_b_max=s_b_max,
+            s_b_max_any=float(bins.max()),
+            uncertainty_bins=meas.uncertainty,
+            uncertainty_sum=float(meas.uncertainty.sum()),
+            obstacle_uncertainty_bins=obs_unc,
+            uncertain_fraction=frac,
+            above_all=bool(above_all),
+            above_centre=bool(above_centre),
+            above_threshold=bool(above_all or above_centre),
+            theta_r_rad=_finite_or_none(float(top.max())),
+            theta_r_centre_rad=_finite_or_none(float(top[self.centre].max())),
+            horizon=meas.horizon,
+            measurement=meas,
+        )
+
+
+class SsaPerception:
+    """Binner + detector with the state/no-state choice of the config: the whole camera-side pipeline.
+
+    process(sky_mask, uncertainty, est_roll, est_pitch, dt_s): with cfg.use_state the horizon comes from
+    the estimated attitude, otherwise from (0, 0).
+    """
+
+    def __init__(self, camera: CameraModel, cfg: SsaConfig):
+        self.cfg = cfg
+        self.binner = HorizonBinner.from_config(camera, cfg)
+        self.detector = Detector(cfg)
+
+    def reset(self) -> None:
+        self.detector.reset()
+
+    def process(
+        self,
+        sky_mask: np.ndarray,
+        uncertainty: np.ndarray | None,
+        est_roll_rad: float,
+        est_pitch_rad: float,
+        dt_s: float,
+    ) -> Detection:
+        roll, pitch = (est_roll_rad, est_pitch_rad) if self.cfg.use_state else (0.0, 0.0)
+        return self.detector.update(self.binner.measure(sky_mask, uncertainty, roll, pitch), dt_s)

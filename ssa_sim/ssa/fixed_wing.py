@@ -1,0 +1,140 @@
+"""The fixed wing's SSA (paper sections 4.3.1 and 5.1): a one-way ADC link and waypoint raising.
+
+Camera side (`AdcLink`): the camera has no state, so it bins with the level horizon (0, 0); it sends
+(max S_b, S_all) as two voltages 0..Vref (3.3 V), each scaled by a full scale chosen so that the signal
+can never leave the range: by default the number of pixels above the level horizon in the largest bin
+(max S_b; 16 x 60 = 960 px for 160x120, B = 10, no tilt) and in all bins (S_all; 9600 px, the top half).
+The autopilot samples them with a 10-bit ADC as integers 0..1024 (counts = round(1024 V / Vref)); a
+user-set smaller full scale saturates at 1024.
+
+Autopilot side (`FixedWingPolicy`): no slow-down. When the max-S_b channel exceeds the threshold and the
+autopilot's roll and pitch estimates are within +-5 deg, the next waypoint is raised by 0.5 m per camera
+frame (raise_mode "increment"), or first set to the aircraft's height and raised from there
+("to_aircraft_height", the paper's suggestion in 5.2). `theta_r_exceeded` flags obstacles whose top is
+steeper than the aircraft can climb, theta_r > theta_max(alpha): those cannot be avoided by climbing.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections.abc import Callable
+
+import numpy as np
+
+from ssa_sim.ssa.bins import HorizonBinner
+from ssa_sim.ssa.config import FixedWingConfig, SsaConfig
+from ssa_sim.ssa.detector import Detection
+
+log = logging.getLogger(__name__)
+
+
+class AdcLink:
+    """Scales pixel sums to volts and quantises them to ADC counts.
+
+    full_scale_sb_px, full_scale_all_px: the pixel values that map to Vref.
+    """
+
+    def __init__(self, cfg: FixedWingConfig, full_scale_sb_px: float, full_scale_all_px: float):
+        if not (full_scale_sb_px > 0 and full_scale_all_px > 0):
+            raise ValueError("ADC full scales must be positive")
+        self.cfg = cfg
+        self.full_scale_sb_px = float(full_scale_sb_px)
+        self.full_scale_all_px = float(full_scale_all_px)
+
+    @classmethod
+    def for_binner(cls, cfg: FixedWingConfig, binner: HorizonBinner) -> AdcLink:
+        """Full scales from the binner's capacity at the level horizon, unless set in the config."""
+        cap = binner.capacity(0.0, 0.0)
+        fs_sb = cfg.full_scale_sb_px if cfg.full_scale_sb_px is not None else float(cap.max())
+        fs_all = cfg.full_scale_all_px if cfg.full_scale_all_px is not None else float(cap.sum())
+        # An empty top half (camera tilted far down) would give 0: keep the scale valid.
+        return cls(cfg, max(fs_sb, 1.0), max(fs_all, 1.0))
+
+    def volts(self, value_px: float, full_scale_px: float) -> float:
+        if not math.isfinite(value_px):
+            raise ValueError(f"ADC input must be finite, got {value_px}")
+        return self.cfg.adc_vref_v * min(1.0, max(0.0, value_px / full_scale_px))
+
+    def counts(self, volts: float) -> int:
+        """10-bit sample of a voltage: round(max_counts * V / Vref), saturating at 0 and max_counts."""
+        c = round(self.cfg.adc_max_counts * volts / self.cfg.adc_vref_v)
+        return int(min(self.cfg.adc_max_counts, max(0, c)))
+
+    def encode_values(self, max_sb_px: float, s_all_px: float) -> tuple[int, int]:
+        """(max S_b, S_all) in pixels -> (adc_max_sb, adc_s_all) counts."""
+        return (
+            self.counts(self.volts(max_sb_px, self.full_scale_sb_px)),
+            self.counts(self.volts(s_all_px, self.full_scale_all_px)),
+        )
+
+    def encode(self, detection: Detection) -> tuple[int, int]:
+        """The two channels for a (no-state) detection; max S_b over all or centre bins per the config."""
+        sb = detection.s_b_max_any if self.cfg.sb_source == "all" else detection.s_b_max
+        return self.encode_values(sb, detection.s_all)
+
+    def counts_to_px(self, counts: float, channel: str = "sb") -> float:
+        """Pixel value of a count (e.g. to draw the threshold on a pixel plot)."""
+        fs = self.full_scale_sb_px if channel == "sb" else self.full_scale_all_px
+        return float(counts) / self.cfg.adc_max_counts * fs
+
+
+class FixedWingPolicy:
+    """Raises the next waypoint on detections (autopilot side).
+
+    cfg: SsaConfig (its fixed_wing part is used) or FixedWingConfig.
+    theta_max: the aircraft's maximal pitch angle, a value in radians or a callable theta_max_rad(alpha);
+        only needed for `theta_r_exceeded`.
+    """
+
+    def __init__(self, cfg: SsaConfig | FixedWingConfig, theta_max: float | Callable[[float], float] | None = None):
+        self.cfg: FixedWingConfig = cfg.fixed_wing if isinstance(cfg, SsaConfig) else cfg
+        self.theta_max = theta_max
+        self.reset()
+
+    def reset(self) -> None:
+        self.raises = 0
+        self.theta_r_flags = 0
+        self._flagging = False
+
+    def triggered(self, adc_max_sb: int, adc_s_all: int) -> bool:
+        cfg = self.cfg
+        hit = adc_max_sb > cfg.threshold_counts
+        if cfg.threshold_all_counts is not None:
+            hit = hit or adc_s_all > cfg.threshold_all_counts
+        return bool(hit)
+
+    def update(
+        self,
+        adc_max_sb: int,
+        adc_s_all: int,
+        est_roll_rad: float,
+        est_pitch_rad: float,
+        waypoint_z_m: float,
+        aircraft_z_m: float,
+    ) -> tuple[float, bool]:
+        """One camera frame: (new waypoint height, whether it was raised)."""
+        cfg = self.cfg
+        window = cfg.attitude_window_rad
+        if not (self.triggered(adc_max_sb, adc_s_all) and abs(est_roll_rad) <= window and abs(est_pitch_rad) <= window):
+            return float(waypoint_z_m), False
+        base = waypoint_z_m if cfg.raise_mode == "increment" else max(waypoint_z_m, aircraft_z_m)
+        self.raises += 1
+        return float(base + cfg.raise_step_m), True
+
+    def theta_max_rad(self, alpha_rad: float) -> float:
+        if self.theta_max is None:
+            raise ValueError("FixedWingPolicy needs theta_max (a value or theta_max_rad(alpha)) for theta_r")
+        return float(self.theta_max(alpha_rad)) if callable(self.theta_max) else float(self.theta_max)
+
+    def theta_r_exceeded(self, theta_r_rad: float | None, alpha_rad: float) -> bool:
+        """True when the obstacle top's relative pitch theta_r exceeds theta_max(alpha); logged at onset."""
+        exceeded = theta_r_rad is not None and theta_r_rad > self.theta_max_rad(alpha_rad)
+        if exceeded and not self._flagging:
+            self.theta_r_flags += 1
+            log.info(
+                "theta_r %.1f deg > theta_max %.1f deg: obstacle too steep to climb over",
+                np.degrees(theta_r_rad), np.degrees(self.theta_max_rad(alpha_rad)),
+            )
+        self._flagging = exceeded
+        return bool(exceeded)

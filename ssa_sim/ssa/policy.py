@@ -1,0 +1,111 @@
+"""The rotorcraft's ascend-only SSA policy (paper section 4.1 and the no-state variant of 4.2.1).
+
+Rule: ascend while the filtered S_all > tau_all or any centre bin S_b > tau_b; while ascending, slow to
+0.2 m/s (not to 0: the GPS track is needed for heading control). The climb lasts exactly as long as the
+detection is above the thresholds; the low-pass filter's lag gives the margin for the body.
+
+No-state condition (cfg.use_state = False): the horizon was projected at (0, 0), so a detection is only
+trusted, and a climb only commanded, while the autopilot's |pitch| and |roll| estimates are within
+cfg.no_state_gate_deg; otherwise the autopilot keeps flying its mission.
+
+Uncertainty: a detection whose expected fraction of misclassified obstacle pixels exceeds
+cfg.uncertainty_limit does not trigger a climb (e.g. clouds mistaken for obstacles, which would make the
+vehicle climb to its ceiling); the refusal is flagged in the Decision and logged when it starts.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+
+import numpy as np
+
+from ssa_sim.ssa.config import SsaConfig
+from ssa_sim.ssa.detector import Detection
+from ssa_sim.vehicles.state import NavCommand
+
+log = logging.getLogger(__name__)
+
+# Decision.reason values
+CLEAR = "clear"  # below both thresholds
+S_ALL = "s_all"  # S_all > tau_all
+CENTRE_BIN = "centre_bin"  # a centre bin S_b > tau_b (and S_all below tau_all)
+ATTITUDE_GATE = "attitude_gate"  # above threshold, but no-state and |pitch| or |roll| too large
+UNCERTAIN = "uncertain"  # above threshold, but too uncertain
+
+
+@dataclass(frozen=True)
+class Decision:
+    """ascend: command a climb. slow_down: fly at the slow speed. reason: one of the constants above.
+    refused_uncertain: a detection was dropped for its uncertainty. gated: dropped by the no-state
+    attitude gate. uncertain_fraction, uncertainty_sum: copied from the detection, for the log."""
+
+    ascend: bool
+    slow_down: bool
+    reason: str
+    refused_uncertain: bool = False
+    gated: bool = False
+    uncertain_fraction: float = 0.0
+    uncertainty_sum: float = 0.0
+
+
+class RotorcraftPolicy:
+    """Maps detections to climb / slow-down decisions, and decisions to NavCommands.
+
+    It also keeps the height reached by the last climb (`hold_height_m`), so that the vehicle does not sink
+    back onto the obstacle when the climb ends: `nav_command` holds max(waypoint z, hold height). A mission
+    that forces a height (the stars of Fig. 9) calls `release_hold()` when that waypoint becomes active.
+    """
+
+    def __init__(self, cfg: SsaConfig):
+        self.cfg = cfg
+        self.reset()
+
+    def reset(self) -> None:
+        self.hold_height_m: float | None = None
+        self._last_reason = CLEAR
+
+    def release_hold(self) -> None:
+        self.hold_height_m = None
+
+    def decide(self, detection: Detection, est_roll_rad: float, est_pitch_rad: float) -> Decision:
+        cfg = self.cfg
+        info = dict(uncertain_fraction=detection.uncertain_fraction, uncertainty_sum=detection.uncertainty_sum)
+        if not detection.above_threshold:
+            decision = Decision(False, False, CLEAR, **info)
+        elif not cfg.use_state and (
+            abs(est_roll_rad) > cfg.no_state_gate_rad or abs(est_pitch_rad) > cfg.no_state_gate_rad
+        ):
+            decision = Decision(False, False, ATTITUDE_GATE, gated=True, **info)
+        elif cfg.uncertainty_limit is not None and detection.uncertain_fraction > cfg.uncertainty_limit:
+            decision = Decision(False, False, UNCERTAIN, refused_uncertain=True, **info)
+        else:
+            reason = S_ALL if detection.above_all else CENTRE_BIN
+            decision = Decision(True, True, reason, **info)
+        if decision.reason != self._last_reason:
+            if decision.refused_uncertain:
+                log.info(
+                    "climb refused: uncertain detection (fraction %.2f > %.2f, S_all %.0f px)",
+                    detection.uncertain_fraction, cfg.uncertainty_limit, detection.s_all,
+                )
+            else:
+                log.debug("SSA decision %s -> %s", self._last_reason, decision.reason)
+            self._last_reason = decision.reason
+        return decision
+
+    def nav_command(
+        self,
+        decision: Decision,
+        waypoint_enu_m: np.ndarray,
+        est_height_m: float,
+        cruise_speed_mps: float,
+    ) -> NavCommand:
+        """The autopilot command: fly to the waypoint at cruise speed, holding max(waypoint z, height
+        reached by the last climb); when ascending, at the slow speed with the configured climb rate."""
+        wp = np.asarray(waypoint_enu_m, dtype=float)
+        if decision.ascend:
+            self.hold_height_m = max(est_height_m, self.hold_height_m or -np.inf)
+            target = np.array([wp[0], wp[1], max(wp[2], self.hold_height_m)])
+            return NavCommand(target, self.cfg.slow_speed_mps, self.cfg.climb_rate_mps)
+        z = wp[2] if self.hold_height_m is None else max(wp[2], self.hold_height_m)
+        return NavCommand(np.array([wp[0], wp[1], z]), cruise_speed_mps, None)
