@@ -1,0 +1,132 @@
+"""Whole-image sky segmentation with a trained J48-style tree.
+
+`segment(rgb)` computes only the features the tree tests (features.compute_features) and walks the tree
+for every pixel at once. The walk uses scikit-learn's compiled tree (`sklearn.tree._tree.Tree.apply`,
+rebuilt from our JSON nodes; comparisons `float32(x) <= float32 threshold`, done in double, are exact),
+with a pure-numpy fallback (`apply_flat`) used if that private sklearn structure ever changes.
+
+Threshold shift for precision-recall curves (paper section 3.3): `Segmenter(tree, m=...)` moves every
+node's threshold by m * sigma(feature) (sigma from the training set, stored in the JSON) so that the
+sky-rich side of each test shrinks for m > 0: **m > 0 moves toward precision (fewer sky pixels), m < 0
+toward recall**; m = 0 is the tree as learned.
+"""
+
+from __future__ import annotations
+
+import logging
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from ssa_sim.errors import InputError, ModelFileError
+from ssa_sim.vision.tree import FlatTree, J48Tree, apply_flat, load_tree, shifted_thresholds
+
+log = logging.getLogger(__name__)
+
+MODEL_NAMES = ("hsv_tree", "full_tree", "tree_without_y", "bf_tree")
+DEFAULT_MODEL = "bf_tree"
+#: short aliases accepted on the command line (`--tree bf`)
+ALIASES = {"hsv": "hsv_tree", "full": "full_tree", "noy": "tree_without_y", "without_y": "tree_without_y", "bf": "bf_tree"}
+
+
+def model_path(name: str) -> Path:
+    """Path of a shipped model (package data ssa_sim/vision/models/<name>.json)."""
+    name = ALIASES.get(name, name)
+    if name not in MODEL_NAMES:
+        raise ModelFileError(None, "tree", f"unknown tree {name!r}; expected one of {', '.join(MODEL_NAMES)}")
+    return Path(str(resources.files("ssa_sim.vision") / "models" / f"{name}.json"))
+
+
+def _sklearn_tree(tree: FlatTree, cols: np.ndarray, threshold: np.ndarray, n_features: int):
+    """Rebuild a compiled sklearn Tree whose feature indices are `cols[tree.feature]`; None if unavailable."""
+    try:
+        from sklearn.tree._tree import NODE_DTYPE, Tree
+    except ImportError:  # pragma: no cover - sklearn internals moved
+        return None
+    n = tree.n_nodes
+    leaf = tree.feature < 0
+    nodes = np.zeros(n, dtype=NODE_DTYPE)
+    names = NODE_DTYPE.names
+    nodes["left_child"] = np.where(leaf, -1, tree.left)
+    nodes["right_child"] = np.where(leaf, -1, tree.right)
+    nodes["feature"] = np.where(leaf, -2, cols[np.maximum(tree.feature, 0)])
+    nodes["threshold"] = np.where(leaf, -2.0, threshold.astype(np.float64))
+    nodes["n_node_samples"] = tree.counts.sum(axis=1).astype(np.int64)
+    nodes["weighted_n_node_samples"] = tree.counts.sum(axis=1)
+    if "missing_go_to_left" in names:
+        nodes["missing_go_to_left"] = 1
+    values = np.zeros((n, 1, 2), np.float64)
+    values[:, 0, :] = tree.counts
+    try:
+        sk = Tree(n_features, np.array([2], dtype=np.intp), 1)
+        sk.__setstate__({"max_depth": tree.depth(), "node_count": n, "nodes": nodes, "values": values})
+    except Exception as exc:  # pragma: no cover - sklearn internals changed
+        log.debug("compiled sklearn tree unavailable (%s); using the numpy walk", exc)
+        return None
+    return sk
+
+
+class Segmenter:
+    """Sky segmenter around a `J48Tree`. `m` shifts thresholds (m > 0: precision, m < 0: recall)."""
+
+    def __init__(self, tree: J48Tree, m: float = 0.0, name: str = ""):
+        self.tree = tree
+        self.m = float(m)
+        self.name = name or getattr(tree, "name_", "")
+        t = tree.tree_
+        # Features actually tested, as paper numbers, and the column of each tree feature among them.
+        used_cols = sorted(set(int(f) for f in t.feature if f >= 0))
+        self.used_ids: list[int] = [int(tree.feature_ids_[c]) for c in used_cols]
+        remap = np.full(len(tree.feature_ids_), -1, np.int64)
+        remap[used_cols] = np.arange(len(used_cols))
+        self._remap = remap
+        thr = t.threshold if self.m == 0.0 else shifted_thresholds(t, tree.feature_sigma_, self.m)
+        self.thresholds = np.asarray(thr, np.float32)
+        # The same tree with feature indices into the used-feature stack (for apply_flat).
+        self._local = FlatTree(np.where(t.feature >= 0, remap[np.maximum(t.feature, 0)], -1), self.thresholds, t.left, t.right, t.counts)
+        self._sk = _sklearn_tree(self._local, np.arange(max(len(used_cols), 1)), self.thresholds, max(len(used_cols), 1))
+        self._cls, self._unc = t.leaf_values()
+
+    @classmethod
+    def from_file(cls, path: str | Path, m: float = 0.0) -> Segmenter:
+        return cls(load_tree(path), m=m, name=Path(path).stem)
+
+    def with_shift(self, m: float) -> Segmenter:
+        return Segmenter(self.tree, m=m, name=self.name)
+
+    # -- inference -----------------------------------------------------------------------------
+    def leaves(self, feats: np.ndarray) -> np.ndarray:
+        """Leaf index per row of `feats` (n, len(used_ids)) float32."""
+        feats = np.ascontiguousarray(feats, dtype=np.float32)
+        if self._sk is not None and feats.shape[1] > 0:
+            return self._sk.apply(feats)
+        return apply_flat(self._local, feats)
+
+    def segment(self, rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """rgb uint8 (H, W, 3) -> (sky mask bool (H, W), uncertainty float32 (H, W)).
+
+        Uncertainty is the minority-class proportion of the training samples in the leaf reached.
+        """
+        if not isinstance(rgb, np.ndarray) or rgb.dtype != np.uint8 or rgb.ndim != 3 or rgb.shape[2] != 3:
+            raise InputError(
+                "image", None, f"expected a uint8 (H, W, 3) RGB array, got {getattr(rgb, 'dtype', type(rgb))} {getattr(rgb, 'shape', '')}"
+            )
+        h, w = rgb.shape[:2]
+        if self.used_ids:
+            from ssa_sim.vision.features import compute_features
+
+            feats = compute_features(rgb, self.used_ids).reshape(h * w, len(self.used_ids))
+            leaf = self.leaves(feats)
+        else:
+            leaf = np.zeros(h * w, np.int64)
+        return self._cls[leaf].reshape(h, w).astype(bool), self._unc[leaf].reshape(h, w)
+
+    def __call__(self, rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return self.segment(rgb)
+
+
+def load_segmenter(name: str = DEFAULT_MODEL, m: float = 0.0) -> Segmenter:
+    """A shipped tree by name (hsv_tree, full_tree, tree_without_y, bf_tree; default bf_tree)."""
+    name = ALIASES.get(name, name)
+    return Segmenter(load_tree(model_path(name)), m=m, name=name)
