@@ -1,0 +1,472 @@
+"""The 34 per-pixel appearance features of de Croon et al., section 3.2, for whole images.
+
+`compute_features(rgb, ids)` returns an (H, W, len(ids)) float32 array; only the intermediates the
+requested ids need are computed, and they are shared between features (grey image, HSV, YCbCr, patch sums).
+
+Every feature is defined by an exact, integer-first recipe so that a C port can reproduce it bit for bit
+(IEEE float32/float64 arithmetic, no FMA contraction: compile with `-ffp-contract=off`, no fast-math).
+The recipes below are the contract; the numpy code follows them literally.
+
+Notation: r8, g8, b8 are the uint8 input channels. ``TAB[k] = (float)k / 255.0f`` (float32 division).
+"f32(x)" rounds a double to float32. Border handling everywhere is reflect-101 (OpenCV's BORDER_DEFAULT:
+``... 2 1 | 0 1 2 ... W-1 | W-2 ...``), so 3-pixel differences are 0 on the outermost rows/columns.
+
+Colour (one value per pixel, from the pixel's own r8, g8, b8):
+  1-3   R, G, B = TAB[r8], TAB[g8], TAB[b8].
+  4-6   HSV, computed from integers. v8 = max(r8,g8,b8), m8 = min, d = v8 - m8.
+        V = TAB[v8];  S = d==0 ? 0 : f32 division (float)d / (float)v8  (v8 > 0 whenever d > 0).
+        H (fraction of the full circle, in [0, 1)): d==0 -> 0; else num / (6 d) as one float32 division
+        (float)num / (float)(6 d), with num = (g8-b8) (+6d if negative) when v8 == r8; else
+        num = 2d + (b8-r8) when v8 == g8; else num = 4d + (r8-g8). (Same hue as OpenCV's RGB2HSV.)
+  7-9   YCbCr, ITU-R BT.601 full range as OpenCV's integer RGB->YCrCb (identical to JPEG's):
+        y8  = (4899 r8 + 9617 g8 + 1868 b8 + 8192) >> 14
+        cr8 = clamp(((r8 - y8) * 11682 + (128 << 14) + 8192) >> 14, 0, 255)   (>> is floor division)
+        cb8 = clamp(((b8 - y8) * 9241  + (128 << 14) + 8192) >> 14, 0, 255)
+        Y, Cb, Cr = TAB[y8], TAB[cb8], TAB[cr8]; neutral grey has Cb = Cr = 128/255 (not exactly 0.5).
+  29    grayness g = (Cb - 0.5f)*(Cb - 0.5f) + (Cr - 0.5f)*(Cr - 0.5f), float32.
+  30-34 Fisher discriminants, float32, evaluated left to right with float32 weights:
+        f = w0*c0; f = f + w1*c1; f = f + w2*c2 (if any); f = f + bias.  (weights: FISHER_WEIGHTS)
+
+The grey image p is the Y channel: p = TAB[y8] (NOT OpenCV's RGB2GRAY, which rounds differently).
+
+Patch features on the 5x5 neighbourhood of grey values (L = 25), from exact integer window sums
+S1 = sum y8, S2 = sum y8^2, S3 = sum y8^3 (reflect-101 borders; int64 is enough), all finished in double:
+  10 mean m = f32(S1 / 6375.0)                                       (6375 = 25 * 255)
+  11 std  s = f32(sqrt(var)),  var = (25 S2 - S1^2) / 40640625.0      (40640625 = 25^2 * 255^2)
+  12 smoothness q = f32(1.0 - 1.0 / (1.0 + var))
+  13 third moment t = f32((625 S3 - 75 S1 S2 + 2 S1^3) / 259083984375.0)   (= 25^3 * 255^3)
+  14 uniformity u = f32(sum_b c_b^2 / 625.0), c_b = count of window pixels in bin b
+  15 entropy e = f32(sum over b = 0..9 in order of h[c_b]), h[c] = -(c/25.0) * log(c/25.0) (natural log,
+     double, h[0] = 0). Bins: 10 bins on [0, 1]: b = min((10 * y8) // 255, 9).
+  16 texture x = f32(T / 6120.0), T = sum over the 24 neighbours |y8_i - y8_centre| (6120 = 24 * 255).
+Position:
+  17 relative y = (float)row / (float)H, row 0 at the top.
+Gradients of grey (3-pixel central differences, reflect-101):
+  18 dx = TAB[|y8(x-1) - y8(x+1)|];  19 dy = TAB[|y8(y-1) - y8(y+1)|]
+  20 dg = (float)(dx8 + dy8) / 255.0f;  21 rdg = (float)(dx8 + dy8) / (float)max(dx8 + dy8), 0 if max is 0.
+Blue spectrum (float32): J = (H > 0.475f && H < 0.650f && V > 0.15f) ? S : 0
+  22 dbx = J(x-1) - J(x+1);  23 dby = J(y-1) - J(y+1);  24 dbg = |dbx| + |dby|.
+Relative illuminance, with order statistics of y8 over the whole image (N pixels, "lower" percentile):
+  p75_8 = sorted(y8)[floor(0.75 (N-1))] (integer arithmetic: (3 (N-1)) // 4), p0_8 = min(y8).
+  25 i1 = (float)y8 / (float)max(p75_8, 1);  26 i2 = (float)y8 / (float)max(p0_8, 1)  (guard: a 0
+  percentile counts as 1, i.e. 1/255).
+Corners (OpenCV's cornerHarris / cornerMinEigenVal on the grey image, blockSize 3, Sobel ksize 3, k=0.04,
+recomputed exactly): Ix, Iy = 3x3 Sobel of y8 (integers, reflect-101); Sxx, Sxy, Syy = 3x3 window sums of
+Ix^2, Ix Iy, Iy^2 (reflect-101 over the product images); a = Sxx/c, b = Sxy/c, cc = Syy/c in double,
+c = (4*3*255)^2 = 9363600.
+  27 harris = f32(a*cc - b*b - 0.04*(a+cc)*(a+cc))
+  28 shi_tomasi = f32((a/2 + cc/2) - sqrt((a/2 - cc/2)^2 + b*b))
+These agree with cv2.cornerHarris / cv2.cornerMinEigenVal on the float32 grey image to float32 rounding.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from functools import cached_property
+
+import cv2
+import numpy as np
+
+from ssa_sim.errors import InputError
+
+FEATURE_NAMES: dict[int, str] = {
+    1: "r",
+    2: "g",
+    3: "b",
+    4: "h",
+    5: "s",
+    6: "v",
+    7: "y",
+    8: "cb",
+    9: "cr",
+    10: "patch_mean",
+    11: "patch_std",
+    12: "patch_smoothness",
+    13: "patch_third_moment",
+    14: "patch_uniformity",
+    15: "patch_entropy",
+    16: "patch_texture",
+    17: "rel_y",
+    18: "dx",
+    19: "dy",
+    20: "dg",
+    21: "rdg",
+    22: "dbx",
+    23: "dby",
+    24: "dbg",
+    25: "i1",
+    26: "i2",
+    27: "harris",
+    28: "shi_tomasi",
+    29: "grayness",
+    30: "fd_rgb",
+    31: "fd_hsv",
+    32: "fd_hs",
+    33: "fd_ycbcr",
+    34: "fd_cbcr",
+}
+_INDEX = {name: i for i, name in FEATURE_NAMES.items()}
+
+ALL_FEATURES: tuple[int, ...] = tuple(range(1, 35))
+HSV_FEATURES: tuple[int, ...] = (4, 5, 6)
+NO_Y_FEATURES: tuple[int, ...] = tuple(i for i in ALL_FEATURES if i != 17)
+# Features the paper's BlackFin tree may use (YCbCr-derived): 7-16, 18-21, 25-29, 33-34.
+BF_FEATURES: tuple[int, ...] = (*range(7, 17), *range(18, 22), *range(25, 30), 33, 34)
+
+# Fisher-discriminant weights of the paper: (channel names, weights, bias). The paper prints "FD_SV" for
+# feature 32, but its formula uses H and S.
+FISHER_WEIGHTS: dict[str, tuple[tuple[str, ...], tuple[float, ...], float]] = {
+    "fd_rgb": (("r", "g", "b"), (-3.77, -1.25, 12.40), -4.62),
+    "fd_hsv": (("h", "s", "v"), (3.35, 2.55, 8.58), -7.51),
+    "fd_hs": (("h", "s"), (2.77, 0.83), -1.40),
+    "fd_ycbcr": (("y", "cb", "cr"), (8.60, 25.50, -5.10), -15.45),
+    "fd_cbcr": (("cb", "cr"), (19.75, -4.46), -8.18),
+}
+
+PATCH = 5  # l: the patch side; L = 25 pixels
+N_BINS = 10  # histogram bins on [0, 1] for uniformity and entropy
+HARRIS_K = 0.04
+CORNER_BLOCK = 3
+SOBEL_KSIZE = 3
+BLUE_H_LO, BLUE_H_HI, BLUE_V_MIN = np.float32(0.475), np.float32(0.650), np.float32(0.15)
+
+_BORDER = cv2.BORDER_REFLECT_101
+TAB = np.arange(256, dtype=np.float32) / np.float32(255.0)  # uint8 value -> [0, 1], float32 division
+_L = PATCH * PATCH
+_BIN_OF = np.minimum((10 * np.arange(256)) // 255, N_BINS - 1).astype(np.uint8)
+# One-hot LUTs: _ONEHOT[b][v] = 1 if grey value v falls in bin b.
+_ONEHOT = [(_BIN_OF == b).astype(np.uint8) for b in range(N_BINS)]
+with np.errstate(divide="ignore", invalid="ignore"):
+    _P = np.arange(_L + 1, dtype=np.float64) / float(_L)
+    _ENTROPY_TERM = np.where(_P > 0, -_P * np.log(np.where(_P > 0, _P, 1.0)), 0.0)  # h[c], c = 0..25
+_SQUARE = (np.arange(_L + 1, dtype=np.float64)) ** 2
+# The 12 offsets of one half of the 5x5 neighbourhood; the other half is their mirror image.
+_HALF_OFFSETS = [(dy, dx) for dy in range(0, 3) for dx in range(-2, 3) if dy > 0 or dx > 0]
+_CORNER_SCALE = float((1 << (SOBEL_KSIZE - 1)) * CORNER_BLOCK * 255) ** 2
+
+
+def feature_index(name: str) -> int:
+    """The paper's number (1..34) of the feature called `name` (see FEATURE_NAMES)."""
+    try:
+        return _INDEX[name]
+    except KeyError:
+        raise KeyError(f"unknown feature name {name!r}; known: {sorted(_INDEX)}") from None
+
+
+def check_rgb(rgb: np.ndarray, source: str | None = None) -> np.ndarray:
+    """Validate an (H, W, 3) uint8 RGB image (H, W >= 3); returns it C-contiguous."""
+    if not isinstance(rgb, np.ndarray) or rgb.dtype != np.uint8 or rgb.ndim != 3 or rgb.shape[2] != 3:
+        shape = getattr(rgb, "shape", None)
+        dtype = getattr(rgb, "dtype", None)
+        raise InputError(source, None, f"expected an HxWx3 uint8 RGB image, got shape {shape} dtype {dtype}")
+    if rgb.shape[0] < 3 or rgb.shape[1] < 3:
+        raise InputError(source, None, f"image {rgb.shape[1]}x{rgb.shape[0]} is too small (min 3x3)")
+    return np.ascontiguousarray(rgb)
+
+
+def _lut(img8: np.ndarray, table: np.ndarray) -> np.ndarray:
+    return cv2.LUT(img8, table)
+
+
+def _central_diff(img: np.ndarray, axis: int, absolute: bool) -> np.ndarray:
+    """img(x-1) - img(x+1) along `axis` (1 = x, 0 = y) with reflect-101 borders (0 on the edge lines)."""
+    pad = cv2.copyMakeBorder(img, 1 - axis, 1 - axis, axis, axis, _BORDER)
+    h, w = img.shape
+    if axis == 1:
+        a, b = pad[:, 0:w], pad[:, 2 : w + 2]
+    else:
+        a, b = pad[0:h, :], pad[2 : h + 2, :]
+    return cv2.absdiff(a, b) if absolute else cv2.subtract(a, b)
+
+
+class _Frame:
+    """Lazily computed intermediates of one image; each is computed at most once."""
+
+    def __init__(self, rgb: np.ndarray):
+        self.rgb = rgb
+        self.h, self.w = rgb.shape[:2]
+
+    # --- colour -----------------------------------------------------------------------------------
+    @cached_property
+    def rgb8(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return tuple(cv2.split(self.rgb))
+
+    @cached_property
+    def ycc8(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(y8, cb8, cr8), each (H, W) uint8."""
+        y8, cr8, cb8 = cv2.split(cv2.cvtColor(self.rgb, cv2.COLOR_RGB2YCrCb))
+        return y8, cb8, cr8
+
+    @property
+    def y8(self) -> np.ndarray:
+        return self.ycc8[0]
+
+    @cached_property
+    def hsv(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(H, S, V) float32 in [0, 1), [0, 1], [0, 1] (recipe in the module docstring)."""
+        r8, g8, b8 = self.rgb8
+        v8 = cv2.max(cv2.max(r8, g8), b8)
+        m8 = cv2.min(cv2.min(r8, g8), b8)
+        d = cv2.subtract(v8, m8).astype(np.int32)
+        r, g, b = (c.astype(np.int32) for c in (r8, g8, b8))
+        v = v8.astype(np.int32)
+        num = np.where(v == r, g - b, np.where(v == g, 2 * d + (b - r), 4 * d + (r - g)))
+        num = np.where(num < 0, num + 6 * d, num)
+        nz = d > 0
+        den = np.where(nz, 6 * d, 1).astype(np.float32)
+        hue = np.where(nz, num.astype(np.float32) / den, np.float32(0.0)).astype(np.float32)
+        sat = np.where(nz, d.astype(np.float32) / np.where(v > 0, v, 1).astype(np.float32), np.float32(0.0))
+        return hue, sat.astype(np.float32), _lut(v8, TAB)
+
+    def channel(self, name: str) -> np.ndarray:
+        """A colour channel as float32 in [0, 1]: r g b h s v y cb cr."""
+        if name in ("r", "g", "b"):
+            return _lut(self.rgb8["rgb".index(name)], TAB)
+        if name in ("h", "s", "v"):
+            return self.hsv["hsv".index(name)]
+        return _lut(self.ycc8[("y", "cb", "cr").index(name)], TAB)
+
+    def channel8(self, name: str) -> np.ndarray | None:
+        """The uint8 source of a channel that is TAB[uint8], else None."""
+        if name in ("r", "g", "b"):
+            return self.rgb8["rgb".index(name)]
+        if name in ("y", "cb", "cr"):
+            return self.ycc8[("y", "cb", "cr").index(name)]
+        if name == "v":
+            return None  # V = TAB[max], but it is cheaper to reuse the hsv tuple
+        return None
+
+    def fisher(self, name: str) -> np.ndarray:
+        chans, weights, bias = FISHER_WEIGHTS[name]
+        f = None
+        for c, w in zip(chans, weights, strict=True):
+            w32 = np.float32(w)
+            src8 = self.channel8(c)
+            # w * TAB[k] tabulated is the same float32 product as w * channel, computed per pixel
+            term = _lut(src8, w32 * TAB) if src8 is not None else w32 * self.channel(c)
+            f = term if f is None else f + term
+        return f + np.float32(bias)
+
+    # --- patch features ---------------------------------------------------------------------------
+    @cached_property
+    def pad2(self) -> np.ndarray:
+        """y8 padded by 2 pixels (reflect-101), as uint16 so that sums of differences do not overflow."""
+        return cv2.copyMakeBorder(self.y8, 2, 2, 2, 2, _BORDER).astype(np.uint16)
+
+    @cached_property
+    def s1(self) -> np.ndarray:
+        return cv2.boxFilter(self.y8, cv2.CV_32S, (PATCH, PATCH), normalize=False, borderType=_BORDER)
+
+    @cached_property
+    def s2(self) -> np.ndarray:
+        sq = self.y8.astype(np.int32)
+        sq *= sq
+        return cv2.boxFilter(sq, -1, (PATCH, PATCH), normalize=False, borderType=_BORDER)
+
+    @cached_property
+    def var(self) -> np.ndarray:
+        s1 = self.s1.astype(np.float64)
+        return (_L * self.s2.astype(np.float64) - s1 * s1) / float(_L * _L * 255 * 255)
+
+    def third_moment(self) -> np.ndarray:
+        y = self.y8.astype(np.int32)
+        s3 = cv2.boxFilter(y * y * y, -1, (PATCH, PATCH), normalize=False, borderType=_BORDER)
+        s1 = self.s1.astype(np.float64)
+        num = (_L * _L) * s3.astype(np.float64) - (3 * _L) * s1 * self.s2.astype(np.float64) + 2.0 * s1**3
+        return (num / float(_L**3 * 255**3)).astype(np.float32)
+
+    @cached_property
+    def bin_counts(self) -> list[np.ndarray]:
+        """c_b for b = 0..9: counts (uint8, 0..25) of the 5x5 window's grey values in each bin."""
+        return [
+            cv2.boxFilter(_lut(self.y8, onehot), -1, (PATCH, PATCH), normalize=False, borderType=_BORDER)
+            for onehot in _ONEHOT
+        ]
+
+    def uniformity(self) -> np.ndarray:
+        acc = np.zeros((self.h, self.w), np.float64)
+        sq = _SQUARE.copy()
+        lut = np.zeros(256, np.float64)
+        lut[: _L + 1] = sq
+        for c in self.bin_counts:
+            acc += _lut(c, lut)
+        return (acc / float(_L * _L)).astype(np.float32)
+
+    def entropy(self) -> np.ndarray:
+        acc = np.zeros((self.h, self.w), np.float64)
+        lut = np.zeros(256, np.float64)
+        lut[: _L + 1] = _ENTROPY_TERM
+        for c in self.bin_counts:  # bins in order 0..9: the summation order is part of the contract
+            acc += _lut(c, lut)
+        return acc.astype(np.float32)
+
+    def texture_sum(self) -> np.ndarray:
+        """T = sum of |y8_i - y8_centre| over the 24 neighbours, (H, W) uint16 (max 6120).
+
+        Each of the 12 half-plane offsets d gives one absolute-difference image E_d(a) = |p(a+d) - p(a)|
+        over the padded image; the centre collects E_d at itself (+d) and at itself - d (the -d term).
+        """
+        h, w = self.h, self.w
+        pad = self.pad2
+        acc = np.zeros((h, w), np.uint16)
+        for dy, dx in _HALF_OFFSETS:
+            b0, b1 = (2 - dx, w + 2) if dx >= 0 else (2, w + 2 - dx)
+            e = cv2.absdiff(pad[2 : h + 2 + dy, b0 + dx : b1 + dx], pad[2 - dy : h + 2, b0:b1])
+            if dx >= 0:
+                cv2.add(acc, e[dy : dy + h, dx : dx + w], dst=acc)
+                cv2.add(acc, e[0:h, 0:w], dst=acc)
+            else:
+                cv2.add(acc, e[dy : dy + h, 0:w], dst=acc)
+                cv2.add(acc, e[0:h, -dx : -dx + w], dst=acc)
+        return acc
+
+    # --- gradients ----------------------------------------------------------------------------------
+    @cached_property
+    def dxy8(self) -> tuple[np.ndarray, np.ndarray]:
+        return _central_diff(self.y8, 1, True), _central_diff(self.y8, 0, True)
+
+    @cached_property
+    def dg_int(self) -> np.ndarray:
+        dx8, dy8 = self.dxy8
+        return cv2.add(dx8, dy8, dtype=cv2.CV_16U)
+
+    @cached_property
+    def blue_grad(self) -> tuple[np.ndarray, np.ndarray]:
+        hue, sat, val = self.hsv
+        keep = (hue > BLUE_H_LO) & (hue < BLUE_H_HI) & (val > BLUE_V_MIN)
+        j = np.where(keep, sat, np.float32(0.0)).astype(np.float32)
+        return _central_diff(j, 1, False), _central_diff(j, 0, False)
+
+    # --- illuminance percentiles --------------------------------------------------------------------
+    @cached_property
+    def percentiles8(self) -> tuple[int, int]:
+        """(p75_8, p0_8): lower order statistics of y8 (module docstring)."""
+        hist = cv2.calcHist([self.y8], [0], None, [256], [0, 256]).ravel()
+        cum = np.cumsum(hist.astype(np.int64))
+        n = int(cum[-1])
+        k75 = (3 * (n - 1)) // 4
+        p75 = int(np.searchsorted(cum, k75, side="right"))
+        p0 = int(np.searchsorted(cum, 0, side="right"))
+        return p75, p0
+
+    def relative_illuminance(self, pct8: int) -> np.ndarray:
+        table = np.arange(256, dtype=np.float32) / np.float32(max(pct8, 1))
+        return _lut(self.y8, table)
+
+    # --- corners --------------------------------------------------------------------------------------
+    @cached_property
+    def structure(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(a, b, c) of the structure tensor, double, in cv2.cornerHarris units for a [0, 1] image."""
+        ix = cv2.Sobel(self.y8, cv2.CV_16S, 1, 0, ksize=SOBEL_KSIZE, borderType=_BORDER).astype(np.int32)
+        iy = cv2.Sobel(self.y8, cv2.CV_16S, 0, 1, ksize=SOBEL_KSIZE, borderType=_BORDER).astype(np.int32)
+        k = (CORNER_BLOCK, CORNER_BLOCK)
+        sums = [
+            cv2.boxFilter(p, -1, k, normalize=False, borderType=_BORDER).astype(np.float64) / _CORNER_SCALE
+            for p in (ix * ix, ix * iy, iy * iy)
+        ]
+        return sums[0], sums[1], sums[2]
+
+    # --- dispatch -------------------------------------------------------------------------------------
+    def feature(self, fid: int) -> np.ndarray:
+        name = FEATURE_NAMES[fid]
+        if fid <= 9:
+            return self.channel(name)
+        if fid == 10:
+            return (self.s1.astype(np.float64) / float(_L * 255)).astype(np.float32)
+        if fid == 11:
+            return np.sqrt(self.var).astype(np.float32)
+        if fid == 12:
+            return (1.0 - 1.0 / (1.0 + self.var)).astype(np.float32)
+        if fid == 13:
+            return self.third_moment()
+        if fid == 14:
+            return self.uniformity()
+        if fid == 15:
+            return self.entropy()
+        if fid == 16:
+            return (self.texture_sum().astype(np.float64) / float((_L - 1) * 255)).astype(np.float32)
+        if fid == 17:
+            col = np.arange(self.h, dtype=np.float32) / np.float32(self.h)
+            return np.repeat(col[:, None], self.w, axis=1)
+        if fid in (18, 19):
+            return _lut(self.dxy8[fid - 18], TAB)
+        if fid == 20:
+            return self.dg_int.astype(np.float32) / np.float32(255.0)
+        if fid == 21:
+            top = int(self.dg_int.max())
+            if top == 0:
+                return np.zeros((self.h, self.w), np.float32)
+            return self.dg_int.astype(np.float32) / np.float32(top)
+        if fid in (22, 23):
+            return self.blue_grad[fid - 22]
+        if fid == 24:
+            dbx, dby = self.blue_grad
+            return np.abs(dbx) + np.abs(dby)
+        if fid == 25:
+            return self.relative_illuminance(self.percentiles8[0])
+        if fid == 26:
+            return self.relative_illuminance(self.percentiles8[1])
+        if fid in (27, 28):
+            a, b, c = self.structure
+            if fid == 27:
+                return (a * c - b * b - HARRIS_K * (a + c) * (a + c)).astype(np.float32)
+            ah, ch = a * 0.5, c * 0.5
+            return ((ah + ch) - np.sqrt((ah - ch) * (ah - ch) + b * b)).astype(np.float32)
+        if fid == 29:
+            half = np.float32(0.5)
+            dcb = self.channel("cb") - half
+            dcr = self.channel("cr") - half
+            return dcb * dcb + dcr * dcr
+        return self.fisher(name)
+
+
+def _check_ids(ids: Sequence[int]) -> list[int]:
+    out = []
+    for i in ids:
+        if int(i) != i or int(i) not in FEATURE_NAMES:
+            raise KeyError(f"unknown feature id {i!r}; valid ids are 1..34")
+        out.append(int(i))
+    return out
+
+
+def feature_planes(rgb: np.ndarray, ids: Sequence[int]) -> list[np.ndarray]:
+    """The requested features as a list of contiguous (H, W) float32 planes (no stacking copy).
+
+    Faster than `compute_features` for callers that index planes one feature at a time (tree inference).
+    """
+    frame = _Frame(check_rgb(rgb))
+    cache: dict[int, np.ndarray] = {}
+    planes = []
+    for fid in _check_ids(ids):
+        if fid not in cache:
+            cache[fid] = np.ascontiguousarray(frame.feature(fid), dtype=np.float32)
+        planes.append(cache[fid])
+    return planes
+
+
+def compute_features(rgb: np.ndarray, ids: Sequence[int]) -> np.ndarray:
+    """Features `ids` (paper numbers 1..34) of an (H, W, 3) uint8 RGB image -> (H, W, len(ids)) float32."""
+    planes = feature_planes(rgb, ids)
+    h, w = rgb.shape[:2]
+    if not planes:
+        return np.zeros((h, w, 0), np.float32)
+    if len(planes) == 1:
+        return planes[0][:, :, None]
+    return cv2.merge(planes).reshape(h, w, len(planes))
+
+
+def grey8(rgb: np.ndarray) -> np.ndarray:
+    """The grey image y8 (BT.601 luma, OpenCV's integer RGB->YCrCb Y), (H, W) uint8."""
+    return _Frame(check_rgb(rgb)).y8
+
+
+def hsv_float(rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(H, S, V) float32 planes of the exact recipe (H as a fraction of the circle)."""
+    return _Frame(check_rgb(rgb)).hsv
+
+
+def entropy_term(count: int) -> float:
+    """h[c] = -(c/25) ln(c/25), the per-bin entropy term (exposed for ports and tests)."""
+    p = count / float(_L)
+    return 0.0 if count == 0 else -p * math.log(p)
