@@ -125,8 +125,12 @@ class HorizonBinner:
             got = getattr(sky_mask, "shape", type(sky_mask).__name__)
             raise InputError("sky_mask", None, f"expected a {self.shape} array, got {got}")
         if sky_mask.dtype != np.bool_:
-            raise InputError("sky_mask", None, f"expected a boolean mask (True = sky), got dtype {sky_mask.dtype}")
-        if uncertainty is not None and (not isinstance(uncertainty, np.ndarray) or uncertainty.shape != self.shape):
+            raise InputError(
+                "sky_mask", None, f"expected a boolean mask (True = sky), got dtype {sky_mask.dtype}"
+            )
+        if uncertainty is not None and (
+            not isinstance(uncertainty, np.ndarray) or uncertainty.shape != self.shape
+        ):
             got = getattr(uncertainty, "shape", type(uncertainty).__name__)
             raise InputError("uncertainty", None, f"expected a {self.shape} array, got {got}")
 
@@ -188,7 +192,9 @@ class HorizonBinner:
         if obstacle.any():
             ob_bins = bins[obstacle]
             if sin_e is None:  # horizon at infinity, camera looking straight up: everything is "above"
-                s = (self._inv_norm[idx[obstacle]] * np.float32(math.copysign(1.0, hz.up_cam[2]))).astype(np.float64)
+                s = (self._inv_norm[idx[obstacle]] * np.float32(math.copysign(1.0, hz.up_cam[2]))).astype(
+                    np.float64
+                )
             else:
                 s = (sin_e[obstacle] * self._inv_norm[idx[obstacle]]).astype(np.float64)
             np.maximum.at(top, ob_bins, s)

@@ -87,7 +87,9 @@ class FixedWingPolicy:
         only needed for `theta_r_exceeded`.
     """
 
-    def __init__(self, cfg: SsaConfig | FixedWingConfig, theta_max: float | Callable[[float], float] | None = None):
+    def __init__(
+        self, cfg: SsaConfig | FixedWingConfig, theta_max: float | Callable[[float], float] | None = None
+    ):
         self.cfg: FixedWingConfig = cfg.fixed_wing if isinstance(cfg, SsaConfig) else cfg
         self.theta_max = theta_max
         self.reset()
@@ -116,7 +118,11 @@ class FixedWingPolicy:
         """One camera frame: (new waypoint height, whether it was raised)."""
         cfg = self.cfg
         window = cfg.attitude_window_rad
-        if not (self.triggered(adc_max_sb, adc_s_all) and abs(est_roll_rad) <= window and abs(est_pitch_rad) <= window):
+        if not (
+            self.triggered(adc_max_sb, adc_s_all)
+            and abs(est_roll_rad) <= window
+            and abs(est_pitch_rad) <= window
+        ):
             return float(waypoint_z_m), False
         base = waypoint_z_m if cfg.raise_mode == "increment" else max(waypoint_z_m, aircraft_z_m)
         self.raises += 1
@@ -134,7 +140,8 @@ class FixedWingPolicy:
             self.theta_r_flags += 1
             log.info(
                 "theta_r %.1f deg > theta_max %.1f deg: obstacle too steep to climb over",
-                np.degrees(theta_r_rad), np.degrees(self.theta_max_rad(alpha_rad)),
+                np.degrees(theta_r_rad),
+                np.degrees(self.theta_max_rad(alpha_rad)),
             )
         self._flagging = exceeded
         return bool(exceeded)

@@ -115,8 +115,18 @@ def project_horizon(camera: CameraModel, roll_rad: float, pitch_rad: float) -> H
     norm = math.hypot(a, b)
     if norm < _EPS:
         nan2 = np.full(2, np.nan)
-        return HorizonLine(n, (a, b, c), nan2, nan2.copy(), nan2.copy(), math.nan, True, bool(c > 0),
-                           camera.width, camera.height)
+        return HorizonLine(
+            n,
+            (a, b, c),
+            nan2,
+            nan2.copy(),
+            nan2.copy(),
+            math.nan,
+            True,
+            bool(c > 0),
+            camera.width,
+            camera.height,
+        )
     normal = np.array([a, b]) / norm
     tangent = np.array([-normal[1], normal[0]])  # normal (0, -1) (up in the image) -> tangent (1, 0)
     centre = np.array([camera.cx, camera.cy])

@@ -70,7 +70,9 @@ class RotorcraftPolicy:
 
     def decide(self, detection: Detection, est_roll_rad: float, est_pitch_rad: float) -> Decision:
         cfg = self.cfg
-        info = dict(uncertain_fraction=detection.uncertain_fraction, uncertainty_sum=detection.uncertainty_sum)
+        info = dict(
+            uncertain_fraction=detection.uncertain_fraction, uncertainty_sum=detection.uncertainty_sum
+        )
         if not detection.above_threshold:
             decision = Decision(False, False, CLEAR, **info)
         elif not cfg.use_state and (
@@ -86,7 +88,9 @@ class RotorcraftPolicy:
             if decision.refused_uncertain:
                 log.info(
                     "climb refused: uncertain detection (fraction %.2f > %.2f, S_all %.0f px)",
-                    detection.uncertain_fraction, cfg.uncertainty_limit, detection.s_all,
+                    detection.uncertain_fraction,
+                    cfg.uncertainty_limit,
+                    detection.s_all,
                 )
             else:
                 log.debug("SSA decision %s -> %s", self._last_reason, decision.reason)

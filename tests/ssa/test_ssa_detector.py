@@ -1,0 +1,109 @@
+import math
+
+import numpy as np
+import pytest
+
+from ssa_sim.config import parse_model
+from ssa_sim.errors import ConfigError
+from ssa_sim.render.camera import CameraModel
+from ssa_sim.ssa.bins import HorizonBinner
+from ssa_sim.ssa.config import SsaConfig, default_centre_bins
+from ssa_sim.ssa.detector import Detector, SsaPerception
+
+CAM = CameraModel()
+H, W = CAM.height, CAM.width
+BINNER = HorizonBinner(CAM, 10, "body")
+
+
+def mask_with_columns(cols, top_row=0):
+    """Sky mask with obstacle columns `cols` from `top_row` down."""
+    sky = np.ones((H, W), bool)
+    for c in cols:
+        sky[top_row:, c] = False
+    return sky
+
+
+def test_low_pass_step_response():
+    cfg = SsaConfig(filter_tau_s=0.5, tau_all_px=1e6, tau_b_px=1e6)
+    det = Detector(cfg)
+    meas = BINNER.measure(mask_with_columns([70]))  # 60 px in bin 4
+    dt = 1.0 / 30.0
+    values = [det.update(meas, dt).bins[4] for _ in range(60)]
+    t = dt * np.arange(1, 61)
+    np.testing.assert_allclose(values, 60.0 * (1.0 - np.exp(-t / 0.5)), rtol=1e-12)
+    assert values[14] == pytest.approx(60.0 * (1 - math.exp(-1.0)))  # one time constant: 63.2 %
+    d = det.update(meas, dt)
+    assert d.bins_raw[4] == 60 and d.s_all_raw == 60 and d.s_all < 60
+    det.reset()
+    assert det.update(BINNER.measure(mask_with_columns([])), dt).s_all == 0
+
+
+def test_zero_time_constant_means_no_filtering():
+    det = Detector(SsaConfig(filter_tau_s=0.0))
+    d = det.update(BINNER.measure(mask_with_columns([70])), 1 / 30)
+    assert d.bins[4] == 60 and d.s_all == 60
+    with pytest.raises(ValueError):
+        det.update(BINNER.measure(mask_with_columns([70])), -1.0)
+
+
+def test_thresholds_s_all_and_centre_bins():
+    cfg = SsaConfig(filter_tau_s=0.0, tau_all_px=500.0, tau_b_px=100.0)
+    det = Detector(cfg)
+    # 2 columns in centre bin 5 = 120 px > tau_b
+    d = det.update(BINNER.measure(mask_with_columns([81, 82])), 0.1)
+    assert d.above_centre and not d.above_all and d.above_threshold and d.s_b_max == 120
+    # the same mass in a side bin (bin 0) does not count as a centre-bin detection
+    d = det.update(BINNER.measure(mask_with_columns([1, 2])), 0.1)
+    assert not d.above_threshold and d.s_b_max == 0 and d.s_b_max_any == 120
+    # spread over many side bins: S_all triggers
+    cols = [0, 1, 16, 17, 32, 33, 112, 113, 128, 129]  # 10 columns x 60 px = 600 > 500, none central
+    d = det.update(BINNER.measure(mask_with_columns(cols)), 0.1)
+    assert d.above_all and not d.above_centre and d.s_all == 600
+
+
+def test_centre_bins_default_and_configurable():
+    assert default_centre_bins(10) == (4, 5)
+    assert default_centre_bins(11) == (4, 5, 6)
+    assert default_centre_bins(1) == (0,)
+    cfg = SsaConfig(filter_tau_s=0.0, tau_b_px=50, centre_bins=(0,))
+    d = Detector(cfg).update(BINNER.measure(mask_with_columns([1])), 0.1)
+    assert d.above_centre
+
+
+def test_config_errors_name_the_field():
+    with pytest.raises(ConfigError, match="exp.yaml: ssa.*centre_bins"):
+        parse_model(SsaConfig, {"centre_bins": [3, 12]}, "exp.yaml", prefix="ssa")
+    with pytest.raises(ConfigError, match="fixed_wing.raise_mode"):
+        parse_model(SsaConfig, {"fixed_wing": {"raise_mode": "teleport"}}, "exp.yaml")
+    with pytest.raises(ConfigError, match="unknown key"):
+        parse_model(SsaConfig, {"tau_everything": 3}, "exp.yaml")
+    with pytest.raises(ConfigError, match="n_bins"):
+        parse_model(SsaConfig, {"n_bins": 0}, "exp.yaml")
+    cfg = parse_model(SsaConfig, {"n_bins": 12, "no_state_gate_deg": 5}, "exp.yaml")
+    assert cfg.centre_bins_resolved == (5, 6) and cfg.no_state_gate_rad == pytest.approx(math.radians(5))
+
+
+def test_uncertain_fraction_over_the_triggering_mass():
+    cfg = SsaConfig(filter_tau_s=0.0, tau_all_px=1e6, tau_b_px=50.0)
+    unc = np.zeros((H, W), np.float32)
+    unc[:, 80] = 0.5  # the centre-bin obstacle is very uncertain
+    unc[:, 0] = 0.0
+    sky = mask_with_columns([80, 0])
+    d = Detector(cfg).update(BINNER.measure(sky, unc), 0.1)
+    assert d.above_centre and d.uncertain_fraction == pytest.approx(0.5)
+    assert d.uncertainty_sum == pytest.approx(0.5 * 60)  # only rows above the horizon
+    # clear frame: fraction over all obstacle mass (none) is 0
+    d = Detector(cfg).update(BINNER.measure(np.ones((H, W), bool), unc), 0.1)
+    assert d.uncertain_fraction == 0.0 and d.uncertainty_sum == pytest.approx(30.0)
+
+
+def test_perception_uses_level_horizon_without_state():
+    sky = np.ones((H, W), bool)
+    sky[65:, :] = False  # ground just below the level horizon
+    pitch_up = math.radians(10.0)  # the true horizon is lower: the ground rows 65..73 lie above it
+    with_state = SsaPerception(CAM, SsaConfig(filter_tau_s=0.0, use_state=True))
+    no_state = SsaPerception(CAM, SsaConfig(filter_tau_s=0.0, use_state=False))
+    assert with_state.process(sky, None, 0.0, pitch_up, 0.1).s_all > 0
+    assert no_state.process(sky, None, 0.0, pitch_up, 0.1).s_all == 0
+    d = no_state.process(sky, None, 0.0, pitch_up, 0.1)
+    assert d.horizon.v_at(CAM.cx) == pytest.approx(CAM.cy) and d.theta_r_rad is None
