@@ -1,0 +1,78 @@
+"""`bench sweep`: throughput of 2 local workers over 1 on the same small sweep.
+
+For each cluster size: start the LocalCluster (timed as start-up), run one warm-up run pinned to each
+worker (builds its renderer; timed as warm-up), then `repeats` timed sweeps of the same `runs` runs,
+each into a fresh folder. The steady-state throughput is runs / median sweep time; the speedup printed
+last is the ratio of the steady-state throughputs. The cold ratio (start-up + warm-up + one sweep) is
+printed beside it.
+"""
+
+from __future__ import annotations
+
+import statistics
+import tempfile
+import time
+from pathlib import Path
+
+from ssa_sim.sweep.backend import resolve_backend
+from ssa_sim.sweep.cluster import WorkerSetup, start_local
+from ssa_sim.sweep.execute import execute_run, run_plan
+from ssa_sim.sweep.plan import expand
+from ssa_sim.sweep.spec import load_sweep
+
+
+def _measure(plan, warm_plan, backend, n_workers: int, repeats: int, tmp: Path) -> dict:
+    t0 = time.perf_counter()
+    cluster, client = start_local(n_workers)
+    try:
+        client.register_plugin(WorkerSetup(backend.warm))
+        client.wait_for_workers(n_workers)
+        t_start = time.perf_counter() - t0
+        t1 = time.perf_counter()
+        workers = list(client.scheduler_info()["workers"])
+        futs = [
+            client.submit(execute_run, backend.run, r.cfg, str(tmp / f"warm{n_workers}" / r.dir_name), None,
+                          workers=[w], allow_other_workers=False, pure=False)  # fmt: skip
+            for w, r in zip(workers, warm_plan.runs, strict=False)
+        ]
+        warm_res = client.gather(futs)
+        if any(r["status"] != "ok" for r in warm_res):
+            raise RuntimeError(f"warm-up run failed: {[r.get('error') for r in warm_res]}")
+        t_warm = time.perf_counter() - t1
+        times = []
+        for k in range(repeats):
+            res = run_plan(plan, tmp / f"w{n_workers}_r{k}", client, backend, progress=False)
+            if res.failures:
+                raise RuntimeError(f"bench run failed: {res.failures[0].get('error')}")
+            times.append(res.wall_s)
+    finally:
+        client.close()
+        cluster.close()
+    return {"startup_s": t_start, "warm_s": t_warm, "times": times, "median_s": statistics.median(times)}
+
+
+def bench_sweep(sweep_file: Path, *, runs: int, repeats: int, backend_name: str) -> int:
+    backend = resolve_backend(backend_name)
+    spec = load_sweep(sweep_file)
+    # The timed runs: the sweep's first cell with seeds 0..runs-1; warm-up runs use other seeds.
+    timed = spec.model_copy(update={"seeds": list(range(runs))})
+    warm = spec.model_copy(update={"seeds": [10_000, 10_001]})
+    plan = expand(timed, sweep_file, backend)
+    plan = type(plan)(plan.name, plan.source, plan.axes, plan.runs[:runs], plan.retries, plan.spec)
+    warm_plan = expand(warm, sweep_file, backend)
+    print(f"bench sweep: {sweep_file.name}, {len(plan.runs)} runs x {repeats} repeats per cluster size")
+    out = {}
+    with tempfile.TemporaryDirectory(prefix="ssa_bench_sweep_") as tmp:
+        for n in (1, 2):
+            m = _measure(plan, warm_plan, backend, n, repeats, Path(tmp))
+            out[n] = m
+            thr = len(plan.runs) / m["median_s"]
+            print(f"workers {n}: start-up {m['startup_s']:.2f} s, warm-up {m['warm_s']:.2f} s, sweeps "
+                  f"{', '.join(f'{t:.2f}' for t in m['times'])} s -> median {m['median_s']:.2f} s, "
+                  f"{thr:.3f} runs/s")  # fmt: skip
+    # Cold: runs done (warm-up ones included, one per worker) per second since the cluster was asked for.
+    cold = {n: (len(plan.runs) + n) / (m["startup_s"] + m["warm_s"] + m["times"][0]) for n, m in out.items()}
+    print(f"cold speedup (start-up + warm-up + first sweep included): {cold[2] / cold[1]:.2f}")
+    print("steady-state speedup (warm workers, start-up excluded) follows")
+    print(f"speedup {out[1]['median_s'] / out[2]['median_s']:.2f}")
+    return 0

@@ -1,0 +1,111 @@
+"""Commands: `sweep SWEEP.yaml` (grids of runs on Dask) and `bench sweep` (2-worker over 1-worker speedup)."""
+
+from __future__ import annotations
+
+import argparse
+import os
+from pathlib import Path
+
+from ssa_sim.sweep.backend import DEFAULT_BACKEND
+
+DEFAULT_SMOKE = Path(__file__).resolve().parents[2] / "experiments" / "sweeps" / "smoke.yaml"
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "sweep",
+        help="run a grid of experiments (vehicle x condition x path x seeds x parameters) on Dask",
+        description="Expand SWEEP.yaml into runs (all validated before any starts), run them on a local "
+        "Dask cluster (default) or an existing one (--scheduler), then write table.csv, table.md "
+        "and plots into the output folder. Exit status 0: every run ok; 1: some runs failed (listed "
+        "in manifest.json); 2: bad input, nothing ran.",
+    )
+    p.add_argument("sweep_file", metavar="SWEEP.yaml", type=Path)
+    p.add_argument("--workers", type=int, default=None,
+                   help="local worker processes (default: CPU count, at most the number of runs)")  # fmt: skip
+    p.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
+                   help="use an existing Dask cluster instead of starting a local one")  # fmt: skip
+    p.add_argument("--connect-timeout", type=float, default=10.0, metavar="S",
+                   help="seconds to wait for --scheduler (default 10)")  # fmt: skip
+    p.add_argument("--out", type=Path, default=None, help="output folder (default results/sweeps/<name>)")
+    p.add_argument("--resume", action="store_true", help="skip runs already complete in the output folder")
+    p.add_argument("--dry-run", action="store_true", help="list the runs and exit")
+    p.add_argument("--no-plots", action="store_true", help="tables only")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--backend", default=DEFAULT_BACKEND, help=argparse.SUPPRESS)  # tests: the toy backend
+    p.set_defaults(func=_sweep)
+
+
+def register_bench(bench_sub) -> None:
+    p = bench_sub.add_parser(
+        "sweep",
+        help="throughput of a 2-worker LocalCluster over a 1-worker one on the same small sweep",
+        description="Runs the same small sweep (experiments/sweeps/smoke.yaml with --runs seeds) on a "
+        "1-worker and a 2-worker LocalCluster, each time into a fresh folder. Cluster start-up and "
+        "a warm-up run per worker are excluded from the timed part (steady state); the cold figure "
+        "with them included is printed too. Ends with 'speedup <steady-state value>'.",
+    )
+    p.add_argument("--runs", type=int, default=4, help="runs per timed sweep (default 4)")
+    p.add_argument("--repeats", type=int, default=3, help="timed sweeps per cluster; the median counts")
+    p.add_argument("--sweep-file", type=Path, default=DEFAULT_SMOKE, help=argparse.SUPPRESS)
+    p.add_argument("--backend", default=DEFAULT_BACKEND, help=argparse.SUPPRESS)
+    p.set_defaults(func=_bench)
+
+
+def _quiet_dask(verbose: bool) -> None:
+    """Dask logs every scheduler event at INFO; keep its warnings (a worker died) unless -v."""
+    import logging
+
+    if not verbose:
+        logging.getLogger("distributed").setLevel(logging.WARNING)
+
+
+def _sweep(args) -> int:
+    from ssa_sim.errors import InputError
+    from ssa_sim.sweep.aggregate import aggregate
+    from ssa_sim.sweep.backend import resolve_backend
+    from ssa_sim.sweep.cluster import WorkerSetup, check_address, connect, start_local
+    from ssa_sim.sweep.execute import run_plan
+    from ssa_sim.sweep.plan import load_plan
+
+    if args.scheduler:
+        check_address(args.scheduler)  # a typo fails before the (slower) expansion
+    if args.workers is not None and args.workers < 1:
+        raise InputError("--workers", None, f"need at least one worker (got {args.workers})")
+    _quiet_dask(args.verbose)
+    backend = resolve_backend(args.backend)
+    plan = load_plan(args.sweep_file, backend)
+    out = args.out or Path("results") / "sweeps" / plan.name
+    print(f"sweep {plan.name}: {len(plan.cells())} cells, {len(plan.runs)} runs -> {out}")
+    if args.dry_run:
+        for r in plan.runs:
+            print(f"  {r.dir_name}  {r.base}  {' '.join(r.overrides)}")
+        return 0
+    cluster = None
+    if args.scheduler:
+        client = connect(args.scheduler, args.connect_timeout)
+    else:
+        n = args.workers or max(1, min(os.cpu_count() or 1, len(plan.runs)))
+        cluster, client = start_local(n)
+    try:
+        client.register_plugin(WorkerSetup(backend.warm))
+        result = run_plan(plan, out, client, backend, resume=args.resume, progress=not args.no_progress)
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+    aggregate(out, plots=not args.no_plots)
+    c = result.counts
+    print(f"runs: {c['ok']} ok, {c['skipped']} skipped (complete), {c['failed']} failed; "
+          f"{result.wall_s:.1f} s")  # fmt: skip
+    for f in result.failures:
+        print(f"failed: {f['dir']}: {f.get('error', '')}")
+    print(f"table: {out / 'table.md'}")
+    return 1 if result.failures else 0
+
+
+def _bench(args) -> int:
+    from ssa_sim.sweep.bench import bench_sweep
+
+    _quiet_dask(args.verbose)
+    return bench_sweep(args.sweep_file, runs=args.runs, repeats=args.repeats, backend_name=args.backend)

@@ -1,0 +1,200 @@
+"""Run a SweepPlan on a Dask client: one task per run, each writing DIR/runs/<cell>-seed<k>_<hash12>/.
+
+- A run is complete when its folder holds a readable summary.json (written last, atomically, by the
+  run); `resume=True` skips complete runs, so an interrupted sweep only runs what is missing.
+- A run that raises is caught on the worker: its folder gets error.txt (traceback) and config.yaml
+  instead, the manifest lists it under `failures`, and the sweep goes on.
+- A run whose worker process dies is resubmitted by the scheduler (up to `allowed-failures` deaths,
+  see cluster.py); after that it is recorded as failed like a run that raised.
+- DIR/manifest.json lists every run with its status; it is rewritten atomically as the sweep goes.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import os
+import shutil
+import socket
+import time
+import traceback
+import uuid
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+from tqdm import tqdm
+
+from ssa_sim.atomic import atomic_dir, write_text
+from ssa_sim.sweep.backend import Backend
+from ssa_sim.sweep.plan import RunSpec, SweepPlan
+
+log = logging.getLogger(__name__)
+
+SUMMARY = "summary.json"
+ERROR = "error.txt"
+REQUIRED_SUMMARY_KEYS = ("crashes", "height_mean_m", "height_std_m")
+
+
+def run_dir(out_dir: Path, run: RunSpec) -> Path:
+    return Path(out_dir) / "runs" / run.dir_name
+
+
+def read_summary(folder: Path) -> dict | None:
+    """The run's summary when `folder` holds a complete run, else None."""
+    try:
+        data = json.loads((Path(folder) / SUMMARY).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    if not isinstance(data, dict) or any(k not in data for k in REQUIRED_SUMMARY_KEYS):
+        return None
+    return data
+
+
+def _write_failure(folder: Path, error_text: str, cfg_dict: dict | None) -> None:
+    with atomic_dir(folder) as tmp:
+        (tmp / ERROR).write_text(error_text, encoding="utf-8")
+        if cfg_dict is not None:
+            (tmp / "config.yaml").write_text(yaml.safe_dump(cfg_dict, sort_keys=False), encoding="utf-8")
+
+
+def execute_run(run_fn, cfg: Any, folder: str, cfg_dict: dict | None) -> dict:
+    """The Dask task (runs on a worker): one run into `folder`; never raises for a failing run.
+
+    Returns {"status": "ok"|"failed", "summary"|"error", "pid", "host", "elapsed_s"}.
+    """
+    out = Path(folder)
+    if out.exists() and read_summary(out) is None:
+        shutil.rmtree(out)  # an earlier failure or a half-finished foreign folder: start clean
+    info = {"pid": os.getpid(), "host": socket.gethostname()}
+    t0 = time.perf_counter()
+    try:
+        summary = run_fn(cfg, out, video=False, progress=False)
+        if read_summary(out) is None:
+            raise RuntimeError(f"the run returned but {out / SUMMARY} is missing or incomplete")
+    except Exception as exc:  # a failing run is a result, not the end of the sweep
+        text = traceback.format_exc()
+        _write_failure(out, text, cfg_dict)
+        line = f"{type(exc).__name__}: {exc}".splitlines()[0]
+        return {"status": "failed", "error": line, "elapsed_s": time.perf_counter() - t0, **info}
+    return {"status": "ok", "summary": summary, "elapsed_s": time.perf_counter() - t0, **info}
+
+
+@dataclass
+class SweepResult:
+    """What happened to each run: `records` (manifest entries in plan order) and counts."""
+
+    out_dir: Path
+    records: list[dict]
+    wall_s: float = 0.0
+    counts: dict[str, int] = field(default_factory=dict)
+
+    @property
+    def failures(self) -> list[dict]:
+        return [r for r in self.records if r["status"] == "failed"]
+
+
+def _record(run: RunSpec, status: str) -> dict:
+    return {
+        "name": run.name,
+        "cell": run.cell,
+        "levels": dict(run.levels),
+        "seed": run.seed,
+        "dir": f"runs/{run.dir_name}",
+        "config_hash": run.config_hash,
+        "base": str(run.base),
+        "overrides": list(run.overrides),
+        "status": status,
+    }
+
+
+def write_manifest(out_dir: Path, plan: SweepPlan, records: list[dict], **extra: Any) -> None:
+    counts = {s: sum(r["status"] == s for r in records) for s in ("ok", "skipped", "failed", "pending", "cancelled")}
+    doc = {
+        "sweep": plan.name,
+        "source": str(plan.source),
+        "axes": list(plan.axes),
+        "n_runs": len(records),
+        "counts": counts,
+        **extra,
+        "failures": [{"name": r["name"], "dir": r["dir"], "error": r.get("error", "")} for r in records
+                     if r["status"] == "failed"],
+        "runs": records,
+    }
+    write_text(Path(out_dir) / "manifest.json", json.dumps(doc, indent=1, default=str) + "\n")
+
+
+def run_plan(
+    plan: SweepPlan,
+    out_dir: str | Path,
+    client,
+    backend: Backend,
+    *,
+    resume: bool = False,
+    progress: bool = True,
+) -> SweepResult:
+    """Run every run of `plan` on `client`'s cluster; returns when all are done (ok or failed).
+
+    On KeyboardInterrupt the outstanding tasks are cancelled, the manifest says which runs were
+    cancelled, and the interrupt propagates; finished runs stay on disk for `resume`.
+    """
+    from distributed import as_completed
+
+    out_dir = Path(out_dir)
+    (out_dir / "runs").mkdir(parents=True, exist_ok=True)
+    write_text(out_dir / "sweep.yaml", plan.source.read_text(encoding="utf-8"))
+    t0 = time.perf_counter()
+    records = [_record(r, "pending") for r in plan.runs]
+    todo: list[int] = []
+    for i, run in enumerate(plan.runs):
+        if resume and read_summary(run_dir(out_dir, run)) is not None:
+            records[i]["status"] = "skipped"  # complete from an earlier sweep: same config hash
+        else:
+            todo.append(i)
+    n_skip = len(plan.runs) - len(todo)
+    if n_skip:
+        log.info("resume: %d of %d runs already complete, %d to run", n_skip, len(plan.runs), len(todo))
+    write_manifest(out_dir, plan, records)
+
+    token = uuid.uuid4().hex[:8]
+    futures = {}
+    for i in todo:
+        run = plan.runs[i]
+        fut = client.submit(
+            execute_run, backend.run, run.cfg, str(run_dir(out_dir, run)), backend.to_dict(run.cfg),
+            key=f"ssa-run-{run.dir_name}-{token}", pure=False, retries=plan.retries,
+        )
+        futures[fut] = i
+    bar = tqdm(total=len(todo), unit="run", desc=f"sweep {plan.name}", disable=not progress, dynamic_ncols=True)
+    n_failed = 0
+    try:
+        for fut in as_completed(list(futures), loop=client.loop):
+            i = futures[fut]
+            rec = records[i]
+            try:
+                res = fut.result()
+            except Exception as exc:  # the task itself could not finish: e.g. its worker died too often
+                line = f"{type(exc).__name__}: {exc}".splitlines()[0]
+                _write_failure(run_dir(out_dir, plan.runs[i]), line + "\n", backend.to_dict(plan.runs[i].cfg))
+                res = {"status": "failed", "error": line}
+            rec.update(res)
+            if rec["status"] == "failed":
+                n_failed += 1
+                log.warning("run %s failed: %s", rec["name"], rec.get("error"))
+                bar.set_postfix(failed=n_failed)
+            bar.update(1)
+            fut.release()
+    except BaseException:
+        for fut, i in futures.items():
+            if records[i]["status"] == "pending":
+                fut.cancel()
+                records[i]["status"] = "cancelled"
+        write_manifest(out_dir, plan, records, interrupted=True)
+        raise
+    finally:
+        bar.close()
+    result = SweepResult(out_dir, records, wall_s=time.perf_counter() - t0)
+    write_manifest(out_dir, plan, records, wall_s=result.wall_s)
+    result.counts = {s: sum(r["status"] == s for r in records) for s in ("ok", "skipped", "failed")}
+    return result

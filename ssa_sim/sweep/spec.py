@@ -1,0 +1,94 @@
+"""The sweep file: a base experiment and a grid of overrides, parsed once into a frozen `SweepSpec`.
+
+A sweep file looks like::
+
+    name: paper_table
+    base: ../simple_path.yaml          # experiment YAML, relative to this file
+    seeds: [0, 1, 2]                   # or {start: 0, count: 5}
+    set: {duration_s: 300}             # overrides applied to every run (dotted path -> value)
+    grid:                              # cross product of the axes, in this order
+      vehicle:                         # a named axis: level name -> overrides
+        helicopter: {vehicle.kind: helicopter}
+        fixed_wing: {base: ../simple_path_fixed_wing.yaml}   # `base` swaps the experiment file
+      ssa.tau_b: [0.05, 0.1]           # a parameter axis: dotted path -> list of values
+    exclude:                           # cells to leave out (partial matches on level names)
+      - {vehicle: fixed_wing, ssa.tau_b: "0.1"}
+
+Every run is `load_experiment(base, overrides)` with overrides "dotted.key=value"; the seed is one more
+override (`seed_key`, default `seed`). A cell is a grid point; its runs differ only in the seed.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from pydantic import Field, model_validator
+
+from ssa_sim.config import StrictModel, load_model
+from ssa_sim.errors import ConfigError
+
+BASE_KEY = "base"  # reserved key inside a named level: the experiment file of that level
+
+
+class SeedRange(StrictModel):
+    """`count` consecutive seeds from `start`."""
+
+    start: int = 0
+    count: int = Field(ge=0)
+
+    def values(self) -> list[int]:
+        return list(range(self.start, self.start + self.count))
+
+
+class SweepSpec(StrictModel):
+    """A parsed sweep file (paths still relative to the file; see `resolve_path`)."""
+
+    name: str | None = None
+    base: str
+    seeds: list[int] | SeedRange = Field(default_factory=lambda: [0])
+    seed_key: str = "seed"
+    set: dict[str, Any] = Field(default_factory=dict)
+    grid: dict[str, list[Any] | dict[str, dict[str, Any] | None]] = Field(default_factory=dict)
+    exclude: list[dict[str, Any]] = Field(default_factory=list)
+    retries: int = Field(default=2, ge=0, description="resubmissions of a run whose task errored outside the run")
+
+    @model_validator(mode="after")
+    def _check(self) -> SweepSpec:
+        for key in self.exclude:
+            for axis in key:
+                if axis not in self.grid:
+                    raise ValueError(f"exclude names axis {axis!r}, which is not in the grid")
+        return self
+
+    def seed_values(self) -> list[int]:
+        return self.seeds.values() if isinstance(self.seeds, SeedRange) else list(self.seeds)
+
+
+def load_sweep(path: str | Path) -> SweepSpec:
+    """Read and validate a sweep file; any problem is a ConfigError naming the file and field."""
+    spec = load_model(SweepSpec, path)
+    seeds = spec.seed_values()
+    if not seeds:
+        raise ConfigError(path, "seeds", "empty grid: no seeds")
+    if len(set(seeds)) != len(seeds):
+        raise ConfigError(path, "seeds", "seeds repeat")
+    for axis, levels in spec.grid.items():
+        if not levels:
+            raise ConfigError(path, f"grid.{axis}", "empty grid: the axis has no levels")
+        if isinstance(levels, list) and len({_level_label(v) for v in levels}) != len(levels):
+            raise ConfigError(path, f"grid.{axis}", "values repeat")
+    return spec
+
+
+def resolve_path(sweep_path: str | Path, p: str) -> Path:
+    """A path named in the sweep file, relative to the sweep file's folder (absolute paths stay)."""
+    q = Path(p).expanduser()
+    return q if q.is_absolute() else (Path(sweep_path).parent / q)
+
+
+def _level_label(value: Any) -> str:
+    """The level name of a parameter-axis value (what cell names and `exclude` use)."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return str(value)
