@@ -1,0 +1,41 @@
+"""Estimator tuning: what the filters assume about the sensors (matched to the sensor defaults)."""
+
+from __future__ import annotations
+
+import math
+
+from pydantic import Field
+
+from ssa_sim.config import StrictModel
+
+_DEG = math.pi / 180.0
+
+
+class EstimatorConfig(StrictModel):
+    """Noise assumptions of the attitude EKF and the navigation KF. Angles rad, SI units."""
+
+    # --- attitude EKF: state [roll, pitch, yaw, bias_p, bias_q, bias_r, contrast]
+    gyro_noise_std_radps: float = Field(0.5 * _DEG, gt=0)
+    gyro_bias_std_radps: float = Field(0.5 * _DEG, gt=0)
+    gyro_bias_tau_s: float = Field(5.0, gt=0)
+    attitude_process_std_radps: float = Field(
+        0.3 * _DEG, ge=0, description="extra angle random walk for model errors (rad/sqrt(s))"
+    )
+    ir_noise_std_counts: float = Field(2.5, gt=0, description="white noise plus offsets, as one std")
+    ir_nominal_contrast: float = Field(150.0, gt=0)
+    contrast_rate_std: float = Field(0.05, ge=0, description="relative contrast random walk per sqrt(s)")
+    use_accel_gravity: bool = True
+    accel_gravity_std_mps2: float = Field(1.5, gt=0)
+    accel_gravity_gate_mps2: float = Field(0.5, gt=0, description="skip when | |f| - g | exceeds this")
+    accel_gravity_max_rate_radps: float = Field(15.0 * _DEG, gt=0)
+    accel_gravity_every: int = Field(4, ge=1, description="use every n-th accelerometer sample")
+    course_min_speed_mps: float = Field(2.0, gt=0, description="GPS course observes yaw above this speed")
+    course_extra_std_rad: float = Field(3.0 * _DEG, ge=0, description="sideslip / crab allowance")
+    initial_yaw_std_rad: float = Field(math.pi, gt=0)
+    # --- navigation KF: state [position ENU (3), velocity ENU (3)], accelerometers as input
+    accel_psd_mps2: float = Field(0.3, gt=0, description="velocity random walk from accel/attitude errors, m/s/sqrt(s)")
+    gps_latency_s: float = Field(0.2, ge=0)
+    gps_position_std_horizontal_m: float = Field(2.2, gt=0)
+    gps_position_std_vertical_m: float = Field(4.5, gt=0)
+    gps_velocity_std_horizontal_mps: float = Field(0.5, gt=0)
+    gps_velocity_std_vertical_mps: float = Field(0.5, gt=0)

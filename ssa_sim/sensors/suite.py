@@ -1,0 +1,88 @@
+"""The sensor suite: every sensor of the vehicle behind one `step(tick, true_state)` call.
+
+Rates are declared in `SensorsConfig` and checked at construction: each rate must divide the physics
+rate and the GPS latency must be a whole number of ticks. The GPS keeps a ring buffer of the true
+position and velocity so a fix reports the state of `latency_s` earlier.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydantic import Field
+
+from ssa_sim.config import StrictModel
+from ssa_sim.sensors._noise import delay_ticks, ticks_per_sample
+from ssa_sim.sensors.gps import Gps, GpsConfig, GpsFix
+from ssa_sim.sensors.imu import AccelConfig, Accelerometer, Gyro, GyroConfig
+from ssa_sim.sensors.infrared import Infrared, InfraredConfig
+from ssa_sim.vehicles.state import VehicleState
+
+
+class SensorsConfig(StrictModel):
+    """All sensor rates, noise levels and biases. `noise_scale` multiplies every noise and bias std
+    (not rates, latency or contrast levels); sweeps vary it."""
+
+    gyro: GyroConfig = GyroConfig()
+    accel: AccelConfig = AccelConfig()
+    ir: InfraredConfig = InfraredConfig()
+    gps: GpsConfig = GpsConfig()
+    noise_scale: float = Field(1.0, ge=0)
+
+
+@dataclass(slots=True)
+class Measurements:
+    """What the sensors report on one physics tick.
+
+    gyro: (3,) rad/s body rates (FRD); accel: (3,) m/s^2 specific force (FRD); both every tick.
+    ir: (3,) counts [ir_roll, ir_pitch, ir_top], or None on ticks without an IR sample.
+    gps: a GpsFix, or None on ticks without a fix.
+    """
+
+    tick: int
+    time_s: float
+    gyro: np.ndarray
+    accel: np.ndarray
+    ir: np.ndarray | None
+    gps: GpsFix | None
+
+
+class SensorSuite:
+    """Gyros, accelerometers, IR thermopiles and GPS, each with its own seeded generator."""
+
+    def __init__(self, cfg: SensorsConfig, seed: int, physics_hz: float, source: str = "sensors"):
+        self.cfg = cfg
+        self.physics_hz = float(physics_hz)
+        self.dt_s = 1.0 / self.physics_hz
+        self.ir_every = ticks_per_sample(cfg.ir.rate_hz, physics_hz, "ir.rate_hz", source)
+        self.gps_every = ticks_per_sample(cfg.gps.rate_hz, physics_hz, "gps.rate_hz", source)
+        self.gps_delay = delay_ticks(cfg.gps.latency_s, physics_hz, "gps.latency_s", source)
+        s = cfg.noise_scale
+        self.gyro = Gyro(cfg.gyro, seed, self.dt_s, s)
+        self.accel = Accelerometer(cfg.accel, seed, self.dt_s, s)
+        self.ir = Infrared(cfg.ir, seed, s)
+        self.gps = Gps(cfg.gps, seed, s)
+        # ring buffer of true [position, velocity] for the GPS latency
+        self._hist = np.zeros((self.gps_delay + 1, 6))
+        self._next_tick = 0
+
+    def step(self, tick: int, true_state: VehicleState) -> Measurements:
+        """Sample the sensors at `tick` (consecutive from 0) for the true state at that tick."""
+        if tick != self._next_tick:
+            raise ValueError(f"SensorSuite.step expects tick {self._next_tick}, got {tick}")
+        self._next_tick = tick + 1
+        slot = tick % self._hist.shape[0]
+        row = self._hist[slot]
+        row[:3] = true_state.position_enu_m
+        row[3:] = true_state.velocity_enu_mps
+        time_s = tick * self.dt_s
+        gyro = self.gyro.sample(true_state.body_rates_radps)
+        accel = self.accel.sample(true_state.specific_force_body_mps2)
+        ir = self.ir.sample(true_state.roll_rad, true_state.pitch_rad) if tick % self.ir_every == 0 else None
+        gps = None
+        if tick % self.gps_every == 0 and tick >= self.gps_delay:
+            # the slot written gps_delay ticks ago is the next one to be overwritten
+            old = self._hist[(tick - self.gps_delay) % self._hist.shape[0]]
+            gps = self.gps.sample(old[:3], old[3:], time_s - self.gps_delay * self.dt_s)
+        return Measurements(tick, time_s, gyro, accel, ir, gps)
