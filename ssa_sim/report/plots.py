@@ -80,6 +80,7 @@ def plot_track(
     ax.set_ylabel("north (m)")
     ax.set_title(title)
     ax.legend(loc="upper right", fontsize=8, facecolor="#dddddd")
+    fig.tight_layout()
     _save(fig, Path(path))
 
 

@@ -22,6 +22,9 @@ from ssa_sim.config import StrictModel, load_yaml, parse_model
 from ssa_sim.errors import ConfigError
 from ssa_sim.sim.mission import MissionConfig, resolve_mission_data
 from ssa_sim.render.camera import CameraModel
+from ssa_sim.estimation.config import EstimatorConfig
+from ssa_sim.sensors import SensorsConfig
+from ssa_sim.sensors.infrared import SkyPreset
 from ssa_sim.ssa.config import SsaConfig
 
 PROJECT_ROOT = Path(__file__).resolve().parents[2]
@@ -84,6 +87,8 @@ class OutputConfig(StrictModel):
     trajectory_hz: float = Field(10.0, gt=0.0)
     plots: bool = True
     video_every: int = Field(1, ge=1)  # with --video, write every n-th camera frame
+    # Fixed wing: Figure 15's plot (ADC signal vs threshold, waypoint height) under this file name.
+    signal_plot: str = "signal.png"
 
 
 class ExperimentConfig(StrictModel):
@@ -98,7 +103,7 @@ class ExperimentConfig(StrictModel):
     cruise_speed_mps: float = Field(10.0, gt=0.0)
     avoidance: bool = True  # False: SSA never commands anything (crash tests, baselines)
     segmenter: str = "bf_tree"  # a vision segmenter name, or "ground_truth" (the renderer's sky mask)
-    sky: str = "clear"
+    sky: SkyPreset = "clear"  # the renderer's sky and the IR thermopiles' contrast
     mission: MissionConfig
     duration_s: float = Field(900.0, gt=0.0)  # simulated time limit
     start: StartConfig = StartConfig()
@@ -107,8 +112,8 @@ class ExperimentConfig(StrictModel):
     crash: CrashConfig = CrashConfig()
     camera: CameraConfig = CameraConfig()
     ssa: SsaConfig = SsaConfig()
-    # Free-form until ssa_sim.sensors lands; then its SensorsConfig.
-    sensors: dict[str, Any] = Field(default_factory=dict)
+    sensors: SensorsConfig = SensorsConfig()
+    estimator: EstimatorConfig = EstimatorConfig()
     output: OutputConfig = OutputConfig()
 
     @field_validator("name")
@@ -208,6 +213,7 @@ def experiment_from_dict(data: dict, source: str | Path, overrides: Sequence[str
     if isinstance(data.get("vehicle"), str):
         data["vehicle"] = {"kind": data["vehicle"]}
     _sync_condition(data, source)
+    _sync_sky(data, source)
     cfg = parse_model(ExperimentConfig, data, source)
     if not cfg.world_path().is_file():
         raise ConfigError(source, "world", f"world file not found: {cfg.world}")
@@ -228,6 +234,20 @@ def _sync_condition(data: dict, source: str | Path) -> None:
     if "use_state" in ssa and ssa["use_state"] is not want:
         raise ConfigError(source, "ssa.use_state", f"contradicts condition: {cond} (set condition only)")
     ssa["use_state"] = want
+
+
+def _sync_sky(data: dict, source: str | Path) -> None:
+    """`sky` is the one switch; the IR thermopiles' contrast preset (sensors.ir.sky_preset) follows it."""
+    sky = data.get("sky", "clear")
+    sensors = data.setdefault("sensors", {})
+    if not isinstance(sensors, dict):
+        return
+    ir = sensors.setdefault("ir", {})
+    if not isinstance(ir, dict):
+        return
+    if "sky_preset" in ir and ir["sky_preset"] != sky:
+        raise ConfigError(source, "sensors.ir.sky_preset", f"contradicts sky: {sky} (set sky only)")
+    ir["sky_preset"] = sky
 
 
 def experiment_to_dict(cfg: ExperimentConfig) -> dict:

@@ -1,0 +1,52 @@
+"""Run one experiment and write its results folder atomically.
+
+`run_experiment(cfg, out_dir)` is what `python -m ssa_sim run` and the sweeps call. The renderer and the
+segmenter are cached per process by their own packages, so a Dask worker builds them once.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+from pathlib import Path
+
+from ssa_sim.atomic import atomic_dir
+from ssa_sim.sim.experiment import ExperimentConfig
+from ssa_sim.sim.loop import Simulation
+from ssa_sim.sim.results import build_summary, write_run_files
+
+log = logging.getLogger(__name__)
+
+
+def run_experiment(cfg: ExperimentConfig, out_dir: Path, *, video: bool = False, progress: bool = True) -> dict:
+    """Simulate `cfg`, write `out_dir` (config.yaml, trajectory.csv, events.csv, summary.json, plots,
+    onboard.mp4 with video) in one rename, and return the summary."""
+    out_dir = Path(out_dir)
+    with atomic_dir(out_dir) as tmp:
+        sink = None
+        if video:
+            from ssa_sim.sim.video import OnboardVideo
+
+            sink = OnboardVideo(tmp / "onboard.mp4", cfg.rates.camera_hz, cfg.ssa.tau_b_px, every=cfg.output.video_every)
+        sim = Simulation(cfg, camera_sink=sink)
+        try:
+            res = sim.run(progress=progress)
+        finally:
+            if sink is not None:
+                sink.close()
+        summary = build_summary(
+            cfg,
+            res.recorder,
+            sim_time_s=res.sim_time_s,
+            wall_time_s=res.wall_time_s,
+            waypoints_reached=res.waypoints_reached,
+            waypoints_total=res.waypoints_total,
+            completed=res.completed,
+            stop_reason=res.stop_reason,
+            camera_frames=res.camera_frames,
+        )
+        threshold = cfg.ssa.fixed_wing.threshold_counts if sim.is_fixed_wing else None
+        write_run_files(tmp, cfg, res.recorder, summary, footprints=sim.world.footprints(),
+                        signal_threshold=threshold)  # fmt: skip
+    log.info("%s: %s", cfg.name, json.dumps({k: summary[k] for k in ("crashes", "height_mean_m", "rtf")}))
+    return summary
