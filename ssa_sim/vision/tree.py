@@ -455,6 +455,7 @@ class J48Tree:
             "feature_sigma": [float(s) for s in self.feature_sigma_],
             "nodes": nodes,
             "training": {
+                **getattr(self, "training_", {}),
                 "confidence": self.confidence,
                 "min_leaf": self.min_leaf,
                 "subtree_raising": self.subtree_raising,
@@ -463,6 +464,8 @@ class J48Tree:
                 "n_samples": self.n_samples_,
                 "class_counts": [int(c) for c in self.class_counts_],
                 "n_leaves_grown": self.n_leaves_grown_,
+                "n_leaves": self.n_leaves_,
+                "depth": self.tree_.depth(),
                 **(training or {}),
             },
         }
@@ -588,6 +591,11 @@ def tree_from_dict(data: Any, source: str | Path = "<model>") -> J48Tree:
     est.training_ = dict(tr)
     est.n_samples_ = int(tr.get("n_samples", 0)) if _is_int(tr.get("n_samples", 0)) else 0
     est.n_leaves_grown_ = tr.get("n_leaves_grown")
+    cc = tr.get("class_counts", [0, 0])
+    est.class_counts_ = np.asarray(cc if isinstance(cc, list) and len(cc) == 2 else [0, 0], np.int64)
+    for key in ("subtree_raising", "collapse"):
+        if isinstance(tr.get(key), bool):
+            setattr(est, key, tr[key])
     est._cache()
     return est
 

@@ -1,0 +1,406 @@
+"""C99 code of the 34 features, following the exact recipes in ssa_sim/vision/features.py.
+
+`plan(ids)` works out which intermediates the requested features need (YCbCr, HSV, padded grey, window
+sums, ...); `render(plan, tree_body)` writes the complete C file: a prelude of helpers, the
+intermediates, one float plane per used feature, and the per-pixel tree. The float32 operation order of
+every feature matches the numpy code (features.py docstring is the contract), so results agree bit for
+bit when compiled without FP contraction.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ssa_sim.vision import features as F
+
+# Intermediates each feature needs (besides its own plane).
+_NEEDS: dict[int, tuple[str, ...]] = {
+    **{i: () for i in (1, 2, 3)},
+    **{i: ("hsv",) for i in (4, 5, 6)},
+    **{i: ("ycc",) for i in (7, 8, 9, 29, 33, 34)},
+    10: ("ycc", "pad2", "s1"),
+    11: ("ycc", "pad2", "s1", "s2"),
+    12: ("ycc", "pad2", "s1", "s2"),
+    13: ("ycc", "pad2", "s1", "s2", "s3"),
+    14: ("ycc", "pad2", "bins"),
+    15: ("ycc", "pad2", "bins"),
+    16: ("ycc", "pad2"),
+    17: (),
+    **{i: ("ycc", "dxy") for i in (18, 19, 20, 21)},
+    **{i: ("hsv", "blue") for i in (22, 23, 24)},
+    25: ("ycc", "pct"),
+    26: ("ycc", "pct"),
+    27: ("ycc", "struct"),
+    28: ("ycc", "struct"),
+    30: (),
+    31: ("hsv",),
+    32: ("hsv",),
+}
+_ORDER = ("ycc", "hsv", "pad2", "s1", "s2", "s3", "bins", "dxy", "blue", "pct", "struct")
+
+
+@dataclass
+class Plan:
+    ids: list[int]
+    needs: list[str] = field(default_factory=list)
+    plane_of: dict[int, str] = field(default_factory=dict)
+
+
+def plan(ids: list[int]) -> Plan:
+    needs: set[str] = set()
+    for i in ids:
+        if i not in _NEEDS:
+            raise KeyError(f"no C code for feature {i}")
+        needs.update(_NEEDS[i])
+    return Plan(ids=list(ids), needs=[n for n in _ORDER if n in needs], plane_of={i: f"F{i}" for i in ids})
+
+
+def _cf(x: float) -> str:
+    v = float(np.float32(x))
+    return "0.0f" if v == 0.0 else f"{v.hex()}f"
+
+
+def _cd(x: float) -> str:
+    return "0.0" if x == 0.0 else float(x).hex()
+
+
+PRELUDE = r"""
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <math.h>
+
+static inline int refl(int i, int n) { return i < 0 ? -i : (i >= n ? 2 * n - 2 - i : i); }
+static inline float tab(int k) { return (float)k / 255.0f; }
+
+/* OpenCV / JPEG integer RGB -> YCbCr (features.py recipe 7-9). */
+static void ycc_planes(const uint8_t *rgb, int n, uint8_t *y8, uint8_t *cb8, uint8_t *cr8) {
+    for (int i = 0; i < n; ++i) {
+        int r = rgb[3 * i], g = rgb[3 * i + 1], b = rgb[3 * i + 2];
+        int y = (4899 * r + 9617 * g + 1868 * b + 8192) >> 14;
+        int cr = (r - y) * 11682 + (128 << 14) + 8192;
+        int cb = (b - y) * 9241 + (128 << 14) + 8192;
+        cr = cr < 0 ? 0 : cr >> 14;
+        cb = cb < 0 ? 0 : cb >> 14;
+        y8[i] = (uint8_t)y;
+        cr8[i] = (uint8_t)(cr > 255 ? 255 : cr);
+        cb8[i] = (uint8_t)(cb > 255 ? 255 : cb);
+    }
+}
+
+/* HSV from integers (recipe 4-6): H as a fraction of the circle. */
+static void hsv_planes(const uint8_t *rgb, int n, float *H, float *S, float *V) {
+    for (int i = 0; i < n; ++i) {
+        int r = rgb[3 * i], g = rgb[3 * i + 1], b = rgb[3 * i + 2];
+        int v = r > g ? r : g; v = v > b ? v : b;
+        int m = r < g ? r : g; m = m < b ? m : b;
+        int d = v - m;
+        V[i] = tab(v);
+        if (d == 0) { H[i] = 0.0f; S[i] = 0.0f; continue; }
+        int num;
+        if (v == r) num = g - b;
+        else if (v == g) num = 2 * d + (b - r);
+        else num = 4 * d + (r - g);
+        if (num < 0) num += 6 * d;
+        H[i] = (float)num / (float)(6 * d);
+        S[i] = (float)d / (float)v;
+    }
+}
+
+/* y8 padded by p pixels with reflect-101 borders. */
+static void pad_u8(const uint8_t *src, int w, int h, int p, uint8_t *dst) {
+    int pw = w + 2 * p;
+    for (int y = -p; y < h + p; ++y) {
+        const uint8_t *row = src + refl(y, h) * w;
+        uint8_t *out = dst + (y + p) * pw;
+        for (int x = -p; x < w + p; ++x) out[x + p] = row[refl(x, w)];
+    }
+}
+
+/* 5x5 window sums of pw-strided padded grey powers (exact integers). */
+static void window_sums(const uint8_t *P, int w, int h, int power, int32_t *out) {
+    int pw = w + 4;
+    int32_t *col = (int32_t *)malloc(sizeof(int32_t) * pw);
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < pw; ++x) {
+            int32_t s = 0;
+            for (int k = 0; k < 5; ++k) {
+                int32_t v = P[(y + k) * pw + x];
+                s += power == 1 ? v : (power == 2 ? v * v : v * v * v);
+            }
+            col[x] = s;
+        }
+        for (int x = 0; x < w; ++x) out[y * w + x] = col[x] + col[x + 1] + col[x + 2] + col[x + 3] + col[x + 4];
+    }
+    free(col);
+}
+"""
+
+
+def _entropy_table() -> list[float]:
+    t = getattr(F, "_ENTROPY_TERM", None)
+    if t is None:  # pragma: no cover
+        t = [F.entropy_term(c) for c in range(26)]
+    return [float(v) for v in t]
+
+
+def _alloc(lines: list[str], frees: list[str], ctype: str, name: str, count: str) -> None:
+    lines.append(f"    {ctype} *{name} = ({ctype} *)malloc(sizeof({ctype}) * (size_t)({count}));")
+    lines.append(f"    if (!{name}) goto fail;")
+    frees.append(name)
+
+
+def render(p: Plan, tree_body: str, comment: str = "", debug_planes: bool = False) -> str:
+    """The C file. With `debug_planes`, a global `float *ssa_debug_planes` (k * n floats), when set,
+    receives every feature plane in `p.ids` order (used by the tests to compare features bit for bit)."""
+    L: list[str] = []
+    frees: list[str] = []
+    need = set(p.needs)
+    decl = []
+    # Every buffer pointer is declared NULL up front so that `goto fail` can free them all.
+    names = []
+    if "ycc" in need:
+        names += [("uint8_t", "y8", "n"), ("uint8_t", "cb8", "n"), ("uint8_t", "cr8", "n")]
+    if "hsv" in need:
+        names += [("float", "Hh", "n"), ("float", "Ss", "n"), ("float", "Vv", "n")]
+    if "pad2" in need:
+        names += [("uint8_t", "P2", "(w + 4) * (h + 4)")]
+    for s in ("s1", "s2", "s3"):
+        if s in need:
+            names += [("int32_t", s.upper(), "n")]
+    if "bins" in need:
+        names += [("uint8_t", "CNT", "n * 10")]
+    if "dxy" in need:
+        names += [("uint8_t", "DX8", "n"), ("uint8_t", "DY8", "n")]
+    if "blue" in need:
+        names += [("float", "J", "n")]
+    if "struct" in need:
+        names += [("int32_t", "PXX", "n"), ("int32_t", "PXY", "n"), ("int32_t", "PYY", "n")]
+    for i in p.ids:
+        names += [("float", p.plane_of[i], "n")]
+    for ctype, name, _ in names:
+        decl.append(f"    {ctype} *{name} = NULL;")
+    for ctype, name, count in names:
+        L.append(f"    {name} = ({ctype} *)malloc(sizeof({ctype}) * (size_t)({count}));")
+        L.append(f"    if (!{name}) goto fail;")
+        frees.append(name)
+
+    if "ycc" in need:
+        L.append("    ycc_planes(rgb, n, y8, cb8, cr8);")
+    if "hsv" in need:
+        L.append("    hsv_planes(rgb, n, Hh, Ss, Vv);")
+    if "pad2" in need:
+        L.append("    pad_u8(y8, w, h, 2, P2);")
+    for k, s in enumerate(("s1", "s2", "s3"), start=1):
+        if s in need:
+            L.append(f"    window_sums(P2, w, h, {k}, {s.upper()});")
+    if "bins" in need:
+        L.append(
+            """    {   /* c_b: counts of the 5x5 window's grey values in bin b = min((10 * y8) / 255, 9) */
+        int pw = w + 4;
+        memset(CNT, 0, (size_t)n * 10);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                uint8_t *c = CNT + 10 * (y * w + x);
+                for (int dy = 0; dy < 5; ++dy)
+                    for (int dx = 0; dx < 5; ++dx) {
+                        int b = (10 * P2[(y + dy) * pw + x + dx]) / 255;
+                        c[b > 9 ? 9 : b] += 1;
+                    }
+            }
+    }"""
+        )
+    if "dxy" in need:
+        L.append(
+            """    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            int a = y8[y * w + refl(x - 1, w)] - y8[y * w + refl(x + 1, w)];
+            int b = y8[refl(y - 1, h) * w + x] - y8[refl(y + 1, h) * w + x];
+            DX8[y * w + x] = (uint8_t)(a < 0 ? -a : a);
+            DY8[y * w + x] = (uint8_t)(b < 0 ? -b : b);
+        }"""
+        )
+    if "blue" in need:
+        L.append(
+            f"""    for (int i = 0; i < n; ++i)
+        J[i] = (Hh[i] > {_cf(F.BLUE_H_LO)} && Hh[i] < {_cf(F.BLUE_H_HI)} && Vv[i] > {_cf(F.BLUE_V_MIN)}) ? Ss[i] : 0.0f;"""
+        )
+    if "pct" in need:
+        L.append(
+            """    int p75 = 0, p0 = 0;
+    {   /* lower order statistics of y8: sorted[(3 (n - 1)) / 4] and the minimum */
+        long hist[256] = {0};
+        for (int i = 0; i < n; ++i) hist[y8[i]]++;
+        long k75 = (3L * (n - 1)) / 4, cum = 0;
+        int got75 = 0, got0 = 0;
+        for (int v = 0; v < 256; ++v) {
+            cum += hist[v];
+            if (!got0 && cum > 0) { p0 = v; got0 = 1; }
+            if (!got75 && cum > k75) { p75 = v; got75 = 1; }
+        }
+    }"""
+        )
+    if "struct" in need:
+        L.append(
+            """    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {   /* 3x3 Sobel of y8, reflect-101 */
+            int ym = refl(y - 1, h) * w, y0 = y * w, yp = refl(y + 1, h) * w;
+            int xm = refl(x - 1, w), xp = refl(x + 1, w);
+            int ix = (y8[ym + xp] - y8[ym + xm]) + 2 * (y8[y0 + xp] - y8[y0 + xm]) + (y8[yp + xp] - y8[yp + xm]);
+            int iy = (y8[yp + xm] - y8[ym + xm]) + 2 * (y8[yp + x] - y8[ym + x]) + (y8[yp + xp] - y8[ym + xp]);
+            PXX[y0 + x] = ix * ix; PXY[y0 + x] = ix * iy; PYY[y0 + x] = iy * iy;
+        }"""
+        )
+
+    # Feature planes.
+    for i in p.ids:
+        L.append(f"    /* feature {i}: {F.FEATURE_NAMES[i]} */")
+        L.append(_plane_code(i, p.plane_of[i]))
+
+    if debug_planes:
+        for k, i in enumerate(p.ids):
+            L.append(f"    if (ssa_debug_planes) memcpy(ssa_debug_planes + (size_t){k} * n, {p.plane_of[i]}, sizeof(float) * (size_t)n);")
+    body = [
+        f"/* {comment} */" if comment else "",
+        "/* Generated by ssa_sim.vision.cexport; compile with -std=c99 -O2 -ffp-contract=off. */",
+        PRELUDE,
+    ]
+    if debug_planes:
+        body.append("float *ssa_debug_planes = NULL;")
+    if any(i in (15,) for i in p.ids):
+        ent = ", ".join(_cd(v) for v in _entropy_table())
+        body.append(f"static const double ENT[26] = {{{ent}}};")
+    body.append(
+        "int ssa_segment(const uint8_t *rgb, int w, int h, uint8_t *sky_out, float *uncert_out) {\n"
+        "    const int n = w * h;\n"
+        "    int rc = -1;\n"
+        "    if (w < 3 || h < 3) return -2;\n"
+        + "\n".join(decl)
+        + "\n"
+        + "\n".join(L)
+        + "\n    for (int i = 0; i < n; ++i) {\n        int sky; float unc;\n"
+        + tree_body
+        + "\n        sky_out[i] = (uint8_t)sky;\n        if (uncert_out) uncert_out[i] = unc;\n    }\n"
+        "    rc = 0;\nfail:\n"
+        + "\n".join(f"    free({f});" for f in frees)
+        + "\n    return rc;\n}\n"
+    )
+    return "\n".join(body)
+
+
+def _fisher_code(name: str, out: str) -> str:
+    chans, weights, bias = F.FISHER_WEIGHTS[name]
+    src = {
+        "r": "tab(rgb[3 * i])",
+        "g": "tab(rgb[3 * i + 1])",
+        "b": "tab(rgb[3 * i + 2])",
+        "h": "Hh[i]",
+        "s": "Ss[i]",
+        "v": "Vv[i]",
+        "y": "tab(y8[i])",
+        "cb": "tab(cb8[i])",
+        "cr": "tab(cr8[i])",
+    }
+    lines = [f"    for (int i = 0; i < n; ++i) {{", f"        float f = {_cf(weights[0])} * {src[chans[0]]};"]
+    for c, w in zip(chans[1:], weights[1:], strict=True):
+        lines.append(f"        f = f + {_cf(w)} * {src[c]};")
+    lines.append(f"        {out}[i] = f + {_cf(bias)};")
+    lines.append("    }")
+    return "\n".join(lines)
+
+
+def _plane_code(i: int, out: str) -> str:
+    loop = "    for (int i = 0; i < n; ++i) "
+    if i in (1, 2, 3):
+        return f"{loop}{out}[i] = tab(rgb[3 * i + {i - 1}]);"
+    if i in (4, 5, 6):
+        return f"    memcpy({out}, {['Hh', 'Ss', 'Vv'][i - 4]}, sizeof(float) * (size_t)n);"
+    if i in (7, 8, 9):
+        return f"{loop}{out}[i] = tab({['y8', 'cb8', 'cr8'][i - 7]}[i]);"
+    if i == 10:
+        return f"{loop}{out}[i] = (float)((double)S1[i] / 6375.0);"
+    if i in (11, 12):
+        expr = "sqrt(var)" if i == 11 else "1.0 - 1.0 / (1.0 + var)"
+        return (
+            f"{loop}{{\n        double s1 = (double)S1[i];\n"
+            f"        double var = (25.0 * (double)S2[i] - s1 * s1) / 40640625.0;\n"
+            f"        {out}[i] = (float)({expr});\n    }}"
+        )
+    if i == 13:
+        return (
+            f"{loop}{{\n        double s1 = (double)S1[i], s2 = (double)S2[i], s3 = (double)S3[i];\n"
+            f"        double num = 625.0 * s3 - 75.0 * s1 * s2 + 2.0 * (s1 * s1 * s1);\n"
+            f"        {out}[i] = (float)(num / 259083984375.0);\n    }}"
+        )
+    if i == 14:
+        return (
+            f"{loop}{{\n        double acc = 0.0;\n"
+            f"        for (int b = 0; b < 10; ++b) {{ double c = (double)CNT[10 * i + b]; acc += c * c; }}\n"
+            f"        {out}[i] = (float)(acc / 625.0);\n    }}"
+        )
+    if i == 15:
+        return (
+            f"{loop}{{\n        double acc = 0.0;\n"
+            f"        for (int b = 0; b < 10; ++b) acc += ENT[CNT[10 * i + b]];\n"
+            f"        {out}[i] = (float)acc;\n    }}"
+        )
+    if i == 16:
+        return f"""    {{   /* T = sum over the 24 neighbours of |y8_i - y8_centre| (reflect-101 padding) */
+        int pw = w + 4;
+        for (int y = 0; y < h; ++y) {{
+            const uint8_t *c0 = P2 + (y + 2) * pw + 2;
+            int T[w];
+            for (int x = 0; x < w; ++x) T[x] = 0;
+            for (int dy = -2; dy <= 2; ++dy)
+                for (int dx = -2; dx <= 2; ++dx) {{
+                    if (dy == 0 && dx == 0) continue;
+                    const uint8_t *q = c0 + dy * pw + dx;
+                    for (int x = 0; x < w; ++x) {{ int d = (int)q[x] - (int)c0[x]; T[x] += d < 0 ? -d : d; }}
+                }}
+            for (int x = 0; x < w; ++x) {out}[y * w + x] = (float)((double)T[x] / 6120.0);
+        }}
+    }}"""
+    if i == 17:
+        return f"    for (int y = 0; y < h; ++y) for (int x = 0; x < w; ++x) {out}[y * w + x] = (float)y / (float)h;"
+    if i == 18:
+        return f"{loop}{out}[i] = tab(DX8[i]);"
+    if i == 19:
+        return f"{loop}{out}[i] = tab(DY8[i]);"
+    if i == 20:
+        return f"{loop}{out}[i] = (float)(DX8[i] + DY8[i]) / 255.0f;"
+    if i == 21:
+        return (
+            f"    {{\n        int top = 0;\n        for (int i = 0; i < n; ++i) {{ int g = DX8[i] + DY8[i]; if (g > top) top = g; }}\n"
+            f"        {loop}{out}[i] = top == 0 ? 0.0f : (float)(DX8[i] + DY8[i]) / (float)top;\n    }}"
+        )
+    if i in (22, 23, 24):
+        ax = "J[y * w + refl(x - 1, w)] - J[y * w + refl(x + 1, w)]"
+        ay = "J[refl(y - 1, h) * w + x] - J[refl(y + 1, h) * w + x]"
+        expr = {22: ax, 23: ay, 24: f"fabsf({ax}) + fabsf({ay})"}[i]
+        return f"    for (int y = 0; y < h; ++y) for (int x = 0; x < w; ++x) {out}[y * w + x] = {expr};"
+    if i in (25, 26):
+        pv = "p75" if i == 25 else "p0"
+        return f"{loop}{out}[i] = (float)y8[i] / (float)({pv} > 1 ? {pv} : 1);"
+    if i in (27, 28):
+        if i == 27:
+            fin = "(float)(a * c - b * b - 0.04 * (a + c) * (a + c))"
+        else:
+            fin = "(float)((a * 0.5 + c * 0.5) - sqrt((a * 0.5 - c * 0.5) * (a * 0.5 - c * 0.5) + b * b))"
+        return f"""    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {{   /* 3x3 sums of the Sobel products (reflect-101) */
+            long sxx = 0, sxy = 0, syy = 0;
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {{
+                    int j = refl(y + dy, h) * w + refl(x + dx, w);
+                    sxx += PXX[j]; sxy += PXY[j]; syy += PYY[j];
+                }}
+            double a = (double)sxx / 9363600.0, b = (double)sxy / 9363600.0, c = (double)syy / 9363600.0;
+            {out}[y * w + x] = {fin};
+        }}"""
+    if i == 29:
+        return f"{loop}{{ float dcb = tab(cb8[i]) - 0.5f, dcr = tab(cr8[i]) - 0.5f; {out}[i] = dcb * dcb + dcr * dcr; }}"
+    if 30 <= i <= 34:
+        return _fisher_code(F.FEATURE_NAMES[i], out)
+    raise KeyError(i)
