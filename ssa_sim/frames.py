@@ -144,3 +144,17 @@ def gl_pose_from_cv(r_world_from_cam_cv: np.ndarray, position: np.ndarray) -> np
     pose[:3, :3] = r_world_from_cam_cv @ R_CV_FROM_GL
     pose[:3, 3] = position
     return pose
+
+
+# ---- Euler-angle kinematics ------------------------------------------------------------------------
+def body_rates_from_euler_rates(
+    roll: float, pitch: float, roll_rate: float, pitch_rate: float, yaw_rate: float
+) -> tuple[float, float, float]:
+    """Body rates (p, q, r) about FRD axes from Z-Y-X Euler-angle rates (rad/s)."""
+    cr, sr = math.cos(roll), math.sin(roll)
+    cp, sp = math.cos(pitch), math.sin(pitch)
+    return (
+        roll_rate - yaw_rate * sp,
+        pitch_rate * cr + yaw_rate * sr * cp,
+        -pitch_rate * sr + yaw_rate * cr * cp,
+    )
