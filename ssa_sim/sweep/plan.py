@@ -162,7 +162,7 @@ def expand(spec: SweepSpec, source: str | Path, backend: Backend) -> SweepPlan:
     if len(set(hashes)) != len(hashes):
         dup = next(r for r in runs if hashes.count(r.config_hash) > 1)
         raise ConfigError(source, "grid", f"several runs resolve to the same experiment (e.g. {dup.name})")
-    log.info("sweep %s: %d cells x %d seeds = %d runs", spec.name or source.stem, len(runs) // len(seeds),
+    log.debug("sweep %s: %d cells x %d seeds = %d runs", spec.name or source.stem, len(runs) // len(seeds),
              len(seeds), len(runs))
     return SweepPlan(spec.name or source.stem, source, tuple(axes), tuple(runs), spec.retries, spec)
 
@@ -176,4 +176,7 @@ def _try_load(backend: Backend, base: Path, overrides: list[str] | tuple[str, ..
     try:
         return backend.load(base, tuple(overrides))
     except InputError as exc:
-        raise ConfigError(source, where, exc.one_line()) from None
+        # The loader names its own source: the base file, or "--set" for an override (the grid entry
+        # is named here already, so that part would only repeat it).
+        inner = exc.one_line().removeprefix("--set: ")
+        raise ConfigError(source, where, inner) from None
