@@ -101,12 +101,13 @@ class AttitudeFilter:
         """x <- f(x, gyro) and the Jacobian into self._F (called by filterpy's predict)."""
         x = self.ekf.x
         dt = self.dt
-        p = gyro[0] - x[BP]
-        q = gyro[1] - x[BQ]
-        r = gyro[2] - x[BR]
-        self.rates[0], self.rates[1], self.rates[2] = p, q, r
-        sphi, cphi = math.sin(x[ROLL]), math.cos(x[ROLL])
-        theta = x[PITCH]
+        # plain floats: numpy scalar arithmetic is several times slower at this size
+        phi, theta, psi, bp, bq, br = x[:6].tolist()
+        g0, g1, g2 = gyro.tolist()
+        p, q, r = g0 - bp, g1 - bq, g2 - br
+        rates = self.rates
+        rates[0], rates[1], rates[2] = p, q, r
+        sphi, cphi = math.sin(phi), math.cos(phi)
         sth, cth = math.sin(theta), math.cos(theta)
         if cth < 0.087:  # keep away from the Euler singularity
             cth = 0.087
@@ -126,10 +127,15 @@ class AttitudeFilter:
         F[YAW, PITCH] = dt * qs_rc * sth / (cth * cth)
         F[YAW, BQ] = -dt * sphi / cth
         F[YAW, BR] = -dt * cphi / cth
-        x[ROLL] = _wrap(x[ROLL] + dt * (p + qs_rc * tth))
-        x[PITCH] = min(_MAX_PITCH, max(-_MAX_PITCH, theta + dt * qc_rs))
-        x[YAW] = _wrap(x[YAW] + dt * qs_rc / cth)
-        x[BP:BR + 1] *= self._decay
+        d = self._decay
+        x[:6] = (
+            _wrap(phi + dt * (p + qs_rc * tth)),
+            min(_MAX_PITCH, max(-_MAX_PITCH, theta + dt * qc_rs)),
+            _wrap(psi + dt * qs_rc / cth),
+            bp * d,
+            bq * d,
+            br * d,
+        )
 
     def predict(self, gyro: np.ndarray) -> None:
         self.ekf.predict(gyro)
@@ -170,8 +176,10 @@ class AttitudeFilter:
         if w[0] * w[0] + w[1] * w[1] + w[2] * w[2] > cfg.accel_gravity_max_rate_radps**2:
             return False
         # remove the centripetal part w x v of the specific force
-        z = accel - np.cross(w, velocity_body)
-        norm = math.sqrt(z[0] * z[0] + z[1] * z[1] + z[2] * z[2])
+        p, q, r = w.tolist()
+        u, v, ww = velocity_body.tolist()
+        z = accel - np.array([q * ww - r * v, r * u - p * ww, p * v - q * u])
+        norm = math.sqrt(float(z @ z))
         if abs(norm - G0) > cfg.accel_gravity_gate_mps2:
             return False
         self.ekf.update(z, self._acc_jacobian, self._acc_h, R=self._r_acc)

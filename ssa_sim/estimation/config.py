@@ -28,7 +28,7 @@ class EstimatorConfig(StrictModel):
     accel_gravity_std_mps2: float = Field(1.5, gt=0)
     accel_gravity_gate_mps2: float = Field(0.5, gt=0, description="skip when | |f| - g | exceeds this")
     accel_gravity_max_rate_radps: float = Field(15.0 * _DEG, gt=0)
-    accel_gravity_every: int = Field(4, ge=1, description="use every n-th accelerometer sample")
+    accel_gravity_every: int = Field(12, ge=1, description="use every n-th accelerometer sample")
     course_min_speed_mps: float = Field(2.0, gt=0, description="GPS course observes yaw above this speed")
     course_extra_std_rad: float = Field(3.0 * _DEG, ge=0, description="sideslip / crab allowance")
     initial_yaw_std_rad: float = Field(math.pi, gt=0)

@@ -108,7 +108,7 @@ class Estimator:
             position_enu_m=nav.kf.x[:3].copy(),
             velocity_enu_mps=nav.kf.x[3:].copy(),
             body_rates_radps=att.rates.copy(),
-            attitude_std_rad=np.sqrt(np.diagonal(p_att)[:3]),
-            position_std_m=np.sqrt(np.diagonal(p_nav)[:3]),
-            velocity_std_mps=np.sqrt(np.diagonal(p_nav)[3:]),
+            attitude_std_rad=np.sqrt(p_att.diagonal()[:3]),
+            position_std_m=np.sqrt(p_nav.diagonal()[:3]),
+            velocity_std_mps=np.sqrt(p_nav.diagonal()[3:]),
         )
