@@ -1,0 +1,145 @@
+"""The EasyStar-class fixed wing: JSBSim physics + servo/motor lags + the Paparazzi-like autopilot.
+
+step(cmd, nav, dt) runs the autopilot once on `nav` (the estimated state, normally) and then
+dt * physics_hz JSBSim steps with those commands (servo and motor lags advanced every step).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ssa_sim.frames import forward_enu
+from ssa_sim.vehicles.easystar_model import AircraftModel, load_aircraft_model
+from ssa_sim.vehicles.fw_autopilot import FixedWingAutopilot
+from ssa_sim.vehicles.jsbsim_fdm import JsbsimFdm
+from ssa_sim.vehicles.params import FixedWingParams, aircraft_xml_path
+from ssa_sim.vehicles.state import NavCommand, VehicleState
+from ssa_sim.vehicles.trim import TrimResult, trim
+
+log = logging.getLogger(__name__)
+
+
+def _lag_coeff(dt: float, tau: float) -> float:
+    """Exact discrete first-order lag: y += a (u - y)."""
+    return 1.0 if tau <= 0.0 else 1.0 - math.exp(-dt / tau)
+
+
+def ticks_for(dt_s: float, physics_hz: float) -> int:
+    """Number of physics steps in dt_s; ValueError unless dt_s is a whole multiple of 1/physics_hz."""
+    n = round(dt_s * physics_hz)
+    if n < 1 or abs(n - dt_s * physics_hz) > 1e-6:
+        raise ValueError(f"dt {dt_s!r} s is not a whole multiple of the physics step 1/{physics_hz:g} s")
+    return int(n)
+
+
+class FixedWing:
+    """JSBSim EasyStar with its autopilot. Build with make_vehicle('fixed_wing', ...)."""
+
+    kind = "fixed_wing"
+
+    def __init__(self, params: FixedWingParams, params_file: str | Path, seed: int = 0):
+        self.params = params
+        self.seed = int(seed)  # no random parts yet (calm air); kept for the common interface
+        xml = aircraft_xml_path(params, Path(params_file))
+        self.model: AircraftModel = load_aircraft_model(xml)
+        self.physics_hz = float(params.physics_hz)
+        self.dt_physics_s = 1.0 / self.physics_hz
+        self.body_radius_m = float(params.body_radius_m)
+        self.fdm = JsbsimFdm(xml, self.dt_physics_s, params.origin)
+        self.trim_result: TrimResult = trim(self.fdm, params.trim_airspeed_mps)
+        log.debug("trim at %.1f m/s: %s", params.trim_airspeed_mps, self.trim_result)
+        self.autopilot = FixedWingAutopilot(params.autopilot, self.trim_result)
+        act = params.autopilot.actuators
+        self._a_servo = _lag_coeff(self.dt_physics_s, act.servo_tau_s)
+        self._a_motor = _lag_coeff(self.dt_physics_s, act.motor_tau_s)
+        self._state: VehicleState | None = None
+        self._t0 = 0.0
+        self._ticks = 0
+        self._act = [0.0, 0.0, 0.0]
+
+    # ---- the common interface ----------------------------------------------------------------------
+    @property
+    def state(self) -> VehicleState:
+        if self._state is None:
+            raise RuntimeError("call reset() first")
+        return self._state
+
+    def reset(self, initial: VehicleState) -> VehicleState:
+        """Place the aircraft at `initial` (position, ENU velocity, attitude, body rates), controls at trim.
+
+        The angle of attack follows from velocity and attitude (calm air): a start with pitch 0 flies
+        at alpha = 0 and settles within a few seconds; `trimmed_state` gives an exactly trimmed start.
+        """
+        self.autopilot.reset()
+        tr = self.trim_result
+        self._act = [tr.pitch_cmd, 0.0, tr.motor]
+        self.fdm.set_controls(*self._act)
+        self.fdm.initialise(initial.position_enu_m, initial.velocity_enu_mps, initial.roll_rad,
+                            initial.pitch_rad, initial.yaw_rad, initial.body_rates_radps)  # fmt: skip
+        self._t0 = float(initial.time_s)
+        self._ticks = 0
+        self._state = self.fdm.read_state(self._t0)
+        return self._state
+
+    def step(self, cmd: NavCommand, nav, dt_s: float) -> VehicleState:
+        """Autopilot on `nav`, then dt_s of physics. Returns (and stores) the new true state."""
+        n = ticks_for(dt_s, self.physics_hz) if dt_s != self.dt_physics_s else 1
+        pitch_c, yaw_c, motor_c = self.autopilot.compute(cmd, nav, dt_s)
+        act = self._act
+        a_s, a_m = self._a_servo, self._a_motor
+        fdm = self.fdm
+        for _ in range(n):
+            act[0] += a_s * (pitch_c - act[0])
+            act[1] += a_s * (yaw_c - act[1])
+            act[2] += a_m * (motor_c - act[2])
+            fdm.set_controls(act[0], act[1], act[2])
+            fdm.run()
+        self._ticks += n
+        self._state = fdm.read_state(self._t0 + self._ticks * self.dt_physics_s)
+        return self._state
+
+    def teleport(self, position_enu: np.ndarray) -> VehicleState:
+        """Put the aircraft at `position_enu` after a crash: same heading, wings level, trimmed attitude.
+
+        The ground speed is kept, clipped to [v_min + 1, max trim-able] (a crashed aircraft's speed is
+        not a sane start), along the current heading; autopilot integrators are cleared.
+        """
+        s = self.state
+        stall = self.params.autopilot.stall
+        speed = float(np.linalg.norm(s.velocity_enu_mps))
+        speed = min(max(speed, stall.v_min_mps + 1.0), 1.3 * self.params.trim_airspeed_mps)
+        new = self.trimmed_state(position_enu, s.yaw_rad, speed)
+        new.time_s = s.time_s  # time goes on: reset() restarts the tick count from here
+        return self.reset(new)
+
+    def theta_max_rad(self, alpha_rad: float) -> float:
+        """Pitch the aircraft can hold in a steady full-throttle climb at `alpha_rad`, capped by the
+        autopilot's pitch limit (the avoidance logic cannot get more than the autopilot will command)."""
+        rho = 1.225 * math.exp(-self.params.origin.alt_msl_m / 8500.0)
+        return min(self.model.theta_max_rad(float(alpha_rad), rho), self.params.autopilot.altitude.pitch_max_rad)
+
+    # ---- helpers -------------------------------------------------------------------------------------
+    def trimmed_state(self, position_enu: np.ndarray, yaw_rad: float, airspeed_mps: float | None = None) -> VehicleState:
+        """Level, wings-level state at `airspeed_mps` (default: the trim speed) with the trim pitch."""
+        v = self.params.trim_airspeed_mps if airspeed_mps is None else float(airspeed_mps)
+        alpha = self.trim_result.alpha_rad if airspeed_mps is None else self._alpha_for(v)
+        return VehicleState(
+            position_enu_m=np.asarray(position_enu, dtype=float).copy(),
+            velocity_enu_mps=v * forward_enu(yaw_rad),
+            pitch_rad=alpha,
+            yaw_rad=float(yaw_rad),
+            airspeed_mps=v,
+            alpha_rad=alpha,
+        )
+
+    def _alpha_for(self, v: float) -> float:
+        """Angle of attack of level flight at v (lift = weight, thrust's share ignored)."""
+        m = self.model
+        cl_needed = 2.0 * m.weight_n / (1.225 * v * v * m.wing_area_m2)
+        a = m.cl_alpha.x[: int(np.argmax(m.cl_alpha.y)) + 1]
+        c = m.cl_alpha.y[: len(a)]
+        return float(np.interp(cl_needed, c, a))
