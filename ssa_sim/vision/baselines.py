@@ -58,8 +58,9 @@ def fisher_threshold(fd: np.ndarray, sky_fraction: float) -> float:
        p of the pixels above it);
     2. a histogram of FD_RGB (FISHER_BINS bins between min and max, smoothed by [1 2 1]/4) is searched,
        between the (1 - p - w) and (1 - p + w) quantiles (w = FISHER_WINDOW), for its lowest bin: a valley,
-       i.e. a value that itself occurs little; ties go to the bin nearest the first threshold;
-    3. the threshold is that bin's centre.
+       i.e. a value that itself occurs little;
+    3. the threshold is the middle of the run of lowest bins nearest the first threshold (so an empty gap
+       between two modes is cut in its centre).
     """
     flat = fd.ravel()
     lo, hi = float(flat.min()), float(flat.max())
@@ -76,9 +77,17 @@ def fisher_threshold(fd: np.ndarray, sky_fraction: float) -> float:
     if inside.size == 0:
         return float(t_mid)
     low = smooth[inside].min()
-    cands = inside[smooth[inside] == low]
-    best = cands[np.argmin(np.abs(centres[cands] - t_mid))]
-    return float(centres[best])
+    # Runs of consecutive lowest bins inside the window; take the run nearest the first guess and its
+    # middle, so that an empty gap between two modes is cut in its centre rather than at a mode's edge.
+    is_low = np.zeros(len(centres) + 2, bool)
+    is_low[inside + 1] = smooth[inside] == low
+    starts = np.flatnonzero(is_low[1:-1] & ~is_low[:-2])
+    ends = np.flatnonzero(is_low[1:-1] & ~is_low[2:])
+    mids = 0.5 * (centres[starts] + centres[ends])
+    dist = np.where(
+        (centres[starts] <= t_mid) & (t_mid <= centres[ends]), 0.0, np.abs(mids - t_mid)
+    )
+    return float(mids[np.argmin(dist)])
 
 
 def fisher_rgb(rgb: np.ndarray, param: float | None = None) -> np.ndarray:

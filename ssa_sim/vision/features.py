@@ -39,6 +39,8 @@ S1 = sum y8, S2 = sum y8^2, S3 = sum y8^3 (reflect-101 borders; int64 is enough)
   15 entropy e = f32(sum over b = 0..9 in order of h[c_b]), h[c] = -(c/25.0) * log(c/25.0) (natural log,
      double, h[0] = 0). Bins: 10 bins on [0, 1]: b = min((10 * y8) // 255, 9).
   16 texture x = f32(T / 6120.0), T = sum over the 24 neighbours |y8_i - y8_centre| (6120 = 24 * 255).
+  (For 10 and 16, f32(k / D) equals the float32 division (float)k / (float)D for every possible k; the code
+  uses the latter, the tests check the identity exhaustively.)
 Position:
   17 relative y = (float)row / (float)H, row 0 at the top.
 Gradients of grey (3-pixel central differences, reflect-101):
@@ -304,22 +306,24 @@ class _Frame:
     def texture_sum(self) -> np.ndarray:
         """T = sum of |y8_i - y8_centre| over the 24 neighbours, (H, W) uint16 (max 6120).
 
-        Each of the 12 half-plane offsets d gives one absolute-difference image E_d(a) = |p(a+d) - p(a)|
-        over the padded image; the centre collects E_d at itself (+d) and at itself - d (the -d term).
+        Works on the flattened padded image, where a 2-D offset (dy, dx) is the 1-D offset o = dy*Wp + dx.
+        Each of the 12 half-plane offsets gives one absolute-difference image E_o(k) = |f(k+o) - f(k)|;
+        the centre k collects E_o(k) (the +o neighbour) and E_o(k-o) (the -o neighbour). 12 absdiffs and
+        24 adds of whole-frame vectors keep the Python call count (the real cost at 160x120) low.
         """
         h, w = self.h, self.w
-        pad = self.pad2
-        acc = np.zeros((h, w), np.uint16)
+        wp = w + 4
+        f = self.pad2.ravel()
+        n = f.size
+        lo, hi = 2 * wp + 2, n - (2 * wp + 2)  # flat range covering every centre (plus pad columns)
+        acc = np.zeros(n, np.uint16)
+        part = acc[lo:hi]
         for dy, dx in _HALF_OFFSETS:
-            b0, b1 = (2 - dx, w + 2) if dx >= 0 else (2, w + 2 - dx)
-            e = cv2.absdiff(pad[2 : h + 2 + dy, b0 + dx : b1 + dx], pad[2 - dy : h + 2, b0:b1])
-            if dx >= 0:
-                cv2.add(acc, e[dy : dy + h, dx : dx + w], dst=acc)
-                cv2.add(acc, e[0:h, 0:w], dst=acc)
-            else:
-                cv2.add(acc, e[dy : dy + h, 0:w], dst=acc)
-                cv2.add(acc, e[0:h, -dx : -dx + w], dst=acc)
-        return acc
+            o = dy * wp + dx
+            e = cv2.absdiff(f[o:], f[: n - o])  # e[k] = |f[k+o] - f[k]|
+            cv2.add(part, e[lo:hi], dst=part)
+            cv2.add(part, e[lo - o : hi - o], dst=part)
+        return acc.reshape(h + 4, wp)[2 : h + 2, 2 : w + 2]
 
     # --- gradients ----------------------------------------------------------------------------------
     @cached_property
@@ -373,7 +377,7 @@ class _Frame:
         if fid <= 9:
             return self.channel(name)
         if fid == 10:
-            return (self.s1.astype(np.float64) / float(_L * 255)).astype(np.float32)
+            return self.s1.astype(np.float32) / np.float32(_L * 255)
         if fid == 11:
             return np.sqrt(self.var).astype(np.float32)
         if fid == 12:
@@ -385,7 +389,7 @@ class _Frame:
         if fid == 15:
             return self.entropy()
         if fid == 16:
-            return (self.texture_sum().astype(np.float64) / float((_L - 1) * 255)).astype(np.float32)
+            return self.texture_sum().astype(np.float32) / np.float32((_L - 1) * 255)
         if fid == 17:
             col = np.arange(self.h, dtype=np.float32) / np.float32(self.h)
             return np.repeat(col[:, None], self.w, axis=1)

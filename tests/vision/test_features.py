@@ -188,6 +188,13 @@ def test_flat_patch():
         assert np.allclose(feat(img, n), want, atol=1e-7), n
 
 
+def test_float32_division_equals_double_division_for_patch_mean_and_texture():
+    # the contract writes f32(k / D) in double; the code divides in float32: identical for every k
+    for top, d in ((6375, 6375), (6120, 6120)):
+        k = np.arange(top + 1)
+        assert np.array_equal((k / float(d)).astype(np.float32), k.astype(np.float32) / np.float32(d))
+
+
 def _reflect101(i: int, n: int) -> int:
     while i < 0 or i >= n:
         i = -i if i < 0 else 2 * (n - 1) - i
