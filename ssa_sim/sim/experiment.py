@@ -104,6 +104,9 @@ class ExperimentConfig(StrictModel):
     avoidance: bool = True  # False: SSA never commands anything (crash tests, baselines)
     segmenter: str = "bf_tree"  # a vision segmenter name, or "ground_truth" (the renderer's sky mask)
     sky: SkyPreset = "clear"  # the renderer's sky and the IR thermopiles' contrast
+    # Seed of the sky's clouds; kept apart from `seed` so that runs over seeds share one scene (and one
+    # cached renderer per process) while their sensor noise differs.
+    sky_seed: int = 0
     mission: MissionConfig
     duration_s: float = Field(900.0, gt=0.0)  # simulated time limit
     start: StartConfig = StartConfig()

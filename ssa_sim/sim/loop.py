@@ -20,6 +20,7 @@ that the crashes along a path can be counted as in the paper; `crash.stop_on_cra
 
 from __future__ import annotations
 
+import functools
 import logging
 import math
 import time
@@ -47,6 +48,41 @@ def ticks_per(rate_hz: float, physics_hz: float, field: str) -> int:
     if n < 1 or abs(k - n) > 1e-9 * max(1.0, k):
         raise ConfigError("experiment", field, f"{rate_hz:g} Hz must divide the physics rate {physics_hz:g} Hz")
     return n
+
+
+# ---- per-process caches: a sweep worker loads the world, builds the renderer and the segmenter once ----
+_WORLDS: dict[tuple[str, int], object] = {}
+
+
+def cached_world(path):
+    """load_world(path), cached per process on (resolved path, modification time)."""
+    from pathlib import Path
+
+    from ssa_sim.world import load_world
+
+    p = Path(path).resolve()
+    key = (str(p), p.stat().st_mtime_ns)
+    w = _WORLDS.get(key)
+    if w is None:
+        w = _WORLDS[key] = load_world(p)
+    return w
+
+
+@functools.lru_cache(maxsize=8)
+def cached_segmenter(name: str):
+    from ssa_sim.vision.segmenter import load_segmenter
+
+    return load_segmenter(name)
+
+
+def _get_renderer(world, camera, sky: str, seed: int):
+    # Looked up at call time so that tests can stand in for the renderer (ssa_sim.render.get_renderer).
+    import ssa_sim.render as render_pkg
+
+    fn = getattr(render_pkg, "get_renderer", None)
+    if fn is None:
+        from ssa_sim.render.renderer import get_renderer as fn
+    return fn(world, camera, sky, seed)
 
 
 @dataclass
@@ -78,15 +114,13 @@ class Simulation:
 
     def __init__(self, cfg: ExperimentConfig, *, camera_sink: Callable[[CameraTick], None] | None = None):
         from ssa_sim.estimation import Estimator
-        from ssa_sim.render import get_renderer
         from ssa_sim.sensors import SensorSuite
         from ssa_sim.ssa import AdcLink, FixedWingPolicy, RotorcraftPolicy, SsaPerception
         from ssa_sim.vehicles import make_vehicle
-        from ssa_sim.world import load_world
 
         self.cfg = cfg
         self.camera_sink = camera_sink
-        self.world = load_world(cfg.world_path())
+        self.world = cached_world(cfg.world_path())
         self.camera = cfg.camera.model()
         self.vehicle = make_vehicle(cfg.vehicle.kind, params=cfg.vehicle.params, seed=cfg.seed)
         self.physics_hz = float(self.vehicle.physics_hz)
@@ -103,12 +137,8 @@ class Simulation:
 
         self.sensors = SensorSuite(cfg.sensors, cfg.seed, self.physics_hz)
         self.estimator = Estimator(cfg.estimator, self.physics_hz)
-        self.renderer = get_renderer(self.world, self.camera, cfg.sky)
-        self.segmenter = None
-        if cfg.segmenter != "ground_truth":
-            from ssa_sim.vision import load_segmenter
-
-            self.segmenter = load_segmenter(cfg.segmenter)
+        self.renderer = _get_renderer(self.world, self.camera, cfg.sky, cfg.sky_seed)
+        self.segmenter = None if cfg.segmenter == "ground_truth" else cached_segmenter(cfg.segmenter)
         self.perception = SsaPerception(self.camera, cfg.ssa)
         self.is_fixed_wing = cfg.vehicle.kind == "fixed_wing"
         if self.is_fixed_wing:
@@ -179,10 +209,14 @@ class Simulation:
             # -- camera tick: perception and policy ----------------------------------------------------
             if tick % self.camera_every == 0:
                 frames += 1
-                detection, adc, theta_r, new_ascend, new_refused, new_gated, theta_r_flag = self._camera_tick(
+                detection, adc, theta_r, new_ascend, new_refused, new_gated, new_flag = self._camera_tick(
                     t, state, est
                 )
                 p = state.position_enu_m
+                if new_flag and not theta_r_flag:
+                    rec.event(t, "theta_r_exceeds_max", p, f"theta_r {math.degrees(theta_r):.1f} deg > theta_max "
+                              f"{math.degrees(self.fw_policy.theta_max_rad(state.alpha_rad)):.1f} deg")  # fmt: skip
+                theta_r_flag = new_flag
                 if new_ascend != ascend:
                     rec.event(t, "climb_start" if new_ascend else "climb_stop", p, f"{state.height_m:.1f}")
                 if new_refused and not refused:
@@ -280,6 +314,7 @@ class Simulation:
                 if raised:
                     self.mission.set_height_ref(new_z)
                 ascend = raised
+                gated = not raised and self.fw_policy.triggered(adc[0], adc[1])
         elif cfg.avoidance:
             decision = self.rc_policy.decide(det, est.roll_rad, est.pitch_rad)
             ascend, refused, gated = decision.ascend, decision.refused_uncertain, decision.gated

@@ -9,6 +9,9 @@ section 4.2.1 ("after reaching this waypoint, the MAV is ordered to move to a he
 Subsequently, it leaves for another waypoint"); a fixed wing cannot hover, so it sets the height and
 flies on (`settle: false`).
 
+A waypoint's `leg_height_m` is the height ordered for the leg towards it, applied when it becomes the
+target (the park experiment of section 5.1: "ordered to descend to 0 m" towards the trees).
+
 The mission is complete when its last waypoint is reached (and settled, when settling).
 """
 
@@ -33,6 +36,9 @@ class Waypoint(StrictModel):
     x_m: float
     y_m: float
     height_m: float | None = None
+    # Height ordered for the leg TO this waypoint, applied when it becomes the target (it may be lower
+    # than the current height: section 5.1's "ordered to descend to 0 m" towards the trees).
+    leg_height_m: float | None = None
     label: str = ""
 
 
@@ -128,6 +134,7 @@ class Mission:
         self._settling = False
         if cfg.start_at_first:
             self.reached = 1  # the start waypoint counts as reached
+        self._apply_leg_height()
 
     @property
     def n_waypoints(self) -> int:
@@ -194,3 +201,9 @@ class Mission:
             events.append(MissionEvent("completed", self.target_index, self.waypoints[-1].label))
         else:
             self.target_index += 1
+            self._apply_leg_height()
+
+    def _apply_leg_height(self) -> None:
+        leg = self.waypoints[self.target_index].leg_height_m
+        if leg is not None:
+            self.height_ref_m = float(leg)

@@ -72,7 +72,7 @@ class StandInRenderer:
 @pytest.fixture
 def make_cfg(tmp_path, monkeypatch):
     monkeypatch.setattr(vehicles_pkg, "make_vehicle", lambda kind, params=None, seed=0: StandInVehicle(), raising=False)
-    monkeypatch.setattr(render_pkg, "get_renderer", lambda world, cam, sky: StandInRenderer(world, cam, sky),
+    monkeypatch.setattr(render_pkg, "get_renderer", lambda world, cam, sky, seed=0: StandInRenderer(world, cam, sky),
                         raising=False)
     world = tmp_path / "wall.yaml"
     world.write_text(yaml.safe_dump({"name": "wall", "boxes": [

@@ -66,3 +66,18 @@ def test_control_all_heights():
 def test_needs_two_waypoints():
     with pytest.raises(ValidationError):
         MissionConfig(waypoints=[{"x_m": 0, "y_m": 0}])
+
+
+def test_leg_height_applies_when_targeted():
+    m = Mission(cfg(waypoints=[
+        {"x_m": 0, "y_m": 0, "height_m": 30},
+        {"x_m": 300, "y_m": 0, "leg_height_m": 0.0},
+        {"x_m": 0, "y_m": 0, "height_m": 30},
+        {"x_m": 300, "y_m": 0, "leg_height_m": 0.0},
+    ], settle=False))
+    assert m.start_position()[2] == 30 and m.height_ref_m == 0.0  # descend at once towards the trees
+    m.raise_height_to(12.0)
+    m.update(np.array([300.0, 0, 12]))
+    assert m.height_ref_m == 12.0  # a leg waypoint is not a star: the raised height stays
+    m.update(np.array([0.0, 0, 12]))
+    assert m.height_ref_m == 0.0  # star 30 m then the next leg orders 0 m again

@@ -1,0 +1,19 @@
+# Paper section 4.2.2, control condition: the simple path with every waypoint at 250 m, well above the
+# highest obstacle. Without its state the helicopter climbs on its own pitching (paper: mean 305.6 m, sigma 29.7 m).
+name: control_250m_no_state
+description: Helicopter without state estimates, all waypoints at 250 m (control).
+seed: 0
+world: worlds/tudelft_campus.yaml
+vehicle: helicopter
+condition: no_state
+cruise_speed_mps: 10.0
+segmenter: bf_tree
+sky: clear
+mission:
+  preset: simple
+  all_heights_m: 250
+  # at 250 m the stars only confirm the height: no settling
+  settle: false
+duration_s: 900
+rates:
+  camera_hz: 30

@@ -1,0 +1,16 @@
+# Paper section 4.2.2 (Figure 12): helicopter WITHOUT its state estimate on the simple
+# path A -> B -> A through the low buildings, the 14-storey building and the four chimneys.
+# Stars (forced 10 m) at A and B. Any field can be overridden: --set condition=no_state --set seed=3
+name: simple_path_no_state
+description: Helicopter without state estimates (horizon assumed level), simple path (Fig. 12).
+seed: 0
+world: worlds/tudelft_campus.yaml
+vehicle: helicopter
+condition: no_state
+cruise_speed_mps: 10.0
+segmenter: bf_tree
+sky: clear
+mission: simple
+duration_s: 900
+rates:
+  camera_hz: 30
