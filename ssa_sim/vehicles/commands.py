@@ -11,11 +11,17 @@ import argparse
 
 
 def register_bench(bench_sub: argparse._SubParsersAction) -> None:
-    p = bench_sub.add_parser("dynamics", help="JSBSim fixed wing + autopilot (and helicopter) steps per second")
+    p = bench_sub.add_parser(
+        "dynamics", help="JSBSim fixed wing + autopilot (and helicopter) steps per second"
+    )
     p.add_argument("--seconds", type=float, default=120.0, help="simulated seconds per repeat (default 120)")
     p.add_argument("--repeats", type=int, default=5, help="repeats; the median is reported (default 5)")
-    p.add_argument("--fw-params", default=None, help="fixed-wing parameter file (default aircraft/easystar/params.yaml)")
-    p.add_argument("--heli-params", default=None, help="helicopter parameter file (default aircraft/helicopter.yaml)")
+    p.add_argument(
+        "--fw-params", default=None, help="fixed-wing parameter file (default aircraft/easystar/params.yaml)"
+    )
+    p.add_argument(
+        "--heli-params", default=None, help="helicopter parameter file (default aircraft/helicopter.yaml)"
+    )
     p.set_defaults(func=bench_dynamics)
 
 
@@ -70,7 +76,9 @@ def bench_dynamics(args: argparse.Namespace) -> int:
         for r in range(args.repeats):
             n, wall = _fly(vehicle, args.seconds)
             rates.append(n / wall)
-            print(f"{kind} repeat {r + 1}/{args.repeats}: {n} steps in {wall:.3f} s = {n / wall:,.0f} steps/s")
+            print(
+                f"{kind} repeat {r + 1}/{args.repeats}: {n} steps in {wall:.3f} s = {n / wall:,.0f} steps/s"
+            )
         results[kind] = statistics.median(rates)
     print(f"helicopter_steps_per_s {results['helicopter']:.0f}")
     print(f"jsbsim_steps_per_s {results['fixed_wing']:.0f}")

@@ -79,7 +79,9 @@ class AircraftModel:
         clmax = float(np.max(self.cl_alpha.y))
         return math.sqrt(2.0 * self.weight_n / (rho * self.wing_area_m2 * clmax))
 
-    def steady_climb(self, alpha_rad: float, motor: float = 1.0, rho: float = RHO_SEA_LEVEL) -> tuple[float, float]:
+    def steady_climb(
+        self, alpha_rad: float, motor: float = 1.0, rho: float = RHO_SEA_LEVEL
+    ) -> tuple[float, float]:
         """(flight-path angle gamma, airspeed) of steady straight flight at this alpha and motor setting.
 
         Solves L + T sin(a) = W cos(g), T cos(a) - D = W sin(g) for g (bisection; T depends on V).
@@ -197,7 +199,9 @@ def load_aircraft_model(path: str | Path) -> AircraftModel:
         _positive(src, f"mass_balance.{ax}", _number(src, root.find(f"mass_balance/{ax}"), f"mass_balance.{ax}", _INERTIA))
         for ax in ("ixx", "iyy", "izz")
     )  # fmt: skip
-    area = _positive(src, "metrics.wingarea", _number(src, root.find("metrics/wingarea"), "metrics.wingarea", _AREA))
+    area = _positive(
+        src, "metrics.wingarea", _number(src, root.find("metrics/wingarea"), "metrics.wingarea", _AREA)
+    )
     cl = _table(src, root, "aero/easystar/CL-alpha")
     cds = _table(src, root, "aero/easystar/CD-stall")
     for name, t in (("aero/easystar/CL-alpha", cl), ("aero/easystar/CD-stall", cds)):
@@ -206,7 +210,9 @@ def load_aircraft_model(path: str | Path) -> AircraftModel:
     cd0 = _property_value(src, root, "aero/easystar/CD0")
     k = _property_value(src, root, "aero/easystar/k")
     if cd0 < 0 or k < 0:
-        raise ConfigError(src, "aero/easystar/CD0" if cd0 < 0 else "aero/easystar/k", "drag constants must be >= 0")
+        raise ConfigError(
+            src, "aero/easystar/CD0" if cd0 < 0 else "aero/easystar/k", "drag constants must be >= 0"
+        )
     thrust = _table2d(src, root, "propulsion/easystar/thrust-N")
     return AircraftModel(
         source=src,

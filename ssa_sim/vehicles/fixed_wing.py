@@ -120,10 +120,14 @@ class FixedWing:
         """Pitch the aircraft can hold in a steady full-throttle climb at `alpha_rad`, capped by the
         autopilot's pitch limit (the avoidance logic cannot get more than the autopilot will command)."""
         rho = 1.225 * math.exp(-self.params.origin.alt_msl_m / 8500.0)
-        return min(self.model.theta_max_rad(float(alpha_rad), rho), self.params.autopilot.altitude.pitch_max_rad)
+        return min(
+            self.model.theta_max_rad(float(alpha_rad), rho), self.params.autopilot.altitude.pitch_max_rad
+        )
 
     # ---- helpers -------------------------------------------------------------------------------------
-    def trimmed_state(self, position_enu: np.ndarray, yaw_rad: float, airspeed_mps: float | None = None) -> VehicleState:
+    def trimmed_state(
+        self, position_enu: np.ndarray, yaw_rad: float, airspeed_mps: float | None = None
+    ) -> VehicleState:
         """Level, wings-level state at `airspeed_mps` (default: the trim speed) with the trim pitch."""
         v = self.params.trim_airspeed_mps if airspeed_mps is None else float(airspeed_mps)
         alpha = self.trim_result.alpha_rad if airspeed_mps is None else self._alpha_for(v)

@@ -123,10 +123,14 @@ class Helicopter:
             climb = p.k_height_per_s * (float(tgt[2]) - float(pos[2]))
         climb_c = _clip(climb, -p.descent_max_mps, p.climb_max_mps)
         self.climb_rate_cmd_mps = climb_c
-        az = _clip(p.k_climb_per_s * (climb_c - float(vel[2])), -p.vertical_accel_max_mps2, p.vertical_accel_max_mps2)
+        az = _clip(
+            p.k_climb_per_s * (climb_c - float(vel[2])), -p.vertical_accel_max_mps2, p.vertical_accel_max_mps2
+        )
         return (ax, ay), az, yaw_rate_c
 
-    def _integrate(self, a_c: tuple[float, float], az_c: float, yaw_rate_c: float, nav_yaw: float, dt: float) -> None:
+    def _integrate(
+        self, a_c: tuple[float, float], az_c: float, yaw_rate_c: float, nav_yaw: float, dt: float
+    ) -> None:
         p = self.params
         s = self._state
         assert s is not None
@@ -160,7 +164,9 @@ class Helicopter:
         s.position_enu_m = s.position_enu_m + 0.5 * (v + v_new) * dt
         s.velocity_enu_mps = v_new
         s.roll_rad, s.pitch_rad, s.yaw_rad = roll, pitch, yaw
-        s.body_rates_radps = np.array(body_rates_from_euler_rates(roll, pitch, roll_rate, pitch_rate, yaw_rate_c))
+        s.body_rates_radps = np.array(
+            body_rates_from_euler_rates(roll, pitch, roll_rate, pitch_rate, yaw_rate_c)
+        )
         # Specific force in body axes: the non-gravitational acceleration, R^T (a - g).
         s.specific_force_body_mps2 = r_wb.T @ (acc + np.array([0.0, 0.0, G0]))
         s.airspeed_mps = float(math.sqrt(float(v_new @ v_new)))

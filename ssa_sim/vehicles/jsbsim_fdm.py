@@ -116,7 +116,11 @@ class JsbsimFdm:
         self._state_nodes = tuple(node(n) for n in P.STATE_PROPS)
         self._get = tuple(n.get_double_value for n in self._state_nodes)
         pitch, yaw, motor = (node(n) for n in P.CONTROL_PROPS)
-        self._set_pitch, self._set_yaw, self._set_motor = pitch.set_double_value, yaw.set_double_value, motor.set_double_value
+        self._set_pitch, self._set_yaw, self._set_motor = (
+            pitch.set_double_value,
+            yaw.set_double_value,
+            motor.set_double_value,
+        )
         self._acc_get = tuple(node(n).get_double_value for n in (
             P.UDOT_FPS2, P.VDOT_FPS2, P.WDOT_FPS2, P.PDOT_RADPS2, P.QDOT_RADPS2, P.RDOT_RADPS2))  # fmt: skip
         self._run = fdm.run
@@ -185,7 +189,9 @@ class JsbsimFdm:
     def read_state(self, time_s: float) -> VehicleState:
         """The current JSBSim state in SI/ENU/FRD. DivergedError if it is not finite or not physical."""
         lat, lon, h, vn, ve, vd, phi, theta, psi, p, q, r, fx, fy, fz, vt, alpha = [g() for g in self._get]
-        if not math.isfinite(lat + lon + h + vn + ve + vd + phi + theta + psi + p + q + r + fx + fy + fz + vt + alpha):
+        if not math.isfinite(
+            lat + lon + h + vn + ve + vd + phi + theta + psi + p + q + r + fx + fy + fz + vt + alpha
+        ):
             raise DivergedError(f"JSBSim state became non-finite at t = {time_s:.3f} s")
         if vt * FT_TO_M > _MAX_AIRSPEED_MPS or max(abs(p), abs(q), abs(r)) > _MAX_RATE_RADPS:
             raise DivergedError(
@@ -197,8 +203,13 @@ class JsbsimFdm:
             psi -= 2.0 * math.pi
         return VehicleState(
             time_s,
-            np.array(((lon - self.lon0) * self._m_per_rad_east, (lat - self.lat0) * self._m_per_rad_north,
-                      h * FT_TO_M - self.alt0_m)),  # fmt: skip
+            np.array(
+                (
+                    (lon - self.lon0) * self._m_per_rad_east,
+                    (lat - self.lat0) * self._m_per_rad_north,
+                    h * FT_TO_M - self.alt0_m,
+                )
+            ),  # fmt: skip
             np.array((ve * FT_TO_M, vn * FT_TO_M, -vd * FT_TO_M)),
             phi,
             theta,

@@ -116,13 +116,34 @@ class FixedWingParams(StrictModel):
     origin: GeoOrigin = GeoOrigin()
     autopilot: FixedWingAutopilotParams = FixedWingAutopilotParams()
 
-    @model_validator(mode="after")
-    def _check(self) -> FixedWingParams:
+    def inconsistency(self) -> tuple[str, str] | None:
+        """(field, message) of the first cross-field contradiction, or None."""
         a = self.autopilot
         if a.airspeed.throttle_min >= a.airspeed.throttle_max:
-            raise ValueError("autopilot.airspeed.throttle_min must be below throttle_max")
+            return (
+                "autopilot.airspeed.throttle_min",
+                f"must be below throttle_max ({a.airspeed.throttle_max:g})",
+            )
         if a.stall.v_min_mps >= self.trim_airspeed_mps:
-            raise ValueError("autopilot.stall.v_min_mps must be below trim_airspeed_mps")
+            return (
+                "autopilot.stall.v_min_mps",
+                f"must be below trim_airspeed_mps ({self.trim_airspeed_mps:g})",
+            )
+        return None
+
+    @model_validator(mode="after")
+    def _check(self) -> FixedWingParams:
+        bad = self.inconsistency()
+        if bad is not None:
+            raise ValueError(f"{bad[0]} {bad[1]}")
+        return self
+
+
+class _FixedWingFields(FixedWingParams):
+    """FixedWingParams without the cross-field validator (to report those errors with their field)."""
+
+    @model_validator(mode="after")
+    def _check(self) -> FixedWingParams:
         return self
 
 
@@ -192,6 +213,11 @@ def load_vehicle_params(
         raise ConfigError(source, "vehicle", f"file describes {file_kind!r}, expected {kind!r}")
     if file_kind not in PARAM_MODELS:
         raise unknown_vehicle(file_kind, source)
+    if file_kind == "fixed_wing":
+        # Cross-field checks first, so that the error names the field rather than "(top level)".
+        bad = parse_model(_FixedWingFields, data, source).inconsistency()
+        if bad is not None:
+            raise ConfigError(source, bad[0], bad[1])
     params = parse_model(PARAM_MODELS[file_kind], data, source)
     return params  # type: ignore[return-value]
 

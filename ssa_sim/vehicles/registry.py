@@ -59,7 +59,10 @@ def _helicopter(params: HelicopterParams, params_file: Path, seed: int) -> Vehic
     return Helicopter(params, seed)
 
 
-VEHICLES: dict[str, Callable[[Any, Path, int], Vehicle]] = {"fixed_wing": _fixed_wing, "helicopter": _helicopter}
+VEHICLES: dict[str, Callable[[Any, Path, int], Vehicle]] = {
+    "fixed_wing": _fixed_wing,
+    "helicopter": _helicopter,
+}
 
 
 def make_vehicle(
