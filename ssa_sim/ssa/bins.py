@@ -27,6 +27,7 @@ import numpy as np
 
 from ssa_sim.errors import InputError
 from ssa_sim.render.camera import CameraModel
+from ssa_sim.ssa.config import default_centre_bins
 from ssa_sim.ssa.horizon import HorizonLine, clip_segment, project_horizon
 
 BinMode = Literal["earth", "body"]
@@ -43,11 +44,12 @@ class BinMeasurement:
     """One frame's bin sums (arrays of shape (B,), float64).
 
     counts: obstacle (non-sky) pixels above the horizon per bin (S_b); S_all = counts.sum().
-    uncertainty: summed leaf uncertainty of all pixels (sky and non-sky) above the horizon per bin.
     obstacle_uncertainty: summed leaf uncertainty of the obstacle pixels per bin.
-    pixels_above: number of pixels above the horizon per bin (the most S_b can be).
-    top_elevation_rad: per bin, the highest elevation angle above the world horizontal among its obstacle
-        pixels (the relative pitch theta_r to that bin's obstacle top); -inf for a bin without obstacle.
+    uncertainty_sum: summed leaf uncertainty of all pixels (sky and non-sky) above the horizon (the
+        paper's "uncertainty of all classifications"), over the whole image width.
+    theta_r_rad / theta_r_centre_rad: the highest elevation angle above the horizon (relative pitch
+        theta_r) among the binned obstacle pixels / those in the centre bins; None when there is none.
+    centre_bins: the centre bins used for theta_r_centre_rad.
     horizon: the line used. mode: "earth" or "body" (earth falls back to body bins when the horizon is at
         infinity, camera looking straight up or down).
     bin_width_px: stretch of horizon (earth) or image width (body) per bin, W/B.
@@ -55,10 +57,11 @@ class BinMeasurement:
     """
 
     counts: np.ndarray
-    uncertainty: np.ndarray
     obstacle_uncertainty: np.ndarray
-    pixels_above: np.ndarray
-    top_elevation_rad: np.ndarray
+    uncertainty_sum: float
+    theta_r_rad: float | None
+    theta_r_centre_rad: float | None
+    centre_bins: tuple[int, ...]
     horizon: HorizonLine
     mode: str
     bin_width_px: float
@@ -68,20 +71,27 @@ class BinMeasurement:
     def s_all(self) -> float:
         return float(self.counts.sum())
 
-    @property
-    def theta_r_rad(self) -> float | None:
-        """Elevation of the highest obstacle pixel above the horizon, None when there is none."""
-        m = float(self.top_elevation_rad.max())
-        return m if math.isfinite(m) else None
-
 
 class HorizonBinner:
     """Bins the obstacle pixels of a sky mask above the horizon of a given attitude.
 
     camera: the onboard camera (intrinsics and tilt). n_bins: B. mode: "earth" or "body".
+    centre_bins: the bins around the flight direction (for theta_r_centre_rad); default: the two (even B)
+        or three (odd B) middle bins.
+
+    Per frame: one pass gives n . K^-1 [u v 1] for every pixel (its sign is above/below the horizon, its
+    value times a precomputed 1/|K^-1 [u v 1]| the sine of the elevation); only the obstacle pixels above
+    the horizon are then binned, into slots 0..B+1 where slots 0 and B+1 collect the pixels outside the
+    B bins (earth mode at large roll) and are dropped.
     """
 
-    def __init__(self, camera: CameraModel, n_bins: int = 10, mode: BinMode = "earth"):
+    def __init__(
+        self,
+        camera: CameraModel,
+        n_bins: int = 10,
+        mode: BinMode = "earth",
+        centre_bins: tuple[int, ...] | None = None,
+    ):
         if n_bins < 1:
             raise ValueError("n_bins must be >= 1")
         if mode not in ("earth", "body"):
@@ -89,6 +99,11 @@ class HorizonBinner:
         self.camera = camera
         self.n_bins = int(n_bins)
         self.mode: BinMode = mode
+        self.centre_bins = tuple(centre_bins) if centre_bins is not None else default_centre_bins(self.n_bins)
+        if not self.centre_bins or any(not 0 <= c < self.n_bins for c in self.centre_bins):
+            raise ValueError(
+                f"centre_bins {self.centre_bins} must be non-empty and within 0..{self.n_bins - 1}"
+            )
         w, h = camera.width, camera.height
         self.shape = (h, w)
         self.bin_width_px = w / self.n_bins
@@ -98,18 +113,20 @@ class HorizonBinner:
         xn = (u - camera.cx) / camera.fx
         yn = (v - camera.cy) / camera.fy
         # float32 halves the memory traffic of the per-frame passes; 1e-7 relative is far below a pixel.
-        self._u = u.astype(np.float32)
-        self._v = v.astype(np.float32)
-        self._xn = xn.astype(np.float32)
-        self._yn = yn.astype(np.float32)
         self._inv_norm = (1.0 / np.sqrt(xn * xn + yn * yn + 1.0)).astype(np.float32)
+        self._p = np.stack([xn, yn, np.ones_like(xn)]).astype(np.float32)  # (3, H*W)
         # Body bins: pixel u spans [u - 0.5, u + 0.5]; the image [-0.5, W - 0.5] is cut in B equal bands.
-        self._body_bin = np.minimum(((u + 0.5) / self.bin_width_px).astype(np.int64), self.n_bins - 1)
+        body_bin = np.minimum(((u + 0.5) / self.bin_width_px).astype(np.int64), self.n_bins - 1)
+        self._body_slot = body_bin + 1
+        self._slot_ok = np.zeros(self.n_bins + 2, bool)
+        self._slot_ok[1 : self.n_bins + 1] = True
+        self._slot_centre = np.zeros(self.n_bins + 2, bool)
+        self._slot_centre[np.array(self.centre_bins) + 1] = True
 
     @classmethod
     def from_config(cls, camera: CameraModel, cfg) -> HorizonBinner:
-        """From an `SsaConfig` (n_bins, bin_mode)."""
-        return cls(camera, cfg.n_bins, cfg.bin_mode)
+        """From an `SsaConfig` (n_bins, bin_mode, centre_bins)."""
+        return cls(camera, cfg.n_bins, cfg.bin_mode, cfg.centre_bins_resolved)
 
     def horizon(self, roll_rad: float, pitch_rad: float) -> HorizonLine:
         return project_horizon(self.camera, roll_rad, pitch_rad)
@@ -134,19 +151,25 @@ class HorizonBinner:
             got = getattr(uncertainty, "shape", type(uncertainty).__name__)
             raise InputError("uncertainty", None, f"expected a {self.shape} array, got {got}")
 
-    def _pixel_bins(self, horizon: HorizonLine, idx: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
-        """Bin index of the pixels `idx` (flat indices) and a validity mask (None = all valid)."""
-        if self.mode == "body" or horizon.at_infinity:
-            return self._body_bin[idx], None
-        tu, tv = float(horizon.tangent_px[0]), float(horizon.tangent_px[1])
-        u0, v0 = float(horizon.foot_px[0]), float(horizon.foot_px[1])
-        inv_w = 1.0 / self.bin_width_px
-        # bin = floor(s / w + B/2), s = (p - foot) . t: position along the horizon from relative yaw 0.
-        off = 0.5 * self.n_bins - (u0 * tu + v0 * tv) * inv_w
-        f = self._u[idx] * np.float32(tu * inv_w) + self._v[idx] * np.float32(tv * inv_w)
-        f += np.float32(off)
-        valid = (f >= 0.0) & (f < self.n_bins)
-        return f.astype(np.int64), valid  # truncation = floor for f >= 0; invalid ones are masked out
+    def _coefficients(self, hz: HorizonLine) -> np.ndarray:
+        """(2, 3) float32 rows giving, for P = [xn, yn, 1] per pixel: row 0 . P = n . K^-1 [u v 1]
+        (> 0 above the horizon), row 1 . P = the earth-mode slot coordinate f (slot = floor(f), clipped to
+        0..B+1; f = s / w + B/2 + 1 with s = (p - foot) . t the position along the horizon)."""
+        n0, n1, n2 = (float(x) for x in hz.up_cam)
+        coef = np.zeros((2, 3))
+        coef[0] = (n0, n1, n2)
+        if self.mode == "earth":
+            cam = self.camera
+            inv_w = 1.0 / self.bin_width_px
+            tu, tv = float(hz.tangent_px[0]) * inv_w, float(hz.tangent_px[1]) * inv_w
+            u0, v0 = float(hz.foot_px[0]), float(hz.foot_px[1])
+            # u = fx xn + cx, v = fy yn + cy: f is affine in (xn, yn) as well
+            coef[1] = (
+                cam.fx * tu,
+                cam.fy * tv,
+                (cam.cx - u0) * tu + (cam.cy - v0) * tv + 0.5 * self.n_bins + 1.0,
+            )
+        return coef.astype(np.float32)
 
     def measure(
         self,
@@ -163,49 +186,48 @@ class HorizonBinner:
         self._check(sky_mask, uncertainty)
         hz = self.horizon(roll_rad, pitch_rad)
         nb = self.n_bins
-        if hz.at_infinity:
-            idx = np.arange(sky_mask.size) if hz.sky_everywhere else np.zeros(0, dtype=np.int64)
-            sin_e = None
+        if hz.at_infinity:  # looking straight up (all above) or down (nothing above)
+            d = self._inv_norm if hz.sky_everywhere else -self._inv_norm
+            f = None
+        elif self.mode == "earth":
+            d, f = self._coefficients(hz) @ self._p  # one pass over the image for both
         else:
-            n0, n1, n2 = (np.float32(x) for x in hz.up_cam)
-            d = self._xn * n0
-            d += self._yn * n1
-            d += n2  # d = n . K^-1 [u v 1], > 0 above the horizon
-            idx = np.flatnonzero(d > 0.0)
-            sin_e = d[idx]
-        bins, valid = self._pixel_bins(hz, idx)
-        obstacle = ~sky_mask.ravel()[idx]
-        if valid is not None:
-            bins, obstacle, idx = bins[valid], obstacle[valid], idx[valid]
-            if sin_e is not None:
-                sin_e = sin_e[valid]
-        pixels_above = np.bincount(bins, minlength=nb).astype(np.float64)
-        counts = np.bincount(bins, weights=obstacle, minlength=nb)
+            d, f = self._coefficients(hz)[0] @ self._p, None
+        above = d > 0.0
+        obstacle_above = np.greater(above, sky_mask.ravel())  # above & ~sky in one pass (bools: 1 > 0)
+        idx = np.flatnonzero(obstacle_above)
+        if f is None:
+            slot = self._body_slot[idx]
+        else:
+            fi = f[idx]
+            np.clip(fi, 0.0, nb + 1.0, out=fi)  # non-negative, so truncation is floor
+            slot = fi.astype(np.int64)
+        counts = np.bincount(slot, minlength=nb + 2)[1 : nb + 1].astype(np.float64)
         if uncertainty is not None:
-            unc = uncertainty.ravel()[idx].astype(np.float64)
-            unc_bins = np.bincount(bins, weights=unc, minlength=nb)
-            obs_unc = np.bincount(bins[obstacle], weights=unc[obstacle], minlength=nb)
+            unc = uncertainty.ravel()
+            obs_unc = np.bincount(slot, weights=unc[idx], minlength=nb + 2)[1 : nb + 1]
+            unc_sum = float(np.dot(unc, above.astype(unc.dtype)))
         else:
-            unc_bins = np.zeros(nb)
             obs_unc = np.zeros(nb)
-        top = np.full(nb, -np.inf)
-        if obstacle.any():
-            ob_bins = bins[obstacle]
-            if sin_e is None:  # horizon at infinity, camera looking straight up: everything is "above"
-                s = (self._inv_norm[idx[obstacle]] * np.float32(math.copysign(1.0, hz.up_cam[2]))).astype(
-                    np.float64
-                )
-            else:
-                s = (sin_e[obstacle] * self._inv_norm[idx[obstacle]]).astype(np.float64)
-            np.maximum.at(top, ob_bins, s)
-            ok = np.isfinite(top)
-            top[ok] = np.arcsin(np.clip(top[ok], -1.0, 1.0))
+            unc_sum = 0.0
+        theta_r = theta_r_c = None
+        if idx.size:
+            ok = self._slot_ok[slot]
+            if ok.any():
+                # elevation of a pixel ray: sin(e) = n . r / |r| = d * inv_norm
+                # (at infinity d is already +-inv_norm: looking up, e = 90 deg - angle off the axis)
+                s = d[idx] if hz.at_infinity else d[idx] * self._inv_norm[idx]
+                theta_r = math.asin(min(1.0, float(s[ok].max())))
+                cen = self._slot_centre[slot]
+                if cen.any():
+                    theta_r_c = math.asin(min(1.0, float(s[cen].max())))
         return BinMeasurement(
             counts=counts,
-            uncertainty=unc_bins,
             obstacle_uncertainty=obs_unc,
-            pixels_above=pixels_above,
-            top_elevation_rad=top,
+            uncertainty_sum=unc_sum,
+            theta_r_rad=theta_r,
+            theta_r_centre_rad=theta_r_c,
+            centre_bins=self.centre_bins,
             horizon=hz,
             mode="body" if (self.mode == "body" or hz.at_infinity) else "earth",
             bin_width_px=self.bin_width_px,
@@ -214,8 +236,7 @@ class HorizonBinner:
 
     def capacity(self, roll_rad: float = 0.0, pitch_rad: float = 0.0) -> np.ndarray:
         """(B,) pixels above the horizon per bin at this attitude (the largest value each S_b can take)."""
-        empty = np.ones(self.shape, dtype=bool)
-        return self.measure(empty, None, roll_rad, pitch_rad).pixels_above
+        return self.measure(np.zeros(self.shape, dtype=bool), None, roll_rad, pitch_rad).counts
 
     def bin_borders(self, horizon: HorizonLine) -> list[tuple[tuple[float, float], tuple[float, float]]]:
         """The B+1 bin borders above the horizon as image segments (for drawing, e.g. the onboard video);

@@ -25,9 +25,9 @@ class Detection:
 
     bins_raw / bins: obstacle pixels per bin, this frame / low-pass filtered.
     s_all_raw / s_all: their sums. s_b_max: max filtered S_b over the centre bins; s_b_max_any: over all.
-    uncertainty_bins: summed leaf uncertainty of all pixels above the horizon per bin (this frame);
-        uncertainty_sum: its total (the paper's "sum of uncertainties over all bins").
-    obstacle_uncertainty_bins: filtered summed uncertainty of the obstacle pixels per bin.
+    uncertainty_sum: summed leaf uncertainty of all pixels above the horizon, this frame (the paper's
+        "sum of uncertainties"). obstacle_uncertainty_bins: filtered summed uncertainty of the obstacle
+        pixels per bin.
     uncertain_fraction: filtered obstacle uncertainty / filtered obstacle count over the mass that
         triggers (all bins if S_all > tau_all, else the centre bins above tau_b, else all bins): the
         expected fraction of misclassified pixels in the detection; 0 when there is no obstacle mass.
@@ -43,7 +43,6 @@ class Detection:
     s_all: float
     s_b_max: float
     s_b_max_any: float
-    uncertainty_bins: np.ndarray
     uncertainty_sum: float
     obstacle_uncertainty_bins: np.ndarray
     uncertain_fraction: float
@@ -56,16 +55,13 @@ class Detection:
     measurement: BinMeasurement
 
 
-def _finite_or_none(x: float) -> float | None:
-    return float(x) if math.isfinite(x) else None
-
-
 class Detector:
     """Filters BinMeasurements and applies the thresholds of an SsaConfig."""
 
     def __init__(self, cfg: SsaConfig):
         self.cfg = cfg
-        self.centre = np.array(cfg.centre_bins_resolved, dtype=np.int64)
+        self.centre_tuple = tuple(cfg.centre_bins_resolved)
+        self.centre = np.array(self.centre_tuple, dtype=np.int64)
         self.reset()
 
     def reset(self) -> None:
@@ -85,6 +81,10 @@ class Detector:
         cfg = self.cfg
         if meas.counts.shape != self._bins.shape:
             raise ValueError(f"measurement has {meas.counts.shape[0]} bins, detector {cfg.n_bins}")
+        if meas.centre_bins != self.centre_tuple:  # theta_r_centre would refer to other bins
+            raise ValueError(
+                f"binner centre bins {meas.centre_bins} differ from the detector's {self.centre_tuple}"
+            )
         k = self.gain(dt_s)
         self._bins += k * (meas.counts - self._bins)
         self._obs_unc += k * (meas.obstacle_uncertainty - self._obs_unc)
@@ -101,7 +101,6 @@ class Detector:
             hot = self.centre[centre_vals > cfg.tau_b_px]
             mass, unc = float(bins[hot].sum()), float(obs_unc[hot].sum())
         frac = min(1.0, max(0.0, unc / mass)) if mass > 1e-9 else 0.0
-        top = meas.top_elevation_rad
         return Detection(
             bins_raw=meas.counts,
             bins=bins,
@@ -109,15 +108,14 @@ class Detector:
             s_all=s_all,
             s_b_max=s_b_max,
             s_b_max_any=float(bins.max()),
-            uncertainty_bins=meas.uncertainty,
-            uncertainty_sum=float(meas.uncertainty.sum()),
+            uncertainty_sum=meas.uncertainty_sum,
             obstacle_uncertainty_bins=obs_unc,
             uncertain_fraction=frac,
             above_all=bool(above_all),
             above_centre=bool(above_centre),
             above_threshold=bool(above_all or above_centre),
-            theta_r_rad=_finite_or_none(float(top.max())),
-            theta_r_centre_rad=_finite_or_none(float(top[self.centre].max())),
+            theta_r_rad=meas.theta_r_rad,
+            theta_r_centre_rad=meas.theta_r_centre_rad,
             horizon=meas.horizon,
             measurement=meas,
         )

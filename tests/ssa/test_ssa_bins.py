@@ -134,17 +134,23 @@ def test_uncertainty_sums_per_bin():
     unc = rng.uniform(0.0, 0.5, (H, W)).astype(np.float32)
     sky = np.ones((H, W), bool)
     sky[10:40, 20:50] = False
+    sky[80:, :] = False  # below the horizon: neither counted nor its uncertainty
     m = HorizonBinner(CAM, 10, "body").measure(sky, unc, 0.0, 0.0)
     for k in range(10):
         cols = slice(16 * k, 16 * (k + 1))
-        assert m.uncertainty[k] == pytest.approx(float(unc[:60, cols].astype(float).sum()), rel=1e-9)
         obs = ~sky[:60, cols]
         assert m.obstacle_uncertainty[k] == pytest.approx(
-            float(unc[:60, cols][obs].astype(float).sum()), rel=1e-9
+            float(unc[:60, cols][obs].astype(float).sum()), rel=1e-6
         )
-        assert m.pixels_above[k] == 16 * 60
+    assert m.uncertainty_sum == pytest.approx(float(unc[:60].astype(float).sum()), rel=1e-6)
+    # earth mode at zero attitude: the same sums
+    e = HorizonBinner(CAM, 10, "earth").measure(sky, unc, 0.0, 0.0)
+    np.testing.assert_allclose(e.obstacle_uncertainty, m.obstacle_uncertainty, rtol=1e-9)
+    # pitched up 10 deg: rows 60..73 join the part above the horizon
+    p = HorizonBinner(CAM, 10, "earth").measure(sky, unc, 0.0, math.radians(10))
+    assert p.uncertainty_sum == pytest.approx(float(unc[:74].astype(float).sum()), rel=1e-6)
     none = HorizonBinner(CAM, 10, "body").measure(sky, None, 0.0, 0.0)
-    assert none.uncertainty.sum() == 0 and none.obstacle_uncertainty.sum() == 0
+    assert none.uncertainty_sum == 0 and none.obstacle_uncertainty.sum() == 0
 
 
 @pytest.mark.parametrize("pitch_deg", [0.0, 10.0, -5.0])
@@ -156,7 +162,11 @@ def test_theta_r_is_the_elevation_of_the_obstacle_top(pitch_deg):
     pixel_angle = 1.0 / CAM.fy
     assert m.theta_r_rad <= el_top + 1e-9
     assert m.theta_r_rad == pytest.approx(el_top, abs=pixel_angle)
-    assert np.isneginf(m.top_elevation_rad[0])  # no obstacle far left
+    # the obstacle lies in the centre bins, but only partly: the centre top is no higher than the overall
+    assert m.theta_r_centre_rad <= m.theta_r_rad + 1e-12
+    side = obstacle_mask(CAM, 0.0, pitch, -0.8, -0.6, el_top)  # far left only: no centre-bin obstacle
+    ms = HorizonBinner(CAM, 10, "earth").measure(side, None, 0.0, pitch)
+    assert ms.theta_r_rad == pytest.approx(el_top, abs=pixel_angle) and ms.theta_r_centre_rad is None
     assert (
         HorizonBinner(CAM, 10, "earth").measure(np.ones((H, W), bool), None, 0.0, pitch).theta_r_rad is None
     )

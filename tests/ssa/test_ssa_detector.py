@@ -66,8 +66,11 @@ def test_centre_bins_default_and_configurable():
     assert default_centre_bins(11) == (4, 5, 6)
     assert default_centre_bins(1) == (0,)
     cfg = SsaConfig(filter_tau_s=0.0, tau_b_px=50, centre_bins=(0,))
-    d = Detector(cfg).update(BINNER.measure(mask_with_columns([1])), 0.1)
-    assert d.above_centre
+    binner = HorizonBinner.from_config(CAM, cfg)
+    d = Detector(cfg).update(binner.measure(mask_with_columns([1])), 0.1)
+    assert d.above_centre and d.theta_r_centre_rad is not None
+    with pytest.raises(ValueError, match="centre bins"):  # a binner with other centre bins
+        Detector(cfg).update(BINNER.measure(mask_with_columns([1])), 0.1)
 
 
 def test_config_errors_name_the_field():
