@@ -24,6 +24,7 @@ COMMAND_MODULES = [
     "ssa_sim.vehicles.commands",  # bench dynamics
     "ssa_sim.estimation.commands",  # bench estimator
     "ssa_sim.vision.commands",  # eval-seg, train-tree, bench segment
+    "ssa_sim.ssa.commands",  # bench ssa
     "ssa_sim.sim.commands",  # run, bench loop
     "ssa_sim.sweep.commands",  # sweep, bench sweep
 ]
