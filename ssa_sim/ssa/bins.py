@@ -10,7 +10,8 @@ Two bin layouts:
       dx = (W/B) / sqrt(1 + a^2) = (W/B) cos(phi),   a = tan(phi) = dy/dx,
   (Fig. 7: dy = a dx along the horizon and dx^2 + dy^2 = (W/B)^2). The 13.8 px of Fig. 7's second
   image is then the step at phi = acos(13.8 / 16) = 30.4 deg. The bins are centred (relative yaw 0) on
-  the point where the orthogonal through the image centre meets the horizon; pixels whose position
+  the point where the orthogonal through the image centre meets the horizon (phi is the angle of the
+  projected line in the image: the roll for an untilted camera); pixels whose position
   along the horizon falls outside the B bins (the image corners at large roll) are not counted.
 
 Pixels belong to the bin that holds their centre. Per-pixel coordinates are precomputed once; a frame
@@ -112,7 +113,7 @@ class HorizonBinner:
         v = vv.ravel().astype(np.float64)
         xn = (u - camera.cx) / camera.fx
         yn = (v - camera.cy) / camera.fy
-        # float32 halves the memory traffic of the per-frame passes; 1e-7 relative is far below a pixel.
+        # float32 halves the memory traffic of the per-frame pass; 1e-7 relative is far below a pixel.
         self._inv_norm = (1.0 / np.sqrt(xn * xn + yn * yn + 1.0)).astype(np.float32)
         self._p = np.stack([xn, yn, np.ones_like(xn)]).astype(np.float32)  # (3, H*W)
         # Body bins: pixel u spans [u - 0.5, u + 0.5]; the image [-0.5, W - 0.5] is cut in B equal bands.

@@ -70,7 +70,8 @@ class SsaConfig(StrictModel):
     centre_bins: tuple[int, ...] | None = None  # None: default_centre_bins(n_bins)
     no_state_gate_deg: float = Field(3.0, gt=0.0, le=90.0)
     # Refuse a climb when the expected fraction of misclassified obstacle pixels among the triggering
-    # mass (summed leaf uncertainty / obstacle pixel count) exceeds this; None = never refuse.
+    # mass (summed leaf uncertainty / obstacle pixel count) exceeds this; None = never refuse. With the
+    # segmenter's leaf uncertainty (minority-class proportion, <= 0.5) a limit >= 0.5 never refuses.
     uncertainty_limit: float | None = Field(0.4, gt=0.0, le=1.0)
     climb_rate_mps: float = Field(1.0, gt=0.0)
     slow_speed_mps: float = Field(0.2, ge=0.0)  # rotorcraft horizontal speed while ascending

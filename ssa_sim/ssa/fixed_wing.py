@@ -69,7 +69,8 @@ class AdcLink:
         )
 
     def encode(self, detection: Detection) -> tuple[int, int]:
-        """The two channels for a (no-state) detection; max S_b over all or centre bins per the config."""
+        """The two channels for a (no-state) detection: its low-pass filtered max S_b (over all or the
+        centre bins, per the config) and S_all."""
         sb = detection.s_b_max_any if self.cfg.sb_source == "all" else detection.s_b_max
         return self.encode_values(sb, detection.s_all)
 

@@ -190,3 +190,27 @@ def test_bad_masks_raise_input_error():
         b.measure(np.ones((H, W), bool), np.zeros((H, W + 1)))
     with pytest.raises(ValueError):
         HorizonBinner(CAM, 10, "sideways")
+
+
+@pytest.mark.parametrize(
+    "roll_deg,pitch_deg,tilt_deg", [(0.0, 0.0, 0.0), (12.0, -7.0, 0.0), (-33.0, 15.0, 0.0), (20.0, 5.0, 12.0)]
+)
+@pytest.mark.parametrize("mode", ["earth", "body"])
+def test_counts_match_an_independent_float64_binning(roll_deg, pitch_deg, tilt_deg, mode):
+    """All-obstacle image: the per-bin counts equal a direct computation from the world rays (above the
+    horizon = positive elevation) and the horizon's own foot point and tangent (earth) or columns (body)."""
+    cam = CameraModel(tilt_rad=math.radians(tilt_deg))
+    roll, pitch = math.radians(roll_deg), math.radians(pitch_deg)
+    b = HorizonBinner(cam, 10, mode)
+    m = b.measure(np.zeros((H, W), bool), None, roll, pitch)
+    _, el = world_az_el(cam, roll, pitch)
+    uu, vv = np.meshgrid(np.arange(W, dtype=float), np.arange(H, dtype=float))
+    if mode == "earth":
+        hz = m.horizon
+        s = (uu - hz.foot_px[0]) * hz.tangent_px[0] + (vv - hz.foot_px[1]) * hz.tangent_px[1]
+        k = np.floor(s / 16.0 + 5.0)
+    else:
+        k = np.floor((uu + 0.5) / 16.0)
+    sel = (el > 0) & (k >= 0) & (k < 10)
+    expect = np.bincount(k[sel].astype(int), minlength=10)
+    np.testing.assert_array_equal(m.counts, expect)
