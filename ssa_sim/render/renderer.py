@@ -1,0 +1,140 @@
+"""Off-screen onboard camera: pyrender on EGL (Mesa llvmpipe without a GPU), OSMesa on request.
+
+    r = get_renderer(world, CameraModel(), sky="scattered", seed=3)
+    frame = r.render(position_enu, roll, pitch, yaw)     # Frame(rgb, sky_mask, depth_m)
+
+Speed trick: the lighting of the sky preset is baked into the vertex colours of a handful of merged
+triangle batches (see ssa_sim.world.geometry), drawn with pyrender's FLAT shader (no lighting, no
+shadows, one draw call per batch); the sky, clouds, sun and haze are composited in numpy where the
+depth buffer says nothing was hit (ssa_sim.render.sky). The sky mask is that same test: ground truth.
+
+One OpenGL context per process: every Renderer shares the module's single OffscreenRenderer.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+from dataclasses import dataclass
+
+import numpy as np
+
+# The platform must be chosen before the first OpenGL import. The user may ask for OSMesa.
+os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
+
+from ssa_sim.frames import camera_pose_enu, gl_pose_from_cv  # noqa: E402
+from ssa_sim.render.camera import CameraModel  # noqa: E402
+from ssa_sim.render.sky import SkyModel, get_preset  # noqa: E402
+from ssa_sim.render.textures import facade_texture  # noqa: E402
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class Frame:
+    """One camera frame. rgb (H, W, 3) uint8; sky_mask (H, W) bool, True where the ray hit nothing;
+    depth_m (H, W) float32, z-depth along the optical axis in metres, inf where sky."""
+
+    rgb: np.ndarray
+    sky_mask: np.ndarray
+    depth_m: np.ndarray
+
+    @property
+    def sky_fraction(self) -> float:
+        return float(self.sky_mask.mean())
+
+
+_OFFSCREEN = None  # the process's one pyrender.OffscreenRenderer
+
+
+def _offscreen(width: int, height: int):
+    global _OFFSCREEN
+    import pyrender
+
+    if _OFFSCREEN is None:
+        log.debug("creating OffscreenRenderer %dx%d on %s", width, height, os.environ.get("PYOPENGL_PLATFORM"))
+        _OFFSCREEN = pyrender.OffscreenRenderer(width, height)
+    elif (_OFFSCREEN.viewport_width, _OFFSCREEN.viewport_height) != (width, height):
+        _OFFSCREEN.viewport_width, _OFFSCREEN.viewport_height = width, height
+    return _OFFSCREEN
+
+
+class Renderer:
+    """Renders `world` through `camera` under sky preset `sky` (seeded)."""
+
+    def __init__(self, world, camera: CameraModel | None = None, sky: str = "clear", seed: int = 0):
+        import pyrender
+
+        from ssa_sim.world.geometry import build_geometry
+
+        self.world = world
+        self.camera = camera or CameraModel()
+        self.preset = get_preset(sky)
+        self.seed = int(seed)
+        self.sky = SkyModel(self.preset, self.seed, self.camera)
+        geom = build_geometry(world)
+        self.n_triangles = geom.n_triangles
+        p = self.preset
+        sun = self.preset.sun_dir_enu.astype(np.float32)
+        tint_sun, tint_sky = np.asarray(p.sun_tint, np.float32), np.asarray(p.sky_tint, np.float32)
+        prims = []
+        for name, batch in geom.batches.items():
+            if batch.n_triangles == 0:
+                continue
+            colours = batch.lit_colours(sun, p.sun_light, p.sky_light, tint_sun, tint_sky)
+            tex = None
+            if name == "ground":
+                tex = geom.ground_map
+            elif name in ("office", "residential", "industrial"):
+                tex = facade_texture(name, world.seed)
+            mat = pyrender.MetallicRoughnessMaterial(
+                baseColorFactor=[1.0, 1.0, 1.0, 1.0],
+                baseColorTexture=pyrender.Texture(source=tex, source_channels="RGB") if tex is not None else None,
+                doubleSided=(name == "double"),
+            )
+            prims.append(pyrender.Primitive(
+                positions=batch.positions, color_0=colours, indices=batch.indices,
+                texcoord_0=batch.uv if tex is not None else None, material=mat, mode=4,  # GL_TRIANGLES
+            ))
+        self.scene = pyrender.Scene(bg_color=[0.0, 0.0, 0.0, 0.0], ambient_light=[1.0, 1.0, 1.0])
+        self.scene.add(pyrender.Mesh(prims))
+        c = self.camera
+        # pyrender's IntrinsicsCamera uses GL window coordinates, where a pixel's centre is at +0.5;
+        # ours (OpenCV) puts it at the integer, hence cx + 0.5 and cy + 0.5.
+        cam = pyrender.IntrinsicsCamera(c.fx, c.fy, c.cx + 0.5, c.cy + 0.5, znear=c.near_m, zfar=c.far_m)
+        self._cam_node = self.scene.add(cam, pose=np.eye(4))
+        self._flags = pyrender.RenderFlags.FLAT
+        log.debug("renderer for %s: %d triangles, sky %s", world.name, self.n_triangles, p.name)
+
+    def render(self, position_enu, roll: float, pitch: float, yaw: float) -> Frame:
+        """Frame seen from the body pose (ENU position, radians), through the camera's mount offset/tilt."""
+        c = self.camera
+        r_wc, pos = camera_pose_enu(np.asarray(position_enu, float), roll, pitch, yaw,
+                                    np.asarray(c.offset_body_m, float), c.tilt_rad)
+        return self.render_cv_pose(r_wc, pos)
+
+    def render_cv_pose(self, r_world_from_cam: np.ndarray, position) -> Frame:
+        """Frame for a camera pose given directly: R (OpenCV camera -> ENU) and the camera position."""
+        r = np.asarray(r_world_from_cam, float)
+        pos = np.asarray(position, float)
+        self.scene.set_pose(self._cam_node, gl_pose_from_cv(r, pos))
+        gl = _offscreen(self.camera.width, self.camera.height)
+        colour, depth = gl.render(self.scene, flags=self._flags)
+        rgb, sky = self.sky.composite(colour, depth, r, pos)
+        depth_m = np.where(sky, np.float32(np.inf), depth)
+        return Frame(rgb, sky, depth_m)
+
+
+_CACHE: dict[tuple, Renderer] = {}
+
+
+def get_renderer(world, camera: CameraModel | None = None, sky: str = "clear", seed: int = 0) -> Renderer:
+    """The cached Renderer for (world, camera, sky, seed); all share the process's one GL context."""
+    camera = camera or CameraModel()
+    key = (id(world), camera.width, camera.height, camera.hfov_rad, camera.tilt_rad, camera.offset_body_m,
+           camera.near_m, camera.far_m, sky, int(seed))
+    r = _CACHE.get(key)
+    if r is None or r.world is not world:
+        r = Renderer(world, camera, sky, seed)
+        _CACHE[key] = r
+    return r

@@ -1,0 +1,234 @@
+"""Sky presets and the per-frame compositing of sky, clouds, sun and haze (numpy, 19200 pixels).
+
+Everything that does not depend on the pose is precomputed when a preset is set up:
+- a 2-D look-up table of the clear-sky colour over (elevation, angle to the sun): brighter and less
+  saturated towards the horizon, a sun disc and a forward-scattering glow (Mie-like, strongest low);
+- a seeded, tiling cloud texture on a flat layer at `cloud_height_m` (alpha + colour per texel);
+- the fog colour (the horizon colour seen in the pixel's direction to the sun).
+Per frame only cheap gathers and blends remain: view directions (one 3x4 matmul), two LUT indices, a
+cloud-texture gather by the ray's intersection with the cloud layer, and exponential haze from range.
+Clouds are sky in the mask; haze tints geometry only (the mask comes from depth, not colour).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import cv2
+import numpy as np
+
+from ssa_sim.errors import InputError
+from ssa_sim.rng import child_rng
+
+
+@dataclass(frozen=True)
+class SkyPreset:
+    name: str
+    zenith: tuple[float, float, float]  # sRGB 0..1
+    horizon: tuple[float, float, float]
+    horizon_power: float = 4.0  # larger = the bright horizon band is narrower
+    sun_azimuth_deg: float = 200.0  # compass (from north, clockwise)
+    sun_elevation_deg: float = 45.0
+    sun_disc_deg: float = 1.2  # apparent radius incl. bloom (the real disc is 0.27 deg; a camera blooms)
+    glow: tuple[float, float, float] = (1.0, 0.95, 0.85)
+    glow_near: float = 0.35  # tight glow around the sun
+    glow_wide: float = 0.12  # broad forward scattering
+    cloud_cover: float = 0.0  # fraction of the cloud layer covered
+    cloud_soft: float = 0.12  # width of the cloud edge (in coverage units)
+    cloud_bright: tuple[float, float, float] = (0.97, 0.97, 0.98)
+    cloud_dark: tuple[float, float, float] = (0.62, 0.65, 0.72)
+    cloud_height_m: float = 1500.0
+    cloud_scale_m: float = 3000.0  # one texture tile on the cloud layer
+    visibility_m: float = 20000.0  # haze: contrast falls to ~5 % at this range
+    sun_light: float = 0.6  # baked lighting of the geometry
+    sky_light: float = 0.7
+    sun_tint: tuple[float, float, float] = (1.0, 0.97, 0.92)
+    sky_tint: tuple[float, float, float] = (0.92, 0.96, 1.05)
+    vignette: float = 0.12
+
+    @property
+    def sun_dir_enu(self) -> np.ndarray:
+        az, el = math.radians(self.sun_azimuth_deg), math.radians(self.sun_elevation_deg)
+        return np.array([math.sin(az) * math.cos(el), math.cos(az) * math.cos(el), math.sin(el)])
+
+
+PRESETS: dict[str, SkyPreset] = {
+    "clear": SkyPreset("clear", zenith=(0.24, 0.43, 0.76), horizon=(0.74, 0.82, 0.92)),
+    "scattered": SkyPreset(
+        "scattered", zenith=(0.28, 0.48, 0.80), horizon=(0.78, 0.84, 0.92), sun_azimuth_deg=140.0,
+        sun_elevation_deg=38.0, cloud_cover=0.42, visibility_m=16000.0, sun_light=0.55, sky_light=0.72,
+    ),
+    "overcast": SkyPreset(
+        "overcast", zenith=(0.80, 0.81, 0.83), horizon=(0.86, 0.87, 0.88), horizon_power=1.5,
+        sun_elevation_deg=50.0, sun_disc_deg=0.0, glow_near=0.04, glow_wide=0.05, cloud_cover=1.0,
+        cloud_soft=0.6, cloud_bright=(0.86, 0.87, 0.89), cloud_dark=(0.70, 0.71, 0.74), cloud_scale_m=5000.0,
+        visibility_m=7000.0, sun_light=0.1, sky_light=1.0, sun_tint=(1, 1, 1), sky_tint=(1, 1, 1.02),
+    ),
+    "low_sun": SkyPreset(
+        "low_sun", zenith=(0.36, 0.50, 0.72), horizon=(0.94, 0.82, 0.66), horizon_power=3.0,
+        sun_azimuth_deg=250.0, sun_elevation_deg=7.0, sun_disc_deg=1.6, glow=(1.0, 0.80, 0.55),
+        glow_near=0.6, glow_wide=0.35, cloud_cover=0.18, cloud_bright=(0.98, 0.86, 0.74),
+        cloud_dark=(0.55, 0.50, 0.55), visibility_m=4500.0, sun_light=0.75, sky_light=0.5,
+        sun_tint=(1.0, 0.80, 0.58), sky_tint=(0.85, 0.92, 1.08),
+    ),
+}
+
+
+def get_preset(name: str) -> SkyPreset:
+    if name not in PRESETS:
+        raise InputError("--sky", None, f"unknown sky preset {name!r} (choose from {', '.join(PRESETS)})")
+    return PRESETS[name]
+
+
+N_ELEV = 256  # LUT rows: dz = sin(elevation) from -1 to 1
+N_SUN = 512  # LUT columns: sin(angle to sun / 2) from 0 to 1 (fine near the sun, where it matters)
+CLOUD_TEX = 512  # power of two: wrap by bit-mask
+CLOUD_SIGMAS = (0.0, 1.5, 4.0, 10.0, 25.0, math.inf)  # blur (texels) of each cloud texture level
+
+
+def _fbm_tiling(rng: np.random.Generator, size: int, octaves: int = 6, base: int = 4) -> np.ndarray:
+    acc = np.zeros((size, size), np.float32)
+    amp = 1.0
+    for k in range(octaves):
+        n = base << k
+        if n > size:
+            break
+        g = np.pad(rng.random((n, n)).astype(np.float32), 2, mode="wrap")
+        cell = size // n
+        up = cv2.resize(g, ((n + 4) * cell, (n + 4) * cell), interpolation=cv2.INTER_CUBIC)
+        acc += amp * up[2 * cell:2 * cell + size, 2 * cell:2 * cell + size]
+        amp *= 0.55
+    return acc
+
+
+def _blur_wrap(img: np.ndarray, sigma: float) -> np.ndarray:
+    """Gaussian blur of a tiling texture (wrap-padded, since OpenCV's blur has no wrap border)."""
+    p = int(3 * sigma) + 1
+    pad = np.pad(img, ((p, p), (p, p)) + ((0, 0),) * (img.ndim - 2), mode="wrap")
+    return cv2.GaussianBlur(pad, (0, 0), sigma)[p:-p, p:-p]
+
+
+class SkyModel:
+    """Precomputed tables of one preset; `composite(...)` does the per-frame work."""
+
+    def __init__(self, preset: SkyPreset, seed: int, camera) -> None:
+        self.preset = p = preset
+        self.seed = seed
+        self.sun = p.sun_dir_enu.astype(np.float32)
+        self._lut = self._sky_lut(p).reshape(-1, 3)
+        self._lut_u8 = (self._lut * 255 + 0.5).astype(np.uint8)
+        self._horizon_row = int(round((0.0 + 1.0) * 0.5 * (N_ELEV - 1)))
+        # cloud layer: equalised fBm so that `cloud_cover` is the covered fraction
+        rng = child_rng(seed, f"render.sky.clouds.{p.name}")
+        n = _fbm_tiling(rng, CLOUD_TEX, octaves=5)
+        rank = np.empty(n.size, np.float32)
+        rank[np.argsort(n, axis=None)] = np.linspace(0, 1, n.size, dtype=np.float32)
+        rank = rank.reshape(n.shape)
+        thr = 1.0 - p.cloud_cover
+        alpha = np.clip((rank - thr) / max(p.cloud_soft, 1e-3), 0, 1) if p.cloud_cover > 0 else np.zeros_like(rank)
+        core = np.clip((rank - thr) / max(p.cloud_cover, 1e-3), 0, 1) ** 0.8
+        cb, cd = np.asarray(p.cloud_bright, np.float32), np.asarray(p.cloud_dark, np.float32)
+        ccol = cb[None, None] * (1 - core[..., None]) + cd[None, None] * core[..., None]
+        # light fine texture inside clouds, as in photographs
+        fine = _fbm_tiling(child_rng(seed, f"render.sky.cloudfine.{p.name}"), CLOUD_TEX, 4, 32)
+        fine = (fine - fine.mean()) / max(float(fine.std()), 1e-6)
+        ccol *= (1.0 + 0.035 * fine)[..., None]
+        # Pre-blurred levels (a poor man's mipmap): near the horizon one pixel spans many texels and
+        # point-sampling the sharp texture would give salt-and-pepper clouds. The last level is the
+        # mean (the foreshortened cloud band at the horizon averages out).
+        ccol = np.clip(ccol, 0, 1)
+        alphas, cols = [], []
+        for sigma in CLOUD_SIGMAS:
+            if sigma == 0.0:
+                al, co = alpha, ccol
+            elif math.isinf(sigma):
+                al, co = np.full_like(alpha, alpha.mean()), np.broadcast_to(ccol.mean(axis=(0, 1)), ccol.shape)
+            else:
+                al, co = _blur_wrap(alpha.astype(np.float32), sigma), _blur_wrap(ccol.astype(np.float32), sigma)
+            alphas.append(al.reshape(-1))
+            cols.append(co.reshape(-1, 3))
+        self._cloud_alpha = np.concatenate(alphas).astype(np.float32)
+        self._cloud_col_u8 = (np.concatenate(cols) * 255 + 0.5).astype(np.uint8)
+        self.has_clouds = p.cloud_cover > 0
+        # clouds fade out towards the horizon (foreshortened, behind haze); table over the LUT rows
+        dz = np.linspace(-1, 1, N_ELEV, dtype=np.float32)
+        self._cloud_fade = np.clip((dz - 0.02) / 0.1, 0, 1).astype(np.float32)
+        # blur level by elevation: a pixel's footprint on the layer grows ~ H / dz^2 (radially)
+        texel_m = p.cloud_scale_m / CLOUD_TEX
+        pix_rad = camera.hfov_rad / camera.width
+        need = (p.cloud_height_m / np.maximum(dz, 0.02) ** 2) * pix_rad / texel_m / 2.5
+        level = np.searchsorted(np.asarray(CLOUD_SIGMAS), need)
+        level = np.minimum(level, len(CLOUD_SIGMAS) - 1)
+        self._cloud_level = (level * CLOUD_TEX * CLOUD_TEX).astype(np.int32)  # offset into the stack
+        self._haze_k = np.float32(3.0 / p.visibility_m)
+        # static per-pixel factors
+        rays = camera.pixel_rays.reshape(-1, 3).astype(np.float32)
+        self._rays = rays
+        self._inv_rayz_k = (-self._haze_k / rays[:, 2]).astype(np.float32)  # range = z-depth / ray z
+        u = (np.arange(camera.width) - camera.cx) / (camera.width / 2)
+        v = (np.arange(camera.height) - camera.cy) / (camera.width / 2)
+        r2 = (u[None, :] ** 2 + v[:, None] ** 2).reshape(-1)
+        self._vignette = (1.0 - p.vignette * r2 / r2.max()).astype(np.float32)
+
+    @staticmethod
+    def _sky_lut(p: SkyPreset) -> np.ndarray:
+        dz = np.linspace(-1, 1, N_ELEV)[:, None]
+        s = np.linspace(0, 1, N_SUN)[None, :]  # sin(angle / 2)
+        ang = 2 * np.arcsin(s)
+        cs = np.cos(ang)
+        zen, hor = np.asarray(p.zenith), np.asarray(p.horizon)
+        t = (1 - np.clip(dz, 0, 1)) ** p.horizon_power
+        base = zen[None, None] * (1 - t[..., None]) + hor[None, None] * t[..., None]
+        below = np.clip(-dz * 6, 0, 1)[..., None]
+        base = base * (1 - 0.12 * below)
+        glow = np.asarray(p.glow)[None, None]
+        g = p.glow_near * np.exp((cs - 1) / 0.006) + p.glow_wide * np.exp((cs - 1) / 0.3) * (0.4 + 0.6 * t)
+        col = base + glow * g[..., None]
+        if p.sun_disc_deg > 0:
+            disc = np.clip((math.radians(p.sun_disc_deg) - ang) / math.radians(0.4), 0, 1)
+            disc = np.broadcast_to(disc, cs.shape)[..., None]
+            col = col * (1 - disc) + np.array([1.0, 0.99, 0.96]) * disc
+        return np.clip(col, 0, 1).astype(np.float32)
+
+    def composite(self, rgb: np.ndarray, depth: np.ndarray, r_world_from_cam: np.ndarray,
+                  cam_pos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(rgb uint8 HxWx3 with sky and haze, sky mask HxW bool) from the raw FLAT render and its depth.
+
+        One blend does it all: out = vignette * (rgb * (1 - f) + bg * f), where bg is the sky colour
+        (with clouds) for sky pixels and the horizon colour in the pixel's direction for geometry, and
+        f is the haze fraction from range for geometry and 1 for sky.
+        """
+        h, w = depth.shape
+        m = np.empty((3, 4), np.float32)
+        m[:, :3] = r_world_from_cam.T
+        m[:, 3] = r_world_from_cam.T @ self.sun
+        d4 = self._rays @ m  # (N, 4): world direction x, y, z and cos(angle to the sun)
+        dz = d4[:, 2]
+        flat_depth = depth.reshape(-1)
+        hit = flat_depth > 0.0
+        ie = ((dz + 1.0) * (0.5 * (N_ELEV - 1)) + 0.5).astype(np.intp)
+        ia = (np.sqrt(np.clip(1.0 - d4[:, 3], 0.0, 2.0) * 0.5) * (N_SUN - 1) + 0.5).astype(np.intp)
+        row = np.where(hit, self._horizon_row, ie)
+        bg = np.take(self._lut_u8, row * N_SUN + ia, axis=0)
+        if self.has_clouds:
+            k = (self.preset.cloud_height_m - float(cam_pos[2])) / np.maximum(dz, 0.02)
+            scale = CLOUD_TEX / self.preset.cloud_scale_m
+            cu = ((d4[:, 0] * k + float(cam_pos[0])) * scale).astype(np.int32) & (CLOUD_TEX - 1)
+            cv = ((d4[:, 1] * k + float(cam_pos[1])) * scale).astype(np.int32) & (CLOUD_TEX - 1)
+            ci = cv * CLOUD_TEX + cu + np.take(self._cloud_level, ie)
+            a = np.take(self._cloud_alpha, ci) * np.take(self._cloud_fade, ie)
+            a[hit] = 0.0
+            bg = cv2.blendLinear(bg.reshape(h, w, 3), np.take(self._cloud_col_u8, ci, axis=0).reshape(h, w, 3),
+                                 (1.0 - a).reshape(h, w), a.reshape(h, w))
+        # aerial perspective: haze fraction from the range along the ray (z-depth / ray z)
+        f = 1.0 - np.exp(flat_depth * self._inv_rayz_k)
+        f[~hit] = 1.0
+        w2 = f * self._vignette
+        w1 = self._vignette - w2
+        out = cv2.blendLinear(rgb, bg.reshape(h, w, 3), w1.reshape(h, w), w2.reshape(h, w))
+        return out, ~hit.reshape(h, w)
+
+
+def with_overrides(preset: SkyPreset, **kw) -> SkyPreset:
+    return replace(preset, **kw)

@@ -1,0 +1,7 @@
+"""Worlds: YAML scene files (schema.py) loaded into obstacles with collision queries (world.py) and
+render geometry (geometry.py)."""
+
+from ssa_sim.world.collision import Hit
+from ssa_sim.world.world import Obstacle, World, load_world
+
+__all__ = ["Hit", "Obstacle", "World", "load_world"]

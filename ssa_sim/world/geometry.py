@@ -1,0 +1,330 @@
+"""Render geometry of a World: a few merged, indexed triangle batches, one per surface texture.
+
+Faces of different orientation never share vertices, so per-face lighting can be baked into vertex
+colours (see `Batch.lit_colours`) and the whole scene drawn with pyrender's FLAT (unlit) shader in one
+draw call per batch. Triangle counts are kept small on purpose: llvmpipe pays ~0.3 us per visible
+triangle, so detail lives in textures, not in geometry. Batches:
+- "ground": one textured square over the obstacles (an albedo map: fields, grass, paved areas),
+- "office", "residential", "industrial": facades with that window texture (u = metres / bay,
+  v = metres / storey, so windows keep their real size),
+- "plain": roofs, chimneys, trees and the far ground ring (vertex colours only),
+- "double": mesh files (unknown winding: drawn two-sided).
+
+Each vertex carries its albedo (sRGB 0..1), normal, texture coordinates and an ambient-occlusion factor
+(darker at the foot of chimneys and under tree crowns), so relighting for another sky is one cheap pass.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ssa_sim.rng import child_rng
+
+BATCHES = ("ground", "office", "residential", "industrial", "plain", "double")
+
+
+_QUAD = np.array([[0, 1, 2], [0, 2, 3]], np.uint32)
+
+
+@dataclass
+class Batch:
+    positions: np.ndarray  # (N, 3) float32
+    normals: np.ndarray  # (N, 3) float32 unit
+    albedo: np.ndarray  # (N, 3) float32 sRGB in [0, 1]
+    uv: np.ndarray  # (N, 2) float32
+    ao: np.ndarray  # (N,) float32 in [0, 1]
+    indices: np.ndarray  # (F, 3) uint32 triangles, counter-clockwise seen from outside
+
+    @property
+    def n_triangles(self) -> int:
+        return len(self.indices)
+
+    def lit_colours(self, sun_dir: np.ndarray, sun: float, sky: float, tint_sun: np.ndarray,
+                    tint_sky: np.ndarray) -> np.ndarray:
+        """(N, 3) float32 vertex colours: albedo * (sky light from the upper hemisphere + Lambert sun)."""
+        s = np.asarray(sun_dir, dtype=np.float32)
+        lam = np.clip(self.normals @ s, 0.0, None)[:, None]
+        # a wall sees half the sky plus light bounced off the ground, a roof all of the sky
+        hemi = (0.68 + 0.32 * self.normals[:, 2])[:, None]
+        light = sky * hemi * tint_sky[None, :] * self.ao[:, None] + sun * lam * tint_sun[None, :] * (
+            0.35 + 0.65 * self.ao[:, None])
+        return np.clip(self.albedo * light, 0.0, 1.0).astype(np.float32)
+
+
+class _Builder:
+    def __init__(self) -> None:
+        self.pos: list[np.ndarray] = []
+        self.nrm: list[np.ndarray] = []
+        self.alb: list[np.ndarray] = []
+        self.uv: list[np.ndarray] = []
+        self.ao: list[np.ndarray] = []
+        self.idx: list[np.ndarray] = []
+        self.n = 0
+
+    def add(self, pos, nrm, alb, uv=None, ao=None, idx=None) -> None:
+        """Vertices (n, 3) and triangles `idx` (m, 3) into them (default: consecutive triples)."""
+        n = len(pos)
+        tri = np.arange(n).reshape(-1, 3) if idx is None else np.asarray(idx).reshape(-1, 3)
+        self.idx.append((tri + self.n).astype(np.uint32))
+        self.n += n
+        self.pos.append(np.asarray(pos, dtype=np.float32))
+        self.nrm.append(np.broadcast_to(np.asarray(nrm, dtype=np.float32), (n, 3)))
+        self.alb.append(np.broadcast_to(np.asarray(alb, dtype=np.float32), (n, 3)))
+        self.uv.append(np.zeros((n, 2), np.float32) if uv is None else np.asarray(uv, dtype=np.float32))
+        self.ao.append(np.ones(n, np.float32) if ao is None else np.broadcast_to(np.asarray(ao, np.float32), (n,)))
+
+    def quad(self, a, b, c, d, nrm, alb, uv=None, ao=None) -> None:
+        """Quad a-b-c-d counter-clockwise seen from outside, as two triangles."""
+        self.add(np.array([a, b, c, d], dtype=np.float32), nrm, alb, uv, ao, idx=_QUAD)
+
+    def build(self) -> Batch:
+        if not self.pos:
+            z3, z2 = np.zeros((0, 3), np.float32), np.zeros((0, 2), np.float32)
+            return Batch(z3, z3.copy(), z3.copy(), z2, np.zeros(0, np.float32), np.zeros((0, 3), np.uint32))
+        return Batch(np.concatenate(self.pos), np.concatenate(self.nrm), np.concatenate(self.alb),
+                     np.concatenate(self.uv), np.concatenate(self.ao), np.concatenate(self.idx))
+
+
+@dataclass
+class SceneGeometry:
+    batches: dict[str, Batch]
+    ground_map: np.ndarray  # (S, S, 3) uint8 albedo map of the inner ground (batch "ground")
+
+    @property
+    def n_triangles(self) -> int:
+        return sum(b.n_triangles for b in self.batches.values())
+
+    def to_trimesh(self, sun_dir: np.ndarray):
+        """One merged trimesh with vertex colours lit by `sun_dir` (for export / inspection)."""
+        import trimesh
+
+        pos, col, faces, n = [], [], [], 0
+        for b in self.batches.values():
+            if b.n_triangles:
+                pos.append(b.positions)
+                col.append(b.lit_colours(sun_dir / np.linalg.norm(sun_dir), 0.75, 0.55,
+                                         np.ones(3, np.float32), np.ones(3, np.float32)))
+                faces.append(b.indices + n)
+                n += len(b.positions)
+        p = np.concatenate(pos)
+        rgba = np.concatenate([np.concatenate(col) * 255, np.full((len(p), 1), 255.0)], axis=1).astype(np.uint8)
+        return trimesh.Trimesh(p, np.concatenate(faces), vertex_colors=rgba, process=False)
+
+
+def _jitter(rng: np.random.Generator, colour, amount: float) -> np.ndarray:
+    c = np.asarray(colour, dtype=np.float32) / 255.0
+    k = 1.0 + amount * rng.uniform(-1.0, 1.0)
+    hue = 1.0 + 0.5 * amount * rng.uniform(-1.0, 1.0, 3)
+    return np.clip(c * k * hue, 0.0, 1.0)
+
+
+def _walls(b: _Builder, corners: list[tuple[float, float]], z0: float, z1: float, alb, mat, rng) -> None:
+    """Vertical walls along a closed counter-clockwise polygon, one quad each (2 triangles)."""
+    n = len(corners)
+    v0, v1 = z0 / mat.storey_m, z1 / mat.storey_m
+    for k in range(n):
+        (ax, ay), (bx, by) = corners[k], corners[(k + 1) % n]
+        length = math.hypot(bx - ax, by - ay)
+        if length <= 1e-6:
+            continue
+        nrm = ((by - ay) / length, -(bx - ax) / length, 0.0)  # outward for a CCW polygon
+        u0 = float(rng.integers(0, 4))  # texture offset (whole bays) so neighbouring walls differ
+        u1 = u0 + max(round(length / mat.bay_m), 1)  # whole bays: a window never cut at a corner
+        w_alb = np.clip(alb * (1.0 + 0.04 * rng.uniform(-1, 1)), 0, 1)
+        b.quad((ax, ay, z0), (bx, by, z0), (bx, by, z1), (ax, ay, z1), nrm, w_alb,
+               uv=[(u0, v0), (u1, v0), (u1, v1), (u0, v1)])
+
+
+def _box(batches: dict[str, _Builder], o, rng) -> None:
+    mat, p = o.material, o.primitive
+    alb = _jitter(rng, mat.colour, mat.jitter)
+    roof = _jitter(rng, mat.roof_colour or mat.colour, mat.jitter * 1.5)
+    corners = p.corners()  # CCW seen from above (a clockwise yaw keeps the orientation)
+    _walls(batches[mat.facade], corners, p.z0, p.z1, alb, mat, rng)
+    c3 = [(x, y, p.z1) for x, y in corners]
+    batches["plain"].quad(c3[0], c3[1], c3[2], c3[3], (0, 0, 1), roof)
+
+
+def _cylinder(batches: dict[str, _Builder], o, rng, n: int = 12) -> None:
+    """Prism with `n` sides and radial (smooth) normals, a sooty band at the top and a cap."""
+    s, mat = o.spec, o.material
+    alb = _jitter(rng, mat.colour, mat.jitter)
+    top = np.asarray(mat.roof_colour or mat.colour, np.float32) / 255.0
+    a = np.linspace(0, 2 * np.pi, n, endpoint=False)
+    ca, sa = np.cos(a), np.sin(a)
+    z0, z1 = s.z0, s.z0 + s.height
+    zb = z1 - min(4.0, 0.05 * s.height)
+    ring = np.stack([s.x + s.radius * ca, s.y + s.radius * sa], axis=1)
+    nr = np.stack([ca, sa, np.zeros(n)], axis=1)
+    k = np.arange(n)
+    kn = (k + 1) % n
+    side = np.stack([np.stack([k, kn, n + kn], 1), np.stack([k, n + kn, n + k], 1)], 1).reshape(-1, 3)
+    pl = batches["plain"]
+    for lo, hi, col in ((z0, zb, alb), (zb, z1, alb * 0.5)):
+        pos = np.concatenate([np.c_[ring, np.full(n, lo)], np.c_[ring, np.full(n, hi)]])
+        pl.add(pos, np.concatenate([nr, nr]), col, ao=np.r_[np.full(n, 0.8 if lo == z0 else 1.0), np.ones(n)], idx=side)
+    cap = np.c_[ring, np.full(n, z1)]
+    pl.add(cap, (0, 0, 1), top, idx=np.stack([np.zeros(n - 2, int), np.arange(1, n - 1), np.arange(2, n)], 1))
+
+
+_ICO: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+
+
+def _unit_crown(subdiv: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """(F, 3, 3) triangles of a unit icosphere and their (F, 3) face normals (cached)."""
+    if subdiv not in _ICO:
+        import trimesh
+
+        m = trimesh.creation.icosphere(subdivisions=subdiv)
+        _ICO[subdiv] = (np.asarray(m.triangles, np.float32), np.asarray(m.face_normals, np.float32))
+    return _ICO[subdiv]
+
+
+def _tree(batches: dict[str, _Builder], o, rng) -> None:
+    """Three-sided trunk into an icosahedral crown (26 triangles: trees are many, pixels few)."""
+    s = o.spec
+    pl = batches["plain"]
+    b = (s.height - s.trunk_height) / 2
+    zc = s.trunk_height + b
+    a = np.linspace(0, 2 * np.pi, 4)[:3] + rng.uniform(0, 2 * np.pi)
+    trunk = np.array([0.34, 0.28, 0.22], np.float32)
+    for k in range(3):
+        a0, a1 = a[k], a[(k + 1) % 3]
+        pa = (s.x + s.trunk_radius * math.cos(a0), s.y + s.trunk_radius * math.sin(a0))
+        pb = (s.x + s.trunk_radius * math.cos(a1), s.y + s.trunk_radius * math.sin(a1))
+        m = (a0 + a1) / 2 if a1 > a0 else (a0 + a1 + 2 * np.pi) / 2
+        pl.quad((*pa, 0.0), (*pb, 0.0), (*pb, zc), (*pa, zc), (math.cos(m), math.sin(m), 0), trunk)
+    tris, fn = _unit_crown(0)
+    # Rotate and squash each crown a little so that no two trees look the same.
+    yaw = rng.uniform(0, 2 * np.pi)
+    rz = np.array([[math.cos(yaw), -math.sin(yaw), 0], [math.sin(yaw), math.cos(yaw), 0], [0, 0, 1]], np.float32)
+    scale = np.array([s.crown_radius, s.crown_radius, b], np.float32) * (1 + 0.1 * rng.uniform(-1, 1, 3)).astype(np.float32)
+    pos = (tris @ rz.T) * scale + np.array([s.x, s.y, zc], np.float32)
+    nrm = (fn @ rz.T) / scale
+    nrm /= np.linalg.norm(nrm, axis=1, keepdims=True)
+    base = np.asarray(s.colour, np.float32) / 255.0
+    face_alb = np.clip(base[None, :] * (1.0 + 0.22 * rng.uniform(-1, 1, (len(tris), 1))) *
+                       (1.0 + 0.08 * rng.uniform(-1, 1, (len(tris), 3))), 0, 1).astype(np.float32)
+    # Foliage shadows itself: darker underneath (AO from the face's height in the crown).
+    ao = np.clip(0.5 + 0.5 * (tris[:, :, 2].mean(axis=1) * 0.5 + 0.5), 0.3, 1.0).astype(np.float32)
+    pl.add(pos.reshape(-1, 3), np.repeat(nrm, 3, axis=0), np.repeat(face_alb, 3, axis=0), ao=np.repeat(ao, 3))
+
+
+def _mesh(batches: dict[str, _Builder], o, rng) -> None:
+    m = o.mesh
+    tris = np.asarray(m.triangles, np.float32)
+    fn = np.asarray(m.face_normals, np.float32)
+    alb = _jitter(rng, o.material.colour, o.material.jitter)
+    batches["double"].add(tris.reshape(-1, 3), np.repeat(fn, 3, axis=0), alb)  # winding unknown: two-sided
+
+
+def _noise2d(rng: np.random.Generator, shape: tuple[int, int], cells: tuple[int, ...]) -> np.ndarray:
+    """Smooth value noise, zero mean and unit deviation, summing octaves of `cells` grid cells across."""
+    import cv2
+
+    h, w = shape
+    out = np.zeros(shape, np.float32)
+    amp = 1.0
+    for c in cells:
+        g = rng.random((c, c)).astype(np.float32)
+        out += amp * cv2.resize(g, (w, h), interpolation=cv2.INTER_CUBIC)
+        amp *= 0.55
+    return (out - out.mean()) / max(float(out.std()), 1e-6)
+
+
+GROUND_MAP = 2048  # texels across the inner ground map
+
+
+def _ground_region(world) -> tuple[float, float, float, float]:
+    """Square (x0, y0, x1, y1) of the textured inner ground: the obstacles plus a 400 m margin."""
+    half = world.ground.size_m / 2
+    if world.obstacles:
+        bb = np.array([o.primitive.bbox_xy for o in world.obstacles])
+        x0, y0, x1, y1 = bb[:, 0].min(), bb[:, 1].min(), bb[:, 2].max(), bb[:, 3].max()
+    else:
+        x0 = y0 = -200.0
+        x1 = y1 = 200.0
+    for r in world.ground.paved:
+        x0, y0, x1, y1 = min(x0, r[0]), min(y0, r[1]), max(x1, r[2]), max(y1, r[3])
+    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+    side = max(x1 - x0, y1 - y0) + 800.0
+    side = min(side, 2 * half)
+    cx = min(max(cx, -half + side / 2), half - side / 2)
+    cy = min(max(cy, -half + side / 2), half - side / 2)
+    return (cx - side / 2, cy - side / 2, cx + side / 2, cy + side / 2)
+
+
+def _ground_map(world, region, rng) -> np.ndarray:
+    """(GROUND_MAP, GROUND_MAP, 3) uint8 albedo map: grass/field patches, paved areas, fine grain.
+
+    Row 0 is the north edge (image convention; the GPU flips it so that v = 1 is north)."""
+    g = world.ground
+    s = GROUND_MAP
+    x0, y0, x1, y1 = region
+    side = x1 - x0
+    n_patch = max(int(side / g.patch_scale_m), 2)
+    big = _noise2d(rng, (s, s), (n_patch, n_patch * 3))
+    t = np.clip(big * 0.6 + 0.2, 0, 1)[..., None]
+    ca, cb = np.asarray(g.colour, np.float32) / 255, np.asarray(g.colour_b, np.float32) / 255
+    col = ca * (1 - t) + cb * t
+    fine = _noise2d(rng, (s, s), (s // 8, s // 2))
+    grain = 0.08 if g.texture == "grass" else 0.04 if g.texture == "pavement" else 0.0
+    col *= (1.0 + grain * fine)[..., None]
+    xs = x0 + (np.arange(s) + 0.5) * side / s
+    ys = y1 - (np.arange(s) + 0.5) * side / s  # row 0 = north
+    pc = np.asarray(g.paved_colour, np.float32) / 255
+    for r in g.paved:
+        cols = (xs >= r[0]) & (xs <= r[2])
+        rows = (ys >= r[1]) & (ys <= r[3])
+        blk = np.ix_(rows, cols)
+        col[blk] = pc * (1.0 + 0.05 * fine[blk])[..., None] * (1.0 + 0.04 * big[blk])[..., None]
+    # fade to the plain far-ground colour at the map's border, where the untextured ring takes over
+    edge = np.minimum(np.minimum(np.arange(s), np.arange(s)[::-1]) / (0.08 * s), 1.0)
+    w = np.minimum(edge[:, None], edge[None, :])[..., None]
+    col = col * w + far_ground_colour(world)[None, None] * (1 - w)
+    return (np.clip(col, 0, 1) * 255 + 0.5).astype(np.uint8)
+
+
+def far_ground_colour(world) -> np.ndarray:
+    g = world.ground
+    return (0.6 * np.asarray(g.colour, np.float32) + 0.4 * np.asarray(g.colour_b, np.float32)) / 255.0
+
+
+def _ground(batches: dict[str, _Builder], world, rng) -> np.ndarray:
+    """Inner square with the albedo map (2 triangles) plus an untextured ring out to the ground's edge."""
+    half = world.ground.size_m / 2
+    x0, y0, x1, y1 = _ground_region(world)
+    ground_map = _ground_map(world, (x0, y0, x1, y1), rng)
+    batches["ground"].quad((x0, y0, 0), (x1, y0, 0), (x1, y1, 0), (x0, y1, 0), (0, 0, 1), (1, 1, 1),
+                           uv=[(0, 0), (1, 0), (1, 1), (0, 1)])
+    far = far_ground_colour(world)
+    pl = batches["plain"]
+    for a, b, c, d in (
+        ((-half, -half), (half, -half), (half, y0), (-half, y0)),  # south strip
+        ((-half, y1), (half, y1), (half, half), (-half, half)),  # north strip
+        ((-half, y0), (x0, y0), (x0, y1), (-half, y1)),  # west
+        ((x1, y0), (half, y0), (half, y1), (x1, y1)),  # east
+    ):
+        if (b[0] - a[0]) > 1e-6 and (d[1] - a[1]) > 1e-6:
+            pl.quad((*a, 0), (*b, 0), (*c, 0), (*d, 0), (0, 0, 1), far)
+    return ground_map
+
+
+def build_geometry(world) -> SceneGeometry:
+    """Triangle batches of the whole world (deterministic for the world's seed)."""
+    rng = child_rng(world.seed, "world.appearance")
+    batches = {k: _Builder() for k in BATCHES}
+    ground_map = _ground(batches, world, child_rng(world.seed, "world.ground"))
+    for o in world.obstacles:
+        if o.kind == "box":
+            _box(batches, o, rng)
+        elif o.kind == "cylinder":
+            _cylinder(batches, o, rng)
+        elif o.kind == "tree":
+            _tree(batches, o, rng)
+        elif o.kind == "mesh":
+            _mesh(batches, o, rng)
+    return SceneGeometry({k: v.build() for k, v in batches.items()}, ground_map)

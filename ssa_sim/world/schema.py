@@ -1,0 +1,193 @@
+"""The world YAML format: pydantic models, parsed once at the boundary (see ssa_sim.config).
+
+Units: metres, angles in degrees in the file (fields named `*_deg`), colours as 0-255 sRGB triplets.
+Footprint yaw is compass-like: `yaw_deg` rotates the footprint clockwise seen from above, like a
+heading (0 = the box's `d` side points north).
+
+A world file has a `name`, an optional `seed` (for generated content and per-building colour jitter),
+a `ground`, optional `materials` (added to / overriding the built-in ones of ssa_sim.world.materials),
+and lists of `boxes`, `cylinders`, `trees`, `tree_groups`, `meshes` and `generators`.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import Field, field_validator, model_validator
+
+from ssa_sim.config import StrictModel
+
+PosFloat = Annotated[float, Field(gt=0.0)]
+NonNegFloat = Annotated[float, Field(ge=0.0)]
+Name = Annotated[str, Field(min_length=1, max_length=80, pattern=r"^[A-Za-z0-9_.\-]+$")]
+Colour = tuple[
+    Annotated[int, Field(ge=0, le=255)], Annotated[int, Field(ge=0, le=255)], Annotated[int, Field(ge=0, le=255)]
+]
+FacadeStyle = Literal["office", "residential", "industrial", "plain"]
+
+
+class MaterialSpec(StrictModel):
+    """Surface appearance: wall colour, roof colour and facade pattern."""
+
+    colour: Colour
+    roof_colour: Colour | None = None
+    facade: FacadeStyle = "plain"
+    storey_m: PosFloat = 3.4  # window pattern repeats every storey
+    bay_m: PosFloat = 3.6  # ... and every bay horizontally
+    jitter: Annotated[float, Field(ge=0.0, le=0.5)] = 0.06  # per-object brightness/colour jitter
+
+
+class GroundSpec(StrictModel):
+    size_m: Annotated[float, Field(ge=100.0, le=50000.0)] = 12000.0  # square, centred on the origin
+    cell_m: Annotated[float, Field(ge=5.0, le=1000.0)] = 100.0  # vertex-colour grid spacing
+    colour: Colour = (88, 108, 62)
+    colour_b: Colour = (120, 118, 84)  # second colour of the large-scale patches (fields, dry grass)
+    paved_colour: Colour = (128, 126, 120)
+    paved: list[tuple[float, float, float, float]] = []  # paved rectangles (xmin, ymin, xmax, ymax)
+    patch_scale_m: PosFloat = 400.0
+    texture: Literal["grass", "pavement", "none"] = "grass"
+    texture_tile_m: PosFloat = 24.0
+
+    @field_validator("paved")
+    @classmethod
+    def _rects(cls, v: list[tuple[float, float, float, float]]) -> list[tuple[float, float, float, float]]:
+        for r in v:
+            if not (r[0] < r[2] and r[1] < r[3]):
+                raise ValueError(f"paved rectangle {r} must have xmin < xmax and ymin < ymax")
+        return v
+
+
+class BoxSpec(StrictModel):
+    """A building: footprint centre (x, y), width w (local x) and depth d (local y), height above z0."""
+
+    name: Name
+    x: float
+    y: float
+    w: PosFloat
+    d: PosFloat
+    height: PosFloat
+    yaw_deg: float = 0.0
+    z0: NonNegFloat = 0.0
+    material: Name = "concrete"
+
+
+class CylinderSpec(StrictModel):
+    """A vertical cylinder (chimney, silo, mast)."""
+
+    name: Name
+    x: float
+    y: float
+    radius: PosFloat
+    height: PosFloat
+    z0: NonNegFloat = 0.0
+    material: Name = "chimney"
+
+
+class TreeSpec(StrictModel):
+    """A tree: trunk cylinder up to trunk_height, ellipsoidal crown from trunk_height to height."""
+
+    name: Name
+    x: float
+    y: float
+    height: PosFloat
+    trunk_height: PosFloat
+    crown_radius: PosFloat
+    trunk_radius: PosFloat = 0.3
+    colour: Colour = (58, 84, 40)
+
+    @model_validator(mode="after")
+    def _trunk_below_top(self) -> TreeSpec:
+        if self.trunk_height >= self.height:
+            raise ValueError(f"trunk_height ({self.trunk_height}) must be below the tree height ({self.height})")
+        if self.trunk_radius >= self.crown_radius:
+            raise ValueError("trunk_radius must be smaller than crown_radius")
+        return self
+
+
+class TreeGroupSpec(StrictModel):
+    """Seeded scatter of `count` trees in a rectangle (xmin, ymin, xmax, ymax); names are `<name>_<i>`."""
+
+    name: Name
+    region: tuple[float, float, float, float]
+    count: Annotated[int, Field(ge=1, le=5000)]
+    height_m: tuple[PosFloat, PosFloat] = (8.0, 16.0)  # uniform range
+    crown_fraction: tuple[PosFloat, PosFloat] = (0.55, 0.75)  # crown depth / height
+    crown_radius_m: tuple[PosFloat, PosFloat] = (2.5, 5.0)
+    min_spacing_m: NonNegFloat = 4.0
+    colour: Colour = (58, 84, 40)
+
+    @model_validator(mode="after")
+    def _ranges(self) -> TreeGroupSpec:
+        r = self.region
+        if not (r[0] < r[2] and r[1] < r[3]):
+            raise ValueError(f"region {r} must have xmin < xmax and ymin < ymax")
+        for key in ("height_m", "crown_fraction", "crown_radius_m"):
+            lo, hi = getattr(self, key)
+            if lo > hi:
+                raise ValueError(f"{key} must be (low, high) with low <= high")
+        if self.crown_fraction[1] >= 1.0:
+            raise ValueError("crown_fraction must stay below 1 (the trunk needs some height)")
+        return self
+
+
+class MeshSpec(StrictModel):
+    """A mesh file (OBJ/GLB/STL/PLY, path relative to the YAML), placed with a pose and a uniform scale.
+
+    The mesh's own z = 0 is put at `z`; collisions use the mesh's oriented bounding box (conservative).
+    """
+
+    name: Name
+    file: str = Field(min_length=1)
+    x: float = 0.0
+    y: float = 0.0
+    z: float = 0.0
+    yaw_deg: float = 0.0
+    scale: PosFloat = 1.0
+    material: Name = "concrete"
+
+
+class CityBlocksSpec(StrictModel):
+    """Procedural grid city: `blocks` x `blocks` blocks, each split into lots with one building each."""
+
+    kind: Literal["city_blocks"] = "city_blocks"
+    name: Name = "city"
+    seed: int = 0
+    origin: tuple[float, float] = (0.0, 0.0)  # south-west corner
+    blocks: tuple[Annotated[int, Field(ge=1, le=60)], Annotated[int, Field(ge=1, le=60)]] = (6, 6)
+    block_m: Annotated[float, Field(ge=10.0)] = 90.0
+    street_m: Annotated[float, Field(ge=4.0)] = 20.0
+    lots_per_side: tuple[Annotated[int, Field(ge=1, le=8)], Annotated[int, Field(ge=1, le=8)]] = (2, 4)
+    setback_m: NonNegFloat = 3.0
+    height_m: tuple[PosFloat, PosFloat] = (8.0, 30.0)  # log-uniform range
+    tall_fraction: Annotated[float, Field(ge=0.0, le=1.0)] = 0.05
+    tall_height_m: tuple[PosFloat, PosFloat] = (40.0, 80.0)
+    empty_fraction: Annotated[float, Field(ge=0.0, le=1.0)] = 0.1
+    materials: list[Name] = ["brick", "concrete", "office_grey", "residential_light"]
+    exclude: list[tuple[float, float, float, float]] = []  # rectangles kept free of buildings
+    street_trees: NonNegFloat = 0.0  # probability of a tree at each lot's street front
+
+    @model_validator(mode="after")
+    def _ranges(self) -> CityBlocksSpec:
+        for key in ("height_m", "tall_height_m", "lots_per_side"):
+            lo, hi = getattr(self, key)
+            if lo > hi:
+                raise ValueError(f"{key} must be (low, high) with low <= high")
+        if not self.materials:
+            raise ValueError("materials must name at least one material")
+        if 2 * self.setback_m >= self.block_m:
+            raise ValueError("setback_m leaves no room for buildings in a block")
+        return self
+
+
+class WorldSpec(StrictModel):
+    name: Name
+    seed: int = 0
+    description: str = ""
+    ground: GroundSpec = GroundSpec()
+    materials: dict[Name, MaterialSpec] = {}
+    boxes: list[BoxSpec] = []
+    cylinders: list[CylinderSpec] = []
+    trees: list[TreeSpec] = []
+    tree_groups: list[TreeGroupSpec] = []
+    meshes: list[MeshSpec] = []
+    generators: list[CityBlocksSpec] = []
