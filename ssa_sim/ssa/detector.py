@@ -28,9 +28,10 @@ class Detection:
     uncertainty_sum: summed leaf uncertainty of all pixels above the horizon, this frame (the paper's
         "sum of uncertainties"). obstacle_uncertainty_bins: filtered summed uncertainty of the obstacle
         pixels per bin.
-    uncertain_fraction: filtered obstacle uncertainty / filtered obstacle count over the mass that
-        triggers (all bins if S_all > tau_all, else the centre bins above tau_b, else all bins): the
-        expected fraction of misclassified pixels in the detection; 0 when there is no obstacle mass.
+    uncertain_fraction: filtered obstacle uncertainty / filtered obstacle count, the expected fraction of
+        misclassified pixels, over the mass that triggers: all bins for the S_all rule, the centre bins
+        above tau_b for the centre rule, the smaller of the two when both fire, all bins when neither
+        does; 0 when there is no obstacle mass.
     above_all: s_all > tau_all. above_centre: s_b_max > tau_b. above_threshold: either.
     theta_r_rad / theta_r_centre_rad: elevation above the horizon of the highest obstacle pixel (all bins /
         centre bins) this frame; None when there is none.
@@ -53,6 +54,10 @@ class Detection:
     theta_r_centre_rad: float | None
     horizon: HorizonLine
     measurement: BinMeasurement
+
+
+def _fraction(unc: float, mass: float) -> float:
+    return min(1.0, max(0.0, unc / mass)) if mass > 1e-9 else 0.0
 
 
 class Detector:
@@ -95,12 +100,15 @@ class Detector:
         s_b_max = float(centre_vals.max())
         above_all = s_all > cfg.tau_all_px
         above_centre = s_b_max > cfg.tau_b_px
+        # Expected misclassified fraction of each triggering mass; a climb is only as doubtful as its
+        # most certain trigger, so the minimum over the rules that fire (all bins when none fires).
+        fracs = []
         if above_all or not above_centre:
-            mass, unc = s_all, float(obs_unc.sum())
-        else:
+            fracs.append(_fraction(float(obs_unc.sum()), s_all))
+        if above_centre:
             hot = self.centre[centre_vals > cfg.tau_b_px]
-            mass, unc = float(bins[hot].sum()), float(obs_unc[hot].sum())
-        frac = min(1.0, max(0.0, unc / mass)) if mass > 1e-9 else 0.0
+            fracs.append(_fraction(float(obs_unc[hot].sum()), float(bins[hot].sum())))
+        frac = min(fracs)
         return Detection(
             bins_raw=meas.counts,
             bins=bins,

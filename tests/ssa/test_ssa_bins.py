@@ -214,3 +214,13 @@ def test_counts_match_an_independent_float64_binning(roll_deg, pitch_deg, tilt_d
     sel = (el > 0) & (k >= 0) & (k < 10)
     expect = np.bincount(k[sel].astype(int), minlength=10)
     np.testing.assert_array_equal(m.counts, expect)
+
+
+def test_body_bin_borders_run_from_the_top_to_the_horizon():
+    b = HorizonBinner(CAM, 10, "body")
+    borders = b.bin_borders(b.horizon(0.0, math.radians(5.0)))
+    assert len(borders) == 11
+    v_h = CAM.cy + CAM.fy * math.tan(math.radians(5.0))
+    for k, (p0, p1) in enumerate(borders):
+        assert p0[0] == pytest.approx(-0.5 + 16 * k) and p1[0] == pytest.approx(-0.5 + 16 * k)
+        assert sorted([p0[1], p1[1]]) == pytest.approx([-0.5, v_h])

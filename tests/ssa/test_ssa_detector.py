@@ -95,6 +95,12 @@ def test_uncertain_fraction_over_the_triggering_mass():
     d = Detector(cfg).update(BINNER.measure(sky, unc), 0.1)
     assert d.above_centre and d.uncertain_fraction == pytest.approx(0.5)
     assert d.uncertainty_sum == pytest.approx(0.5 * 60)  # only rows above the horizon
+    # both rules fire: a certain centre detection is not spoilt by uncertain mass at the sides
+    both = SsaConfig(filter_tau_s=0.0, tau_all_px=200.0, tau_b_px=50.0)
+    unc2 = np.zeros((H, W), np.float32)
+    unc2[:, :40] = 0.5
+    d = Detector(both).update(BINNER.measure(mask_with_columns([80, *range(10)]), unc2), 0.1)
+    assert d.above_all and d.above_centre and d.uncertain_fraction == 0.0
     # clear frame: fraction over all obstacle mass (none) is 0
     d = Detector(cfg).update(BINNER.measure(np.ones((H, W), bool), unc), 0.1)
     assert d.uncertain_fraction == 0.0 and d.uncertainty_sum == pytest.approx(30.0)
