@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import DT, arr, fly
+from vehicle_helpers import DT, arr, fly
 
 from ssa_sim.frames import G0, rot_enu_from_body
 from ssa_sim.vehicles import make_vehicle
