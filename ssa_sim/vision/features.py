@@ -137,12 +137,15 @@ _BORDER = cv2.BORDER_REFLECT_101
 TAB = np.arange(256, dtype=np.float32) / np.float32(255.0)  # uint8 value -> [0, 1], float32 division
 _L = PATCH * PATCH
 _BIN_OF = np.minimum((10 * np.arange(256)) // 255, N_BINS - 1).astype(np.uint8)
-# One-hot LUTs: _ONEHOT[b][v] = 1 if grey value v falls in bin b.
-_ONEHOT = [(_BIN_OF == b).astype(np.uint8) for b in range(N_BINS)]
+# Packed one-hot LUTs: grey value v -> 1 if it falls in bin k, 256 if in bin k + 5 (k = 0..4).
+_ONEHOT_PAIRS = [((_BIN_OF == k) + 256 * (_BIN_OF == k + 5)).astype(np.uint16) for k in range(N_BINS // 2)]
 with np.errstate(divide="ignore", invalid="ignore"):
     _P = np.arange(_L + 1, dtype=np.float64) / float(_L)
     _ENTROPY_TERM = np.where(_P > 0, -_P * np.log(np.where(_P > 0, _P, 1.0)), 0.0)  # h[c], c = 0..25
-_SQUARE = (np.arange(_L + 1, dtype=np.float64)) ** 2
+_SQUARE_U16 = np.zeros(256, np.uint16)
+_SQUARE_U16[: _L + 1] = np.arange(_L + 1) ** 2
+_ENTROPY_LUT = np.zeros(256, np.float64)
+_ENTROPY_LUT[: _L + 1] = _ENTROPY_TERM
 # The 12 offsets of one half of the 5x5 neighbourhood; the other half is their mirror image.
 _HALF_OFFSETS = [(dy, dx) for dy in range(0, 3) for dx in range(-2, 3) if dy > 0 or dx > 0]
 _CORNER_SCALE = float((1 << (SOBEL_KSIZE - 1)) * CORNER_BLOCK * 255) ** 2
@@ -209,17 +212,19 @@ class _Frame:
         """(H, S, V) float32 in [0, 1), [0, 1], [0, 1] (recipe in the module docstring)."""
         r8, g8, b8 = self.rgb8
         v8 = cv2.max(cv2.max(r8, g8), b8)
-        m8 = cv2.min(cv2.min(r8, g8), b8)
-        d = cv2.subtract(v8, m8).astype(np.int32)
-        r, g, b = (c.astype(np.int32) for c in (r8, g8, b8))
-        v = v8.astype(np.int32)
-        num = np.where(v == r, g - b, np.where(v == g, 2 * d + (b - r), 4 * d + (r - g)))
-        num = np.where(num < 0, num + 6 * d, num)
-        nz = d > 0
-        den = np.where(nz, 6 * d, 1).astype(np.float32)
-        hue = np.where(nz, num.astype(np.float32) / den, np.float32(0.0)).astype(np.float32)
-        sat = np.where(nz, d.astype(np.float32) / np.where(v > 0, v, 1).astype(np.float32), np.float32(0.0))
-        return hue, sat.astype(np.float32), _lut(v8, TAB)
+        d8 = cv2.subtract(v8, cv2.min(cv2.min(r8, g8), b8))
+        r, g, b, d = (c.astype(np.int16) for c in (r8, g8, b8, d8))
+        # Apply the cases in reverse priority so that the red-max case wins ties, then green, as OpenCV.
+        num = 4 * d + (r - g)  # blue is the maximum
+        num = np.where(v8 == g8, 2 * d + (b - r), num)
+        gb = g - b
+        num = np.where(v8 == r8, np.where(gb < 0, gb + 6 * d, gb), num)
+        den = (6 * d).astype(np.float32)
+        den[d8 == 0] = 1.0  # num is 0 there: H = 0
+        hue = num.astype(np.float32) / den
+        vv = v8.astype(np.float32)
+        vv[v8 == 0] = 1.0  # d is 0 there: S = 0
+        return hue, d8.astype(np.float32) / vv, _lut(v8, TAB)
 
     def channel(self, name: str) -> np.ndarray:
         """A colour channel as float32 in [0, 1]: r g b h s v y cb cr."""
@@ -268,8 +273,10 @@ class _Frame:
 
     @cached_property
     def var(self) -> np.ndarray:
-        s1 = self.s1.astype(np.float64)
-        return (_L * self.s2.astype(np.float64) - s1 * s1) / float(_L * _L * 255 * 255)
+        """Window variance (double): the numerator 25 S2 - S1^2 <= 40640625 is exact in int32."""
+        num = self.s2 * _L
+        num -= self.s1 * self.s1
+        return num / float(_L * _L * 255 * 255)
 
     def third_moment(self) -> np.ndarray:
         y = self.y8.astype(np.int32)
@@ -280,27 +287,32 @@ class _Frame:
 
     @cached_property
     def bin_counts(self) -> list[np.ndarray]:
-        """c_b for b = 0..9: counts (uint8, 0..25) of the 5x5 window's grey values in each bin."""
-        return [
-            cv2.boxFilter(_lut(self.y8, onehot), -1, (PATCH, PATCH), normalize=False, borderType=_BORDER)
-            for onehot in _ONEHOT
-        ]
+        """Per-window counts of the 10 bins, packed two per uint16: list k = 0..4 of (H, W, 2) uint8 views
+        whose [..., 0] is c_k and [..., 1] is c_{k+5} (little-endian bytes; counts <= 25 never carry)."""
+        out = []
+        for table in _ONEHOT_PAIRS:
+            packed = cv2.boxFilter(_lut(self.y8, table), -1, (PATCH, PATCH), normalize=False, borderType=_BORDER)
+            out.append(packed.view(np.uint8).reshape(self.h, self.w, 2))
+        return out
 
     def uniformity(self) -> np.ndarray:
-        acc = np.zeros((self.h, self.w), np.float64)
-        sq = _SQUARE.copy()
-        lut = np.zeros(256, np.float64)
-        lut[: _L + 1] = sq
-        for c in self.bin_counts:
-            acc += _lut(c, lut)
-        return (acc / float(_L * _L)).astype(np.float32)
+        acc = None
+        for pair in self.bin_counts:
+            sq = _lut(pair.reshape(self.h, 2 * self.w), _SQUARE_U16)  # c^2 <= 625, exact in uint16
+            acc = sq if acc is None else cv2.add(acc, sq)
+        total = cv2.add(acc[:, 0::2], acc[:, 1::2])  # sum_b c_b^2 <= 625
+        # f32(total / 625.0) equals the float32 division for every total in 0..625 (checked in the tests)
+        return total.astype(np.float32) / np.float32(_L * _L)
 
     def entropy(self) -> np.ndarray:
-        acc = np.zeros((self.h, self.w), np.float64)
-        lut = np.zeros(256, np.float64)
-        lut[: _L + 1] = _ENTROPY_TERM
-        for c in self.bin_counts:  # bins in order 0..9: the summation order is part of the contract
-            acc += _lut(c, lut)
+        terms = [_lut(pair.reshape(self.h, 2 * self.w), _ENTROPY_LUT).reshape(self.h, self.w, 2)
+                 for pair in self.bin_counts]
+        # bins in order 0..9 (the summation order is part of the contract): low halves, then high halves
+        acc = terms[0][:, :, 0].copy()
+        for k in range(1, 5):
+            acc += terms[k][:, :, 0]
+        for k in range(5):
+            acc += terms[k][:, :, 1]
         return acc.astype(np.float32)
 
     def texture_sum(self) -> np.ndarray:
@@ -449,15 +461,27 @@ def feature_planes(rgb: np.ndarray, ids: Sequence[int]) -> list[np.ndarray]:
     return planes
 
 
-def compute_features(rgb: np.ndarray, ids: Sequence[int]) -> np.ndarray:
-    """Features `ids` (paper numbers 1..34) of an (H, W, 3) uint8 RGB image -> (H, W, len(ids)) float32."""
+def compute_features(rgb: np.ndarray, ids: Sequence[int], out: np.ndarray | None = None) -> np.ndarray:
+    """Features `ids` (paper numbers 1..34) of an (H, W, 3) uint8 RGB image -> (H, W, len(ids)) float32.
+
+    out: an optional (H, W, len(ids)) float32 array to fill and return. Pass one when calling per frame:
+    a fresh output of a few hundred kB costs more in page faults than the features themselves on some
+    machines (mmap-sized allocations are returned to the OS on every free).
+    """
     planes = feature_planes(rgb, ids)
     h, w = rgb.shape[:2]
-    if not planes:
+    k = len(planes)
+    if out is not None:
+        if out.shape != (h, w, k) or out.dtype != np.float32:
+            raise ValueError(f"out must be a ({h}, {w}, {k}) float32 array, got {out.shape} {out.dtype}")
+        for j, p in enumerate(planes):
+            out[:, :, j] = p
+        return out
+    if k == 0:
         return np.zeros((h, w, 0), np.float32)
-    if len(planes) == 1:
+    if k == 1:
         return planes[0][:, :, None]
-    return cv2.merge(planes).reshape(h, w, len(planes))
+    return cv2.merge(planes).reshape(h, w, k)
 
 
 def grey8(rgb: np.ndarray) -> np.ndarray:
@@ -474,3 +498,56 @@ def entropy_term(count: int) -> float:
     """h[c] = -(c/25) ln(c/25), the per-bin entropy term (exposed for ports and tests)."""
     p = count / float(_L)
     return 0.0 if count == 0 else -p * math.log(p)
+
+
+def _benchmark(argv: Sequence[str] | None = None) -> int:
+    """`python -m ssa_sim.vision.features [--size WxH] [--repeats N]`: per-frame feature timings.
+
+    Prints the median (over repeats) time per frame of: the paper's BF-tree features, the BF candidate set,
+    all 34, and each feature alone; ends with one line `bf_features_us <value>`.
+    """
+    import argparse
+    import time
+
+    ap = argparse.ArgumentParser(prog="python -m ssa_sim.vision.features")
+    ap.add_argument("--size", default="160x120")
+    ap.add_argument("--repeats", type=int, default=7)
+    ap.add_argument("--frames", type=int, default=100)
+    args = ap.parse_args(argv)
+    w, h = (int(v) for v in args.size.lower().split("x"))
+    rng = np.random.default_rng(0)
+    img = cv2.GaussianBlur(rng.integers(0, 256, (h, w, 3), dtype=np.uint8), (7, 7), 2.0)
+
+    def per_frame_us(fn, frames: int) -> float:
+        fn()
+        times = []
+        for _ in range(args.repeats):
+            t0 = time.perf_counter()
+            for _ in range(frames):
+                fn()
+            times.append((time.perf_counter() - t0) / frames * 1e6)
+        return float(np.median(times))
+
+    paper_bf = [feature_index(n) for n in ("fd_ycbcr", "fd_cbcr", "patch_texture", "cr", "i1")]
+    buf = np.empty((h, w, len(paper_bf)), np.float32)
+    rows = [
+        ("paper BF-tree set (planes)", lambda: feature_planes(img, paper_bf), args.frames),
+        ("paper BF-tree set (compute_features, out=)", lambda: compute_features(img, paper_bf, out=buf), args.frames),
+        ("paper BF-tree set (compute_features, new array)", lambda: compute_features(img, paper_bf), args.frames),
+        ("BF candidates 7-16,18-21,25-29,33-34 (planes)", lambda: feature_planes(img, BF_FEATURES), args.frames // 5),
+        ("all 34 (planes)", lambda: feature_planes(img, ALL_FEATURES), args.frames // 5),
+    ]
+    print(f"feature timings per {w}x{h} frame (median of {args.repeats} repeats), microseconds:")
+    results = {}
+    for label, fn, frames in rows:
+        results[label] = per_frame_us(fn, max(frames, 1))
+        print(f"  {label:50s} {results[label]:9.1f}")
+    for fid in ALL_FEATURES:
+        us = per_frame_us(lambda fid=fid: feature_planes(img, [fid]), max(args.frames // 5, 1))
+        print(f"  {fid:2d} {FEATURE_NAMES[fid]:47s} {us:9.1f}")
+    print(f"bf_features_us {results['paper BF-tree set (planes)']:.1f}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(_benchmark())

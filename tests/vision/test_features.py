@@ -190,7 +190,7 @@ def test_flat_patch():
 
 def test_float32_division_equals_double_division_for_patch_mean_and_texture():
     # the contract writes f32(k / D) in double; the code divides in float32: identical for every k
-    for top, d in ((6375, 6375), (6120, 6120)):
+    for top, d in ((6375, 6375), (6120, 6120), (625, 625)):  # patch mean, texture, uniformity
         k = np.arange(top + 1)
         assert np.array_equal((k / float(d)).astype(np.float32), k.astype(np.float32) / np.float32(d))
 
@@ -335,9 +335,13 @@ def test_subsets_equal_columns_of_the_full_set():
     for ids in ([33, 34, 16, 9, 25], [16], [34, 7, 16, 7], list(BF_FEATURES), [31, 22, 28]):
         sub = compute_features(img, ids)
         assert np.array_equal(sub, full[:, :, [i - 1 for i in ids]]), ids
+        buf = np.full((24, 32, len(ids)), np.nan, np.float32)
+        assert compute_features(img, ids, out=buf) is buf and np.array_equal(buf, sub)
         planes = feature_planes(img, ids)
         assert all(np.array_equal(p, full[:, :, i - 1]) for p, i in zip(planes, ids, strict=True))
     assert compute_features(img, []).shape == (24, 32, 0)
+    with pytest.raises(ValueError):
+        compute_features(img, [1, 2], out=np.empty((24, 32, 3), np.float32))
 
 
 def test_works_at_the_camera_size():
