@@ -83,8 +83,12 @@ class BenchResult:
 
 def fly_pattern(kind: str, seed: int, settle_s: float = 5.0, vehicle_factory=None,
                 sensors_cfg: SensorsConfig | None = None, est_cfg: EstimatorConfig | None = None,
-                progress=None) -> BenchResult:
-    """Fly PATTERNS[kind] once with the real vehicle model, closed loop on the estimate."""
+                progress=None, max_s: float | None = None) -> BenchResult:
+    """Fly PATTERNS[kind] once with the real vehicle model, closed loop on the estimate.
+
+    vehicle_factory(kind, seed) -> vehicle (default: vehicles.make_vehicle with the shipped parameter
+    files); max_s cuts the pattern short (tests).
+    """
     if vehicle_factory is None:
         from ssa_sim.vehicles import make_vehicle
 
@@ -102,11 +106,16 @@ def fly_pattern(kind: str, seed: int, settle_s: float = 5.0, vehicle_factory=Non
     errs = []
     t_sens = t_est = 0.0
     tick = 0
+    end_tick = None if max_s is None else int(round(max_s * hz))
     for leg in legs:
+        if end_tick is not None and tick >= end_tick:
+            break
         target = start.position_enu_m + FAR_M * forward_enu(leg.heading_deg * _D)
         target[2] = leg.height_m
         cmd = NavCommand(target_enu_m=target, speed_mps=leg.speed_mps, climb_rate_mps=leg.climb_rate_mps)
         for _ in range(int(round(leg.duration_s * hz))):
+            if end_tick is not None and tick >= end_tick:
+                break
             t0 = time.perf_counter()
             meas = suite.step(tick, state)
             t1 = time.perf_counter()

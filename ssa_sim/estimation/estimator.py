@@ -9,6 +9,7 @@ import numpy as np
 
 from ssa_sim.estimation.attitude import PITCH, ROLL, YAW, AttitudeFilter
 from ssa_sim.estimation.config import EstimatorConfig
+from ssa_sim.estimation.ins import POS, VEL, InsFilter
 from ssa_sim.estimation.navigation import NavigationFilter
 from ssa_sim.frames import rot_enu_from_body
 from ssa_sim.sensors._noise import delay_ticks
@@ -48,6 +49,7 @@ class Estimator:
         self.physics_hz = float(physics_hz)
         self.dt = 1.0 / self.physics_hz
         self.latency_ticks = delay_ticks(self.cfg.gps_latency_s, physics_hz, "gps_latency_s", "estimator")
+        self.ins = InsFilter(self.cfg, physics_hz, self.latency_ticks) if self.cfg.filter == "ins" else None
         self.att = AttitudeFilter(self.cfg, physics_hz)
         self.nav = NavigationFilter(self.cfg, physics_hz, self.latency_ticks)
         self._yaw_hist = np.zeros(self.latency_ticks + 1)
@@ -58,6 +60,12 @@ class Estimator:
     def reset(self, initial: VehicleState | None = None) -> None:
         """Start from a known state (e.g. on the runway / in hover before take-off) or from nothing:
         level attitude, unknown yaw (first GPS course), position from the first GPS fix."""
+        if self.ins is not None:
+            if initial is None:
+                self.ins.reset(0.0, 0.0, None, None, None)
+            else:
+                self.ins.reset(initial.roll_rad, initial.pitch_rad, initial.yaw_rad, initial.position_enu_m,
+                               initial.velocity_enu_mps)
         if initial is None:
             self.att.reset(0.0, 0.0, None, None)
             self.nav.reset(None, None)
@@ -69,6 +77,40 @@ class Estimator:
         self.gravity_updates = 0
 
     def step(self, meas: Measurements) -> EstimatedState:
+        if self.ins is not None:
+            return self._step_ins(meas)
+        return self._step_decoupled(meas)
+
+    def _step_ins(self, meas: Measurements) -> EstimatedState:
+        cfg = self.cfg
+        ins = self.ins
+        ins.predict(meas.gyro, meas.accel)
+        if meas.ir is not None:
+            ins.update_ir(meas.ir)
+        fix = meas.gps
+        if fix is not None:
+            ins.update_gps(fix.position_enu_m, fix.velocity_enu_mps)
+            ve, vn = float(fix.velocity_enu_mps[0]), float(fix.velocity_enu_mps[1])
+            speed = math.hypot(ve, vn)
+            if speed > cfg.course_min_speed_mps:
+                std = math.hypot(cfg.gps_velocity_std_horizontal_mps / speed, cfg.course_extra_std_rad)
+                ins.update_course(math.atan2(ve, vn), std)
+        x = ins.ekf.x
+        pd = ins.ekf.P.diagonal()
+        return EstimatedState(
+            time_s=meas.time_s,
+            roll_rad=float(x[ROLL]),
+            pitch_rad=float(x[PITCH]),
+            yaw_rad=float(x[YAW]),
+            position_enu_m=x[POS:POS + 3].copy(),
+            velocity_enu_mps=x[VEL:VEL + 3].copy(),
+            body_rates_radps=ins.rates.copy(),
+            attitude_std_rad=np.sqrt(pd[:3]),
+            position_std_m=np.sqrt(pd[POS:POS + 3]),
+            velocity_std_mps=np.sqrt(pd[VEL:VEL + 3]),
+        )
+
+    def _step_decoupled(self, meas: Measurements) -> EstimatedState:
         cfg = self.cfg
         att, nav = self.att, self.nav
         att.predict(meas.gyro)

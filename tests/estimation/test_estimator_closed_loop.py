@@ -28,8 +28,9 @@ def test_scripted_pattern_attitude_rms_within_2_deg(kind):
 
 
 def test_closed_loop_is_deterministic():
-    a = fly_pattern("helicopter", seed=5, vehicle_factory=_factory)
-    b = fly_pattern("helicopter", seed=5, vehicle_factory=_factory)
-    c = fly_pattern("helicopter", seed=6, vehicle_factory=_factory)
+    a = fly_pattern("helicopter", seed=5, vehicle_factory=_factory, max_s=35.0)
+    b = fly_pattern("helicopter", seed=5, vehicle_factory=_factory, max_s=35.0)
+    c = fly_pattern("helicopter", seed=6, vehicle_factory=_factory, max_s=35.0)
+    assert a.duration_s == pytest.approx(35.0)
     assert (a.attitude_rms_deg, a.height_err_mean_m) == (b.attitude_rms_deg, b.height_err_mean_m)
     assert a.attitude_rms_deg != c.attitude_rms_deg

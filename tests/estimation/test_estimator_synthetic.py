@@ -9,7 +9,7 @@ import pytest
 
 from ssa_sim.estimation import EstimatedState, Estimator, EstimatorConfig
 from ssa_sim.estimation.synthetic import scenario
-from ssa_sim.sensors import SensorsConfig, SensorSuite
+from ssa_sim.sensors import InfraredConfig, SensorsConfig, SensorSuite
 
 HZ = 120
 
@@ -30,9 +30,10 @@ def _att_err_deg(traj, out, skip_s=5.0):
     return np.degrees(e[n:])
 
 
+@pytest.mark.parametrize("filter_kind", ["ins", "decoupled"])
 @pytest.mark.parametrize("name", ["level", "banked_turn", "acceleration", "pattern"])
-def test_pitch_roll_rms_within_2_deg(name):
-    traj, out = _fly(name)
+def test_pitch_roll_rms_within_2_deg(name, filter_kind):
+    traj, out = _fly(name, est_cfg=EstimatorConfig(filter=filter_kind))
     err = _att_err_deg(traj, out)
     rms = np.sqrt((err**2).mean(axis=0))
     assert np.all(rms <= 2.0), rms
@@ -85,3 +86,16 @@ def test_deterministic_and_output_shapes():
         assert v.shape == (3,) and np.all(np.isfinite(v))
     # height uncertainty larger than horizontal, as the GPS is
     assert o.position_std_m[2] > o.position_std_m[0]
+
+
+def test_ins_calibrates_ir_neutral_offsets():
+    # badly mounted thermopiles (2 deg std misalignment): the IR alone turns it into attitude error,
+    # the GPS/INS coupling sees the tilt through the velocity and learns the offsets
+    sensors = SensorsConfig(ir=InfraredConfig(neutral_std_rad=math.radians(2.0), sky_preset="overcast"))
+    traj, out_ins = _fly("pattern", seed=1, sensors=sensors)
+    _, out_dec = _fly("pattern", seed=1, sensors=sensors, est_cfg=EstimatorConfig(filter="decoupled"))
+    late = 60.0  # after a minute of flight
+    rms_ins = np.sqrt((_att_err_deg(traj, out_ins, late) ** 2).mean())
+    rms_dec = np.sqrt((_att_err_deg(traj, out_dec, late) ** 2).mean())
+    assert rms_ins < 1.0
+    assert rms_ins < 0.5 * rms_dec
