@@ -64,6 +64,7 @@ These agree with cv2.cornerHarris / cv2.cornerMinEigenVal on the float32 grey im
 from __future__ import annotations
 
 import math
+import threading
 from collections.abc import Sequence
 from functools import cached_property
 
@@ -149,6 +150,26 @@ _ENTROPY_LUT[: _L + 1] = _ENTROPY_TERM
 # The 12 offsets of one half of the 5x5 neighbourhood; the other half is their mirror image.
 _HALF_OFFSETS = [(dy, dx) for dy in range(0, 3) for dx in range(-2, 3) if dy > 0 or dx > 0]
 _CORNER_SCALE = float((1 << (SOBEL_KSIZE - 1)) * CORNER_BLOCK * 255) ** 2
+
+
+_SCRATCH = threading.local()
+
+
+def _scratch(tag: str, shape: tuple[int, ...], dtype=np.float64) -> np.ndarray:
+    """A reusable per-thread work array (never returned to callers).
+
+    Double-precision frames of 160x120 are above glibc's mmap threshold: allocated fresh, each costs ~40
+    page faults, which on this class of machine is more than the arithmetic. Internal temporaries reuse
+    these buffers instead. Each tag is used by one intermediate at a time within a frame.
+    """
+    pool = getattr(_SCRATCH, "pool", None)
+    if pool is None:
+        pool = _SCRATCH.pool = {}
+    key = (tag, shape, np.dtype(dtype).str)
+    buf = pool.get(key)
+    if buf is None:
+        buf = pool[key] = np.empty(shape, dtype)
+    return buf
 
 
 def feature_index(name: str) -> int:
@@ -276,14 +297,24 @@ class _Frame:
         """Window variance (double): the numerator 25 S2 - S1^2 <= 40640625 is exact in int32."""
         num = self.s2 * _L
         num -= self.s1 * self.s1
-        return num / float(_L * _L * 255 * 255)
+        return np.divide(num, float(_L * _L * 255 * 255), out=_scratch("var", num.shape))
 
     def third_moment(self) -> np.ndarray:
+        """(625 S3 - 75 S1 S2 + 2 S1^3) / (25^3 255^3): every partial result is an integer below 2^53, so
+        the double arithmetic is exact whatever the order."""
         y = self.y8.astype(np.int32)
         s3 = cv2.boxFilter(y * y * y, -1, (PATCH, PATCH), normalize=False, borderType=_BORDER)
-        s1 = self.s1.astype(np.float64)
-        num = (_L * _L) * s3.astype(np.float64) - (3 * _L) * s1 * self.s2.astype(np.float64) + 2.0 * s1**3
-        return (num / float(_L**3 * 255**3)).astype(np.float32)
+        shape = s3.shape
+        num = np.multiply(s3, float(_L * _L), out=_scratch("t.num", shape))
+        tmp = np.multiply(self.s1, self.s2, out=_scratch("t.tmp", shape), dtype=np.float64)
+        tmp *= 3 * _L
+        num -= tmp
+        np.multiply(self.s1, self.s1, out=tmp, dtype=np.float64)
+        tmp *= self.s1
+        tmp *= 2.0
+        num += tmp
+        num /= float(_L**3 * 255**3)
+        return num.astype(np.float32)
 
     @cached_property
     def bin_counts(self) -> list[np.ndarray]:
@@ -305,14 +336,18 @@ class _Frame:
         return total.astype(np.float32) / np.float32(_L * _L)
 
     def entropy(self) -> np.ndarray:
-        terms = [_lut(pair.reshape(self.h, 2 * self.w), _ENTROPY_LUT).reshape(self.h, self.w, 2)
-                 for pair in self.bin_counts]
+        h, w = self.h, self.w
+        acc = _scratch("e.acc", (h, w))
+        term = _scratch("e.term", (h, w, 2))
+        flat = term.reshape(h, 2 * w)
         # bins in order 0..9 (the summation order is part of the contract): low halves, then high halves
-        acc = terms[0][:, :, 0].copy()
-        for k in range(1, 5):
-            acc += terms[k][:, :, 0]
-        for k in range(5):
-            acc += terms[k][:, :, 1]
+        for half in (0, 1):
+            for k, pair in enumerate(self.bin_counts):
+                cv2.LUT(pair.reshape(h, 2 * w), _ENTROPY_LUT, dst=flat)
+                if half == 0 and k == 0:
+                    np.copyto(acc, term[:, :, 0])
+                else:
+                    acc += term[:, :, half]
         return acc.astype(np.float32)
 
     def texture_sum(self) -> np.ndarray:
@@ -377,11 +412,35 @@ class _Frame:
         ix = cv2.Sobel(self.y8, cv2.CV_16S, 1, 0, ksize=SOBEL_KSIZE, borderType=_BORDER).astype(np.int32)
         iy = cv2.Sobel(self.y8, cv2.CV_16S, 0, 1, ksize=SOBEL_KSIZE, borderType=_BORDER).astype(np.int32)
         k = (CORNER_BLOCK, CORNER_BLOCK)
-        sums = [
-            cv2.boxFilter(p, -1, k, normalize=False, borderType=_BORDER).astype(np.float64) / _CORNER_SCALE
-            for p in (ix * ix, ix * iy, iy * iy)
-        ]
+        sums = []
+        for tag, p in (("c.a", ix * ix), ("c.b", ix * iy), ("c.c", iy * iy)):
+            box = cv2.boxFilter(p, -1, k, normalize=False, borderType=_BORDER)  # exact int32 (< 9.4e6)
+            sums.append(np.divide(box, _CORNER_SCALE, out=_scratch(tag, box.shape)))
         return sums[0], sums[1], sums[2]
+
+    def harris(self) -> np.ndarray:
+        a, b, c = self.structure
+        t1 = np.multiply(a, c, out=_scratch("c.t1", a.shape))
+        t2 = np.multiply(b, b, out=_scratch("c.t2", a.shape))
+        t1 -= t2  # a*c - b*b
+        np.add(a, c, out=t2)
+        t3 = np.multiply(t2, HARRIS_K, out=_scratch("c.t3", a.shape))
+        t3 *= t2  # (k*(a+c))*(a+c)
+        t1 -= t3
+        return t1.astype(np.float32)
+
+    def shi_tomasi(self) -> np.ndarray:
+        a, b, c = self.structure
+        ah = np.multiply(a, 0.5, out=_scratch("c.t1", a.shape))
+        ch = np.multiply(c, 0.5, out=_scratch("c.t2", a.shape))
+        d = np.subtract(ah, ch, out=_scratch("c.t3", a.shape))
+        d *= d
+        bb = np.multiply(b, b, out=_scratch("c.t4", a.shape))
+        d += bb  # (ah - ch)^2 + b*b
+        np.sqrt(d, out=d)
+        ah += ch
+        ah -= d
+        return ah.astype(np.float32)
 
     # --- dispatch -------------------------------------------------------------------------------------
     def feature(self, fid: int) -> np.ndarray:
@@ -391,9 +450,12 @@ class _Frame:
         if fid == 10:
             return self.s1.astype(np.float32) / np.float32(_L * 255)
         if fid == 11:
-            return np.sqrt(self.var).astype(np.float32)
+            return np.sqrt(self.var, out=_scratch("tmp", self.var.shape)).astype(np.float32)
         if fid == 12:
-            return (1.0 - 1.0 / (1.0 + self.var)).astype(np.float32)
+            t = np.add(self.var, 1.0, out=_scratch("tmp", self.var.shape))
+            np.divide(1.0, t, out=t)
+            np.subtract(1.0, t, out=t)
+            return t.astype(np.float32)
         if fid == 13:
             return self.third_moment()
         if fid == 14:
@@ -423,12 +485,10 @@ class _Frame:
             return self.relative_illuminance(self.percentiles8[0])
         if fid == 26:
             return self.relative_illuminance(self.percentiles8[1])
-        if fid in (27, 28):
-            a, b, c = self.structure
-            if fid == 27:
-                return (a * c - b * b - HARRIS_K * (a + c) * (a + c)).astype(np.float32)
-            ah, ch = a * 0.5, c * 0.5
-            return ((ah + ch) - np.sqrt((ah - ch) * (ah - ch) + b * b)).astype(np.float32)
+        if fid == 27:
+            return self.harris()
+        if fid == 28:
+            return self.shi_tomasi()
         if fid == 29:
             half = np.float32(0.5)
             dcb = self.channel("cb") - half
