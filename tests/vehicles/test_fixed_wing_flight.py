@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from vehicle_helpers import DT, arr, fly
 
-from ssa_sim.errors import DivergedError
+from ssa_sim.errors import DivergedError, SimulationError
 from ssa_sim.vehicles import make_vehicle
 from ssa_sim.vehicles.state import NavCommand, VehicleState
 
@@ -140,3 +140,25 @@ def test_same_seed_same_trajectory():
         runs.append(np.array([np.r_[s.position_enu_m, s.velocity_enu_mps, s.roll_rad, s.pitch_rad, s.yaw_rad]
                               for s in states]))  # fmt: skip
     assert np.array_equal(runs[0], runs[1])
+
+
+def test_jsbsim_false_becomes_simulation_error(fw, monkeypatch):
+    fw.reset(level_start(50.0))
+    monkeypatch.setattr(fw.fdm, "_run", lambda: False)
+    with pytest.raises(SimulationError, match="run\\(\\) returned False"):
+        fw.step(NavCommand(np.array([0.0, 3000.0, 50.0]), 12.0), fw.state, DT)
+
+
+def test_flying_through_the_ground_plane_does_not_crash_jsbsim(fw):
+    """No contact points: ground contact is the loop's business; JSBSim just keeps flying below z = 0."""
+    fw.reset(fw.trimmed_state(np.array([0.0, 0.0, 5.0]), 0.0))
+    states = fly(fw, NavCommand(np.array([0.0, 3000.0, -40.0]), 12.0), 25.0)
+    assert states[-1].height_m < -20.0
+    assert np.all(np.isfinite(arr(states, "height_m")))
+
+
+def test_start_from_standstill_in_the_air_does_not_diverge(fw):
+    fw.reset(VehicleState(position_enu_m=np.array([0.0, 0.0, 100.0])))
+    states = fly(fw, NavCommand(np.array([0.0, 3000.0, 100.0]), 12.0), 30.0)
+    assert abs(states[-1].airspeed_mps - 12.0) < 0.5
+    assert arr(states, "height_m").min() > 60.0
