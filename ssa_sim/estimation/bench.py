@@ -116,11 +116,12 @@ def fly_pattern(kind: str, seed: int, settle_s: float = 5.0, vehicle_factory=Non
         for _ in range(int(round(leg.duration_s * hz))):
             if end_tick is not None and tick >= end_tick:
                 break
-            t0 = time.perf_counter()
+            # CPU time, not wall time: on a loaded machine the wall clock also counts time descheduled
+            t0 = time.process_time()
             meas = suite.step(tick, state)
-            t1 = time.perf_counter()
+            t1 = time.process_time()
             nav = est.step(meas)
-            t2 = time.perf_counter()
+            t2 = time.process_time()
             t_sens += t1 - t0
             t_est += t2 - t1
             if tick * dt >= settle_s:
@@ -132,8 +133,10 @@ def fly_pattern(kind: str, seed: int, settle_s: float = 5.0, vehicle_factory=Non
                 ))
             state = vehicle.step(cmd, nav, dt)
             tick += 1
-            if progress is not None:
-                progress.update(1)
+            if progress is not None and tick % 120 == 0:
+                progress.update(120)
+    if progress is not None:
+        progress.update(tick % 120)
     e = np.array(errs)
     att = np.degrees(e[:, :2])
     h = e[:, 5]

@@ -47,7 +47,8 @@ def _bench_estimator(args: argparse.Namespace) -> int:
     def med(name):
         return float(np.median([getattr(r, name) for r in results]))
 
-    print("(angles deg RMS of estimate - truth; heights m; per-tick cost in microseconds)")
+    print("(angles: deg RMS of estimate - truth; heights: m, estimate - truth; cost: CPU microseconds per "
+          "physics tick, including ~1 us of timer overhead)")
     print(f"height_error_mean_m {med('height_err_mean_m'):.3f}")
     print(f"height_error_std_m {med('height_err_std_m'):.3f}")
     print(f"height_error_rms_m {med('height_err_rms_m'):.3f}")

@@ -1,4 +1,15 @@
-"""The state estimator the autopilots fly on: attitude EKF + navigation KF, one step per physics tick."""
+"""The state estimator the autopilots fly on, one step per physics tick.
+
+Default (`EstimatorConfig.filter = "ins"`): one coupled GPS/INS EKF (ins.py) with attitude, gyro
+biases, IR contrast and IR neutral offsets, position and velocity. Option "decoupled": an attitude EKF
+(attitude.py: gyros + thermopiles + gated gravity) feeding a position/velocity KF (navigation.py).
+Both are filterpy filters, both handle the GPS latency with a buffer of their own past states, and both
+take the yaw from the GPS course above `course_min_speed_mps` (no magnetometer: in hover the yaw
+integrates the gyro and its reported std grows).
+
+Usage: est = Estimator(EstimatorConfig(), physics_hz); est.reset(initial_state_or_None);
+then every tick `nav = est.step(sensor_suite.step(tick, true_state))`.
+"""
 
 from __future__ import annotations
 
