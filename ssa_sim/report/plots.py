@@ -42,27 +42,28 @@ def plot_track(
     waypoints (M,2) x/y; stars: (M,) bool.
     """
     fig, ax = plt.subplots(figsize=(7.5, 6.5))
-    ax.set_facecolor("#3a3a3a")
+    ax.set_facecolor("#f7f7f4")
     if footprints:
         polys = [np.asarray(p, dtype=float)[:, :2] for p, _ in footprints]
         tops = np.array([h for _, h in footprints], dtype=float)
-        pc = PolyCollection(polys, array=tops, cmap="Greys", edgecolors="#bbbbbb", linewidths=0.4)
-        pc.set_clim(0.0, max(1.0, float(tops.max())) * 1.3)
+        pc = PolyCollection(polys, array=tops, cmap="Greys", edgecolors="#777777", linewidths=0.4)
+        top = max(1.0, float(tops.max()))
+        pc.set_clim(-0.25 * top, 1.15 * top)  # low buildings light grey, the tallest nearly black
         ax.add_collection(pc)
     x, y, z = traj["x_m"], traj["y_m"], traj["z_m"]
     if len(x) >= 2:
         pts = np.stack([x, y], axis=1)
         segs = np.stack([pts[:-1], pts[1:]], axis=1)
-        lc = LineCollection(segs, array=0.5 * (z[:-1] + z[1:]), cmap="viridis", linewidths=1.8)
+        lc = LineCollection(segs, array=0.5 * (z[:-1] + z[1:]), cmap="plasma", linewidths=2.6, zorder=3)
         ax.add_collection(lc)
-        fig.colorbar(lc, ax=ax, label="height (m)", shrink=0.8)
+        fig.colorbar(lc, ax=ax, label="height (m)", shrink=0.6)
     if waypoints is not None and len(waypoints):
         wp = np.asarray(waypoints, dtype=float)
-        ax.plot(wp[:, 0], wp[:, 1], "--", color="#6fa8ff", lw=0.8)
-        ax.scatter(wp[:, 0], wp[:, 1], marker="x", c="white", s=50, zorder=4, label="waypoint")
+        ax.plot(wp[:, 0], wp[:, 1], "--", color="#3060d0", lw=0.8, zorder=2)
+        ax.scatter(wp[:, 0], wp[:, 1], marker="x", c="black", s=60, zorder=4, label="waypoint")
         if stars is not None and np.any(stars):
             s = np.asarray(stars, dtype=bool)
-            ax.scatter(wp[s, 0], wp[s, 1], marker="*", facecolors="none", edgecolors="yellow", s=180,
+            ax.scatter(wp[s, 0], wp[s, 1], marker="*", facecolors="gold", edgecolors="black", s=200,
                        zorder=4, label="forced height")  # fmt: skip
     if crashes is not None and len(crashes):
         c = np.asarray(crashes, dtype=float)
@@ -73,13 +74,24 @@ def plot_track(
     allx = np.concatenate([x, waypoints[:, 0]]) if waypoints is not None and len(waypoints) else x
     ally = np.concatenate([y, waypoints[:, 1]]) if waypoints is not None and len(waypoints) else y
     if len(allx):
+        # Pad, and keep the window at least 0.45 as high as wide (and vice versa) so that a straight
+        # path still shows the obstacles around it, as in the paper's figures.
         pad = 40.0
-        ax.set_xlim(float(allx.min()) - pad, float(allx.max()) + pad)
-        ax.set_ylim(float(ally.min()) - pad, float(ally.max()) + pad)
+        x0, x1 = float(allx.min()) - pad, float(allx.max()) + pad
+        y0, y1 = float(ally.min()) - pad, float(ally.max()) + pad
+        w, h = x1 - x0, y1 - y0
+        if h < 0.45 * w:
+            yc, h = 0.5 * (y0 + y1), 0.45 * w
+            y0, y1 = yc - h / 2, yc + h / 2
+        elif w < 0.45 * h:
+            xc, w = 0.5 * (x0 + x1), 0.45 * h
+            x0, x1 = xc - w / 2, xc + w / 2
+        ax.set_xlim(x0, x1)
+        ax.set_ylim(y0, y1)
     ax.set_xlabel("east (m)")
     ax.set_ylabel("north (m)")
     ax.set_title(title)
-    ax.legend(loc="upper right", fontsize=8, facecolor="#dddddd")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=3, fontsize=8)
     fig.tight_layout()
     _save(fig, Path(path))
 

@@ -109,7 +109,8 @@ def test_mission_preset_filled_in(exp, tmp_path, monkeypatch):
     assert all(w.height_m == 250 for w in cfg2.mission.resolved_waypoints())
     # The resolved dict is self-contained: it loads again without the preset folder.
     d = experiment_to_dict(cfg2)
-    assert d["mission"]["waypoints"][2] == {"x_m": 50.0, "y_m": 50.0, "height_m": None, "label": ""}
+    assert d["mission"]["waypoints"][2] == {"x_m": 50.0, "y_m": 50.0, "height_m": None, "leg_height_m": None,
+                                            "label": ""}
 
 
 def test_resolved_dict_round_trips_and_hash_is_stable(exp, tmp_path):
