@@ -105,7 +105,7 @@ class FixedWing:
     def teleport(self, position_enu: np.ndarray) -> VehicleState:
         """Put the aircraft at `position_enu` after a crash: same heading, wings level, trimmed attitude.
 
-        The ground speed is kept, clipped to [v_min + 1, max trim-able] (a crashed aircraft's speed is
+        The ground speed is kept, clipped to [v_min + 1, 1.3 x trim speed] (a crashed aircraft's speed is
         not a sane start), along the current heading; autopilot integrators are cleared.
         """
         s = self.state
