@@ -99,3 +99,30 @@ def test_ins_calibrates_ir_neutral_offsets():
     rms_dec = np.sqrt((_att_err_deg(traj, out_dec, late) ** 2).mean())
     assert rms_ins < 1.0
     assert rms_ins < 0.5 * rms_dec
+
+
+def test_hover_keeps_attitude_and_reports_growing_yaw_uncertainty():
+    from ssa_sim.estimation.synthetic import helicopter_trajectory
+
+    traj = helicopter_trajectory(40.0, HZ, [(0, 0.0)], yaw_knots_deg=[(0, 45.0)])
+    suite = SensorSuite(SensorsConfig(), 2, HZ)
+    est = Estimator(EstimatorConfig(), HZ)
+    est.reset(traj[0])
+    out = [est.step(suite.step(k, s)) for k, s in enumerate(traj)]
+    assert np.sqrt((_att_err_deg(traj, out) ** 2).mean()) <= 1.0
+    # no GPS course in hover: the yaw std grows (gyro-only), and says so
+    assert out[-1].attitude_std_rad[2] > 2.0 * out[HZ * 2].attitude_std_rad[2]
+
+
+def test_bad_latency_is_a_config_error():
+    from ssa_sim.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="gps_latency_s"):
+        Estimator(EstimatorConfig(gps_latency_s=0.205), HZ)
+
+
+def test_bench_command_rejects_bad_repeats(capsys):
+    from ssa_sim.cli import main
+
+    assert main(["bench", "estimator", "--repeats", "0"]) == 2
+    assert "--repeats" in capsys.readouterr().err
