@@ -51,16 +51,19 @@ def _measure(plan, warm_plan, backend, n_workers: int, repeats: int, tmp: Path) 
     return {"startup_s": t_start, "warm_s": t_warm, "times": times, "median_s": statistics.median(times)}
 
 
-def bench_sweep(sweep_file: Path, *, runs: int, repeats: int, backend_name: str) -> int:
+def bench_sweep(sweep_file: Path, *, runs: int, repeats: int, backend_name: str, duration_s: float | None) -> int:
     backend = resolve_backend(backend_name)
     spec = load_sweep(sweep_file)
+    if duration_s is not None:  # longer runs: the per-run set-up and Dask's overhead matter less
+        spec = spec.model_copy(update={"set": {**spec.set, "duration_s": duration_s}})
     # The timed runs: the sweep's first cell with seeds 0..runs-1; warm-up runs use other seeds.
     timed = spec.model_copy(update={"seeds": list(range(runs))})
     warm = spec.model_copy(update={"seeds": [10_000, 10_001]})
     plan = expand(timed, sweep_file, backend)
     plan = type(plan)(plan.name, plan.source, plan.axes, plan.runs[:runs], plan.retries, plan.spec)
     warm_plan = expand(warm, sweep_file, backend)
-    print(f"bench sweep: {sweep_file.name}, {len(plan.runs)} runs x {repeats} repeats per cluster size")
+    print(f"bench sweep: {sweep_file.name}, {len(plan.runs)} runs x {repeats} repeats per cluster size"
+          + (f", duration_s={duration_s:g}" if duration_s is not None else ""))  # fmt: skip
     out = {}
     with tempfile.TemporaryDirectory(prefix="ssa_bench_sweep_") as tmp:
         for n in (1, 2):

@@ -69,7 +69,7 @@ def start_local(n_workers: int, *, allowed_failures: int = ALLOWED_FAILURES):
             threads_per_worker=1,
             processes=True,
             env=dict(WORKER_ENV),
-            dashboard_address=None,
+            dashboard_address=":0",  # any free port: its HTTP server always starts; never clash on 8787
             memory_limit=0,  # runs are small; a nanny killing a worker at a guessed limit helps no one
         )
     client = Client(cluster, set_as_default=False)

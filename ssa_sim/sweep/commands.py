@@ -47,6 +47,8 @@ def register_bench(bench_sub) -> None:
     )
     p.add_argument("--runs", type=int, default=4, help="runs per timed sweep (default 4)")
     p.add_argument("--repeats", type=int, default=3, help="timed sweeps per cluster; the median counts")
+    p.add_argument("--duration", type=float, default=20.0, metavar="S",
+                   help="simulated seconds per run (default 20)")  # fmt: skip
     p.add_argument("--sweep-file", type=Path, default=DEFAULT_SMOKE, help=argparse.SUPPRESS)
     p.add_argument("--backend", default=DEFAULT_BACKEND, help=argparse.SUPPRESS)
     p.set_defaults(func=_bench)
@@ -108,4 +110,9 @@ def _bench(args) -> int:
     from ssa_sim.sweep.bench import bench_sweep
 
     _quiet_dask(args.verbose)
-    return bench_sweep(args.sweep_file, runs=args.runs, repeats=args.repeats, backend_name=args.backend)
+    if args.runs < 2 or args.repeats < 1 or not args.duration > 0:
+        from ssa_sim.errors import InputError
+
+        raise InputError("bench sweep", None, "need --runs >= 2, --repeats >= 1 and --duration > 0")
+    return bench_sweep(args.sweep_file, runs=args.runs, repeats=args.repeats, backend_name=args.backend,
+                       duration_s=args.duration)  # fmt: skip

@@ -4,8 +4,9 @@
   run); `resume=True` skips complete runs, so an interrupted sweep only runs what is missing.
 - A run that raises is caught on the worker: its folder gets error.txt (traceback) and config.yaml
   instead, the manifest lists it under `failures`, and the sweep goes on.
-- A run whose worker process dies is resubmitted by the scheduler (up to `allowed-failures` deaths,
-  see cluster.py); after that it is recorded as failed like a run that raised.
+- A run whose worker process dies is rescheduled by the Dask scheduler (up to `allowed-failures`
+  deaths, see cluster.py); after that (KilledWorker) the sweep resubmits it up to `retries` times
+  (sweep file), and only then records it as failed like a run that raised.
 - DIR/manifest.json lists every run with its status; it is rewritten atomically as the sweep goes.
 """
 
@@ -62,13 +63,13 @@ def _write_failure(folder: Path, error_text: str, cfg_dict: dict | None) -> None
 def execute_run(run_fn, cfg: Any, folder: str, cfg_dict: dict | None) -> dict:
     """The Dask task (runs on a worker): one run into `folder`; never raises for a failing run.
 
-    Returns {"status": "ok"|"failed", "summary"|"error", "pid", "host", "elapsed_s"}.
+    Returns {"status": "ok"|"failed", "summary"|"error", "pid", "host", "elapsed_s"[, "cpu_s"]}.
     """
     out = Path(folder)
     if out.exists() and read_summary(out) is None:
         shutil.rmtree(out)  # an earlier failure or a half-finished foreign folder: start clean
     info = {"pid": os.getpid(), "host": socket.gethostname()}
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     try:
         summary = run_fn(cfg, out, video=False, progress=False)
         if read_summary(out) is None:
@@ -78,7 +79,9 @@ def execute_run(run_fn, cfg: Any, folder: str, cfg_dict: dict | None) -> dict:
         _write_failure(out, text, cfg_dict)
         line = f"{type(exc).__name__}: {exc}".splitlines()[0]
         return {"status": "failed", "error": line, "elapsed_s": time.perf_counter() - t0, **info}
-    return {"status": "ok", "summary": summary, "elapsed_s": time.perf_counter() - t0, **info}
+    # cpu_s / elapsed_s near 1: the run had its core; well below 1: it waited for a busy machine.
+    cpu = time.process_time() - c0
+    return {"status": "ok", "summary": summary, "elapsed_s": time.perf_counter() - t0, "cpu_s": cpu, **info}
 
 
 @dataclass
@@ -158,27 +161,43 @@ def run_plan(
     write_manifest(out_dir, plan, records)
 
     token = uuid.uuid4().hex[:8]
-    futures = {}
-    for i in todo:
+    futures: dict = {}
+    tries = dict.fromkeys(todo, 0)
+
+    def submit(i: int):
         run = plan.runs[i]
         fut = client.submit(
             execute_run, backend.run, run.cfg, str(run_dir(out_dir, run)), backend.to_dict(run.cfg),
-            key=f"ssa-run-{run.dir_name}-{token}", pure=False, retries=plan.retries,
-        )
+            key=f"ssa-run-{run.dir_name}-{token}-{tries[i]}", pure=False,
+        )  # fmt: skip
         futures[fut] = i
+        return fut
+
+    for i in todo:
+        submit(i)
     bar = tqdm(total=len(todo), unit="run", desc=f"sweep {plan.name}", disable=not progress, dynamic_ncols=True)
     n_failed = 0
     try:
-        for fut in as_completed(list(futures), loop=client.loop):
+        ac = as_completed(list(futures), loop=client.loop)
+        for fut in ac:
             i = futures[fut]
             rec = records[i]
             try:
                 res = fut.result()
-            except Exception as exc:  # the task itself could not finish: e.g. its worker died too often
+            except Exception as exc:  # the task itself did not finish: its workers died (KilledWorker)...
                 line = f"{type(exc).__name__}: {exc}".splitlines()[0]
+                fut.release()
+                # Dask's own `retries=` does not cover dead workers (only exceptions a task raises), and
+                # a worker's death also counts against the runs queued behind it: resubmit, fresh count.
+                if tries[i] < plan.retries:
+                    tries[i] += 1
+                    log.warning("run %s: %s; resubmitting (%d/%d)", rec["name"], line, tries[i], plan.retries)
+                    ac.add(submit(i))
+                    continue
                 _write_failure(run_dir(out_dir, plan.runs[i]), line + "\n", backend.to_dict(plan.runs[i].cfg))
                 res = {"status": "failed", "error": line}
             rec.update(res)
+            rec["resubmissions"] = tries[i]
             if rec["status"] == "failed":
                 n_failed += 1
                 log.warning("run %s failed: %s", rec["name"], rec.get("error"))

@@ -51,7 +51,9 @@ class SweepSpec(StrictModel):
     set: dict[str, Any] = Field(default_factory=dict)
     grid: dict[str, list[Any] | dict[str, dict[str, Any] | None]] = Field(default_factory=dict)
     exclude: list[dict[str, Any]] = Field(default_factory=list)
-    retries: int = Field(default=2, ge=0, description="resubmissions of a run whose task errored outside the run")
+    # Resubmissions of a run whose task died with its workers (Dask's KilledWorker), not of a run
+    # that raised: that one is a result (recorded as failed) and would fail again.
+    retries: int = Field(default=1, ge=0)
 
     @model_validator(mode="after")
     def _check(self) -> SweepSpec:

@@ -2,7 +2,7 @@
 
 It mimics the contract of ssa_sim.sim (load with "dotted.key=value" overrides, config hash, a run that
 writes summary.json and trajectory.csv atomically) without rendering or flying anything. Its knobs let
-tests make a run slow (`sleep_s`), fail (`fail`), or log each attempt with its process id (`log_dir`).
+tests make a run slow (`sleep_s`), fail (`fail`), kill its worker (`die`), or log each attempt with its process id (`log_dir`).
 It lives in the package, not in tests/, because Dask worker processes must import it.
 """
 
@@ -11,6 +11,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import signal
 import time
 from collections.abc import Sequence
 from pathlib import Path
@@ -40,6 +41,7 @@ class ToyExperiment(StrictModel):
     duration_s: float = Field(default=10.0, gt=0)
     sleep_s: float = Field(default=0.0, ge=0)
     fail: bool = False
+    die: bool = False  # kill the worker process mid-run (SIGKILL), every attempt
     log_dir: str | None = None
     ssa: ToySSA = Field(default_factory=ToySSA)
 
@@ -84,6 +86,8 @@ def toy_run(cfg: ToyExperiment, out_dir: Path, *, video: bool = False, progress:
         time.sleep(cfg.sleep_s)
     if cfg.fail:
         raise RuntimeError("toy run asked to fail")
+    if cfg.die:
+        os.kill(os.getpid(), signal.SIGKILL)
     rng = child_rng(cfg.seed, "toy.height")
     t = np.arange(0.0, cfg.duration_s, 0.1)
     climb = 20.0 if cfg.use_state else 60.0

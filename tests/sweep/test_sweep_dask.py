@@ -148,3 +148,36 @@ def test_interrupted_sweep_resumed_runs_only_what_was_missing(toy_files, tmp_pat
     new = _attempts(log_dir)[attempts_before:]
     assert len(new) == 10 - len(done_before)
     assert {h for h, _ in new} == {name.rsplit("_", 1)[1] for name in resumed}
+
+
+def test_a_run_that_keeps_killing_its_worker_is_recorded_failed_not_hung(toy_files, tmp_path):
+    from ssa_sim.sweep.cluster import WorkerSetup, start_local
+
+    log_dir = tmp_path / "log"
+    log_dir.mkdir()
+    path = toy_files(f"""
+        base: base.yaml
+        seeds: [0, 1]
+        retries: 1
+        set: {{log_dir: "{log_dir}"}}
+        grid:
+          mode: {{good: {{}}, poison: {{die: true}}}}
+    """)
+    plan = load_plan(path, TOY_BACKEND)
+    cluster, client = start_local(2, allowed_failures=1)  # give up after the second death
+    try:
+        client.register_plugin(WorkerSetup(None))
+        res = run_plan(plan, tmp_path / "out", client, TOY_BACKEND, progress=False)
+    finally:
+        client.close()
+        cluster.close()
+    assert res.counts == {"ok": 2, "skipped": 0, "failed": 2}
+    poison = {r.config_hash[:12] for r in plan.runs if r.cell == "poison"}
+    tries = [h for h, _ in _attempts(log_dir) if h in poison]
+    # Each poison run: 2 worker deaths (allowed_failures=1; a death also counts against the runs queued
+    # on that worker, so a run may have started fewer times) -> KilledWorker -> resubmitted once -> again.
+    assert sorted(set(tries)) == sorted(poison) and all(1 <= tries.count(h) <= 4 for h in poison)
+    assert [r["resubmissions"] for r in res.records if r["cell"] == "poison"] == [1, 1]
+    for f in res.failures:
+        assert "KilledWorker" in f["error"]
+        assert "KilledWorker" in (tmp_path / "out" / f["dir"] / "error.txt").read_text()
