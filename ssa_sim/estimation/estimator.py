@@ -68,15 +68,19 @@ class Estimator:
         self.gravity_updates = 0
         self.reset(None)
 
-    def reset(self, initial: VehicleState | None = None) -> None:
+    def reset(self, initial: VehicleState | None = None, keep_calibration: bool = False) -> None:
         """Start from a known state (e.g. on the runway / in hover before take-off) or from nothing:
-        level attitude, unknown yaw (first GPS course), position from the first GPS fix."""
+        level attitude, unknown yaw (first GPS course), position from the first GPS fix.
+
+        keep_calibration (ins filter): keep the learnt gyro biases, IR contrast and IR neutral offsets,
+        as after a respawn of the same airframe mid-run.
+        """
         if self.ins is not None:
             if initial is None:
-                self.ins.reset(0.0, 0.0, None, None, None)
+                self.ins.reset(0.0, 0.0, None, None, None, keep_calibration)
             else:
                 self.ins.reset(initial.roll_rad, initial.pitch_rad, initial.yaw_rad, initial.position_enu_m,
-                               initial.velocity_enu_mps)
+                               initial.velocity_enu_mps, keep_calibration)
         if initial is None:
             self.att.reset(0.0, 0.0, None, None)
             self.nav.reset(None, None)

@@ -106,8 +106,12 @@ class InsFilter:
 
     # ---- life cycle ----------------------------------------------------------------------------
     def reset(self, roll: float, pitch: float, yaw: float | None, position: np.ndarray | None,
-              velocity: np.ndarray | None) -> None:
+              velocity: np.ndarray | None, keep_calibration: bool = False) -> None:
+        """Start at the given attitude/position/velocity (None = unknown). keep_calibration keeps the
+        learnt gyro biases, IR contrast and IR offsets with their covariance (e.g. a respawn)."""
         cfg = self.cfg
+        old_x, old_p = self.ekf.x.copy(), self.ekf.P.copy()
+        keep = keep_calibration and getattr(self, "contrast_initialised", False)
         x = np.zeros(NX)
         x[ROLL], x[PITCH] = roll, pitch
         x[YAW] = yaw if yaw is not None else 0.0
@@ -124,9 +128,14 @@ class InsFilter:
             x[POS:POS + 3] = position
         if velocity is not None:
             x[VEL:VEL + 3] = velocity
+        P = np.diag(p)
+        if keep:
+            cal = slice(BP, OFF_P + 1)
+            x[cal] = old_x[cal]
+            P[cal, cal] = old_p[cal, cal]
         self.ekf.x = x
-        self.ekf.P = np.diag(p)
-        self.contrast_initialised = False
+        self.ekf.P = P
+        self.contrast_initialised = keep
         self.yaw_initialised = yaw is not None
         self.nav_initialised = position is not None
         self._tick = 0

@@ -126,3 +126,20 @@ def test_bench_command_rejects_bad_repeats(capsys):
 
     assert main(["bench", "estimator", "--repeats", "0"]) == 2
     assert "--repeats" in capsys.readouterr().err
+
+
+def test_reset_can_keep_the_learnt_calibration():
+    sensors = SensorsConfig(ir=InfraredConfig(neutral_std_rad=math.radians(2.0)))
+    traj = scenario("pattern", HZ)
+    suite = SensorSuite(sensors, 1, HZ)
+    est = Estimator(EstimatorConfig(), HZ)
+    est.reset(traj[0])
+    half = len(traj) // 2
+    for k in range(half):
+        est.step(suite.step(k, traj[k]))
+    learnt = est.ins.ekf.x[7:9].copy()
+    assert np.all(np.abs(learnt) > 0.0)
+    est.reset(traj[half], keep_calibration=True)
+    np.testing.assert_array_equal(est.ins.ekf.x[7:9], learnt)
+    est.reset(traj[half])
+    assert np.all(est.ins.ekf.x[7:9] == 0.0)
