@@ -230,17 +230,23 @@ class _Frame:
 
     @cached_property
     def hsv(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(H, S, V) float32 in [0, 1), [0, 1], [0, 1] (recipe in the module docstring)."""
+        """(H, S, V) float32 in [0, 1), [0, 1], [0, 1] (recipe in the module docstring).
+
+        Integer numerators in int16 with OpenCV's masked copies (much cheaper than np.where here).
+        """
         r8, g8, b8 = self.rgb8
+        s16 = cv2.CV_16S
         v8 = cv2.max(cv2.max(r8, g8), b8)
         d8 = cv2.subtract(v8, cv2.min(cv2.min(r8, g8), b8))
-        r, g, b, d = (c.astype(np.int16) for c in (r8, g8, b8, d8))
-        # Apply the cases in reverse priority so that the red-max case wins ties, then green, as OpenCV.
-        num = 4 * d + (r - g)  # blue is the maximum
-        num = np.where(v8 == g8, 2 * d + (b - r), num)
-        gb = g - b
-        num = np.where(v8 == r8, np.where(gb < 0, gb + 6 * d, gb), num)
-        den = (6 * d).astype(np.float32)
+        d = d8.astype(np.int16)
+        num = cv2.add(cv2.subtract(r8, g8, dtype=s16), d * 4)  # blue is the maximum: 4d + (r - g)
+        # Overwrite in priority order green, then red, so that red wins ties (as OpenCV).
+        cv2.copyTo(cv2.add(cv2.subtract(b8, r8, dtype=s16), d * 2), cv2.compare(v8, g8, cv2.CMP_EQ), num)
+        nr = cv2.subtract(g8, b8, dtype=s16)  # red is the maximum: g - b, wrapped to [0, 6d)
+        d6 = d * 6
+        cv2.copyTo(cv2.add(nr, d6), cv2.compare(nr, 0, cv2.CMP_LT), nr)
+        cv2.copyTo(nr, cv2.compare(v8, r8, cv2.CMP_EQ), num)
+        den = d6.astype(np.float32)
         den[d8 == 0] = 1.0  # num is 0 there: H = 0
         hue = num.astype(np.float32) / den
         vv = v8.astype(np.float32)
