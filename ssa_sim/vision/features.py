@@ -569,8 +569,10 @@ def entropy_term(count: int) -> float:
 def _benchmark(argv: Sequence[str] | None = None) -> int:
     """`python -m ssa_sim.vision.features [--size WxH] [--repeats N]`: per-frame feature timings.
 
-    Prints the median (over repeats) time per frame of: the paper's BF-tree features, the BF candidate set,
-    all 34, and each feature alone; ends with one line `bf_features_us <value>`.
+    Prints, per frame, the median and minimum wall time over repeats and the median CPU time of the
+    process (all threads), for: the paper's BF-tree features, the BF candidate set, all 34, and each
+    feature alone; ends with one line `bf_features_us <median wall time>`. Pin it to one core
+    (`taskset -c 0`); on a loaded machine the CPU time is the steadier figure.
     """
     import argparse
     import time
@@ -584,15 +586,16 @@ def _benchmark(argv: Sequence[str] | None = None) -> int:
     rng = np.random.default_rng(0)
     img = cv2.GaussianBlur(rng.integers(0, 256, (h, w, 3), dtype=np.uint8), (7, 7), 2.0)
 
-    def per_frame_us(fn, frames: int) -> float:
+    def per_frame_us(fn, frames: int) -> tuple[float, float, float]:
         fn()
-        times = []
+        wall, cpu = [], []
         for _ in range(args.repeats):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             for _ in range(frames):
                 fn()
-            times.append((time.perf_counter() - t0) / frames * 1e6)
-        return float(np.median(times))
+            wall.append((time.perf_counter() - t0) / frames * 1e6)
+            cpu.append((time.process_time() - c0) / frames * 1e6)
+        return float(np.median(wall)), float(np.min(wall)), float(np.median(cpu))
 
     paper_bf = [feature_index(n) for n in ("fd_ycbcr", "fd_cbcr", "patch_texture", "cr", "i1")]
     buf = np.empty((h, w, len(paper_bf)), np.float32)
@@ -603,15 +606,16 @@ def _benchmark(argv: Sequence[str] | None = None) -> int:
         ("BF candidates 7-16,18-21,25-29,33-34 (planes)", lambda: feature_planes(img, BF_FEATURES), args.frames // 5),
         ("all 34 (planes)", lambda: feature_planes(img, ALL_FEATURES), args.frames // 5),
     ]
-    print(f"feature timings per {w}x{h} frame (median of {args.repeats} repeats), microseconds:")
+    print(f"feature timings per {w}x{h} frame over {args.repeats} repeats, microseconds:")
+    print(f"  {'':50s} {'wall med':>9s} {'wall min':>9s} {'cpu med':>9s}")
     results = {}
     for label, fn, frames in rows:
-        results[label] = per_frame_us(fn, max(frames, 1))
-        print(f"  {label:50s} {results[label]:9.1f}")
+        results[label] = r = per_frame_us(fn, max(frames, 1))
+        print(f"  {label:50s} {r[0]:9.1f} {r[1]:9.1f} {r[2]:9.1f}")
     for fid in ALL_FEATURES:
-        us = per_frame_us(lambda fid=fid: feature_planes(img, [fid]), max(args.frames // 5, 1))
-        print(f"  {fid:2d} {FEATURE_NAMES[fid]:47s} {us:9.1f}")
-    print(f"bf_features_us {results['paper BF-tree set (planes)']:.1f}")
+        r = per_frame_us(lambda fid=fid: feature_planes(img, [fid]), max(args.frames // 5, 1))
+        print(f"  {fid:2d} {FEATURE_NAMES[fid]:47s} {r[0]:9.1f} {r[1]:9.1f} {r[2]:9.1f}")
+    print(f"bf_features_us {results['paper BF-tree set (planes)'][0]:.1f}")
     return 0
 
 
