@@ -165,10 +165,9 @@ def _scratch(tag: str, shape: tuple[int, ...], dtype=np.float64) -> np.ndarray:
     pool = getattr(_SCRATCH, "pool", None)
     if pool is None:
         pool = _SCRATCH.pool = {}
-    key = (tag, shape, np.dtype(dtype).str)
-    buf = pool.get(key)
-    if buf is None:
-        buf = pool[key] = np.empty(shape, dtype)
+    buf = pool.get(tag)
+    if buf is None or buf.shape != shape or buf.dtype != dtype:
+        buf = pool[tag] = np.empty(shape, dtype)  # one buffer per tag: memory stays bounded
     return buf
 
 
