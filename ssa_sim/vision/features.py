@@ -63,7 +63,6 @@ These agree with cv2.cornerHarris / cv2.cornerMinEigenVal on the float32 grey im
 
 from __future__ import annotations
 
-import math
 import threading
 from collections.abc import Sequence
 from functools import cached_property
@@ -266,9 +265,7 @@ class _Frame:
             return self.rgb8["rgb".index(name)]
         if name in ("y", "cb", "cr"):
             return self.ycc8[("y", "cb", "cr").index(name)]
-        if name == "v":
-            return None  # V = TAB[max], but it is cheaper to reuse the hsv tuple
-        return None
+        return None  # h, s, v come from the hsv tuple
 
     def fisher(self, name: str) -> np.ndarray:
         chans, weights, bias = FISHER_WEIGHTS[name]
@@ -560,9 +557,11 @@ def hsv_float(rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def entropy_term(count: int) -> float:
-    """h[c] = -(c/25) ln(c/25), the per-bin entropy term (exposed for ports and tests)."""
-    p = count / float(_L)
-    return 0.0 if count == 0 else -p * math.log(p)
+    """h[c] = -(c/25) ln(c/25) (0 for c = 0), c = 0..25: the exact double the code uses (the table
+    _ENTROPY_TERM, computed with numpy's log); ports should embed these values rather than call log."""
+    if not 0 <= count <= _L:
+        raise ValueError(f"count must be in 0..{_L}, got {count}")
+    return float(_ENTROPY_TERM[count])
 
 
 def _benchmark(argv: Sequence[str] | None = None) -> int:
