@@ -29,6 +29,9 @@ def register(sub) -> None:
                    help="seconds to wait for --scheduler (default 10)")  # fmt: skip
     p.add_argument("--out", type=Path, default=None, help="output folder (default results/sweeps/<name>)")
     p.add_argument("--resume", action="store_true", help="skip runs already complete in the output folder")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a field in every run (after the sweep's own `set`), e.g. duration_s=60")  # fmt: skip
+    p.add_argument("--seeds", default=None, metavar="LIST", help="replace the sweep's seeds, e.g. 0,1,2")
     p.add_argument("--dry-run", action="store_true", help="list the runs and exit")
     p.add_argument("--no-plots", action="store_true", help="tables only")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -62,13 +65,42 @@ def _quiet_dask(verbose: bool) -> None:
         logging.getLogger("distributed").setLevel(logging.WARNING)
 
 
+def _with_cli_overrides(spec, args):
+    """The sweep spec with --set (merged into `set`) and --seeds (replacing `seeds`) applied."""
+    import yaml
+
+    from ssa_sim.errors import InputError
+
+    update = {}
+    if args.overrides:
+        extra = {}
+        for item in args.overrides:
+            key, sep, text = item.partition("=")
+            if not sep or not key.strip():
+                raise InputError("--set", item, "expected KEY=VALUE")
+            try:
+                extra[key.strip()] = yaml.safe_load(text)
+            except yaml.YAMLError:
+                raise InputError("--set", key, f"cannot parse value {text!r}") from None
+        update["set"] = {**spec.set, **extra}
+    if args.seeds is not None:
+        try:
+            update["seeds"] = [int(x) for x in args.seeds.split(",") if x.strip()]
+        except ValueError:
+            raise InputError("--seeds", None, f"expected a comma-separated list of integers, got {args.seeds!r}") from None
+        if not update["seeds"] or len(set(update["seeds"])) != len(update["seeds"]):
+            raise InputError("--seeds", None, "empty grid: no seeds, or seeds repeat")
+    return spec.model_copy(update=update) if update else spec
+
+
 def _sweep(args) -> int:
     from ssa_sim.errors import InputError
     from ssa_sim.sweep.aggregate import aggregate
     from ssa_sim.sweep.backend import resolve_backend
     from ssa_sim.sweep.cluster import WorkerSetup, check_address, connect, start_local
     from ssa_sim.sweep.execute import run_plan
-    from ssa_sim.sweep.plan import load_plan
+    from ssa_sim.sweep.plan import expand
+    from ssa_sim.sweep.spec import load_sweep
 
     if args.scheduler:
         check_address(args.scheduler)  # a typo fails before the (slower) expansion
@@ -76,8 +108,10 @@ def _sweep(args) -> int:
         raise InputError("--workers", None, f"need at least one worker (got {args.workers})")
     _quiet_dask(args.verbose)
     backend = resolve_backend(args.backend)
-    plan = load_plan(args.sweep_file, backend)
-    out = args.out or Path("results") / "sweeps" / plan.name
+    spec = _with_cli_overrides(load_sweep(args.sweep_file), args)
+    plan = expand(spec, args.sweep_file, backend)
+    # Absolute: workers (possibly on other hosts, sharing the file system) write the run folders.
+    out = (args.out or Path("results") / "sweeps" / plan.name).resolve()
     print(f"sweep {plan.name}: {len(plan.cells())} cells, {len(plan.runs)} runs -> {out}")
     if args.dry_run:
         for r in plan.runs:

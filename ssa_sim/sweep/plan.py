@@ -118,9 +118,22 @@ def expand(spec: SweepSpec, source: str | Path, backend: Backend) -> SweepPlan:
     common = override_strings(spec.set)
     _try_load(backend, default_base, common, source, "set")
 
-    axes = list(spec.grid)
+    # Listed cells (or one empty cell): (levels, base or None, overrides), each checked on its own.
+    listed: list[tuple[dict[str, str], Path | None, dict[str, Any]]] = []
+    for k, c in enumerate(spec.cells):
+        base = None
+        if c.base is not None:
+            base = resolve_path(source, c.base)
+            if not base.is_file():
+                raise ConfigError(source, f"cells[{k}].base", f"experiment not found: {base}")
+        _try_load(backend, base or default_base, common + override_strings(c.set), source, f"cells[{k}]")
+        listed.append((dict(c.levels), base, dict(c.set)))
+    if not listed:
+        listed.append(({}, None, {}))
+
+    axes = spec.cell_axes() + list(spec.grid)
     per_axis = []
-    for axis in axes:
+    for axis in spec.grid:
         try:
             levels = _axis_levels(axis, spec.grid[axis])
         except ConfigError as exc:
@@ -139,22 +152,13 @@ def expand(spec: SweepSpec, source: str | Path, backend: Backend) -> SweepPlan:
 
     seeds = spec.seed_values()
     runs: list[RunSpec] = []
-    for combo in itertools.product(*per_axis):
-        levels = {axis: name for axis, (name, _, _) in zip(axes, combo, strict=True)}
-        if _excluded(levels, spec.exclude):
-            continue
-        bases = [b for _, b, _ in combo if b is not None]
-        if len({str(b) for b in bases}) > 1:
-            raise ConfigError(source, "grid", f"cell {levels} names several base experiments: {bases}")
-        base = bases[0] if bases else default_base
-        ov = list(common)
-        for _, _, o in combo:
-            ov += override_strings(o)
+    for levels, base, ov in _cells(listed, per_axis, spec, source, default_base, common):
         cell = "-".join(safe_name(n) for n in levels.values()) or safe_name(spec.name or source.stem)
         for seed in seeds:
             overrides = tuple(ov + [f"{spec.seed_key}={seed}"])
             where = f"cell {cell}, seed {seed}"
             cfg = _try_load(backend, base, overrides, source, where)
+            _check_labels(levels, backend.to_dict(cfg), source, cell)
             runs.append(RunSpec(cell, levels, seed, base, overrides, cfg, backend.config_hash(cfg)))
     if not runs:
         raise ConfigError(source, "exclude", "empty grid: every cell is excluded")
@@ -165,6 +169,34 @@ def expand(spec: SweepSpec, source: str | Path, backend: Backend) -> SweepPlan:
     log.debug("sweep %s: %d cells x %d seeds = %d runs", spec.name or source.stem, len(runs) // len(seeds),
              len(seeds), len(runs))
     return SweepPlan(spec.name or source.stem, source, tuple(axes), tuple(runs), spec.retries, spec)
+
+
+def _check_labels(levels: dict[str, str], cfg: dict, source: Path, cell: str) -> None:
+    """A level named after a config field (vehicle, condition, sky...) must agree with the resolved
+    experiment, so a table row can never be labelled with a setting the runs did not have."""
+    for axis, name in levels.items():
+        value = cfg.get(axis)
+        if isinstance(value, dict):
+            value = value.get("kind")
+        if isinstance(value, str) and value != name:
+            raise ConfigError(source, f"cell {cell}", f"labelled {axis}={name} but the experiment has {axis}: {value}")
+
+
+def _cells(listed, per_axis, spec: SweepSpec, source: Path, default_base: Path, common: list[str]):
+    """(levels, base, overrides) of every cell not excluded: listed cells x the grid's product."""
+    for cell_levels, cell_base, cell_ov in listed:
+        for combo in itertools.product(*per_axis):
+            levels = dict(cell_levels)
+            levels.update({axis: name for axis, (name, _, _) in zip(spec.grid, combo, strict=True)})
+            if _excluded(levels, spec.exclude):
+                continue
+            bases = [b for b in [cell_base, *(b for _, b, _ in combo)] if b is not None]
+            if len({str(b) for b in bases}) > 1:
+                raise ConfigError(source, "grid", f"cell {levels} names several base experiments: {bases}")
+            ov = common + override_strings(cell_ov)
+            for _, _, o in combo:
+                ov += override_strings(o)
+            yield levels, (bases[0] if bases else default_base), ov
 
 
 def load_plan(path: str | Path, backend: Backend) -> SweepPlan:

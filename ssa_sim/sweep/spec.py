@@ -14,6 +14,14 @@ A sweep file looks like::
     exclude:                           # cells to leave out (partial matches on level names)
       - {vehicle: fixed_wing, ssa.tau_b: "0.1"}
 
+When the cells are not a cross product (the paper's table: the fixed wing only without state, one
+experiment file per cell), list them under `cells:`; each names its levels, and optionally its own base
+file and overrides. The grid axes, if any, are crossed with every listed cell::
+
+    cells:
+      - {levels: {vehicle: helicopter, path: simple}, base: ../simple_path.yaml}
+      - {levels: {vehicle: fixed_wing, path: simple}, base: ../simple_path_fixed_wing.yaml, set: {...}}
+
 Every run is `load_experiment(base, overrides)` with overrides "dotted.key=value"; the seed is one more
 override (`seed_key`, default `seed`). A cell is a grid point; its runs differ only in the seed.
 """
@@ -41,6 +49,14 @@ class SeedRange(StrictModel):
         return list(range(self.start, self.start + self.count))
 
 
+class CellSpec(StrictModel):
+    """One explicitly listed cell: its level names, and optionally its base experiment and overrides."""
+
+    levels: dict[str, str]
+    base: str | None = None
+    set: dict[str, Any] = Field(default_factory=dict)
+
+
 class SweepSpec(StrictModel):
     """A parsed sweep file (paths still relative to the file; see `resolve_path`)."""
 
@@ -49,6 +65,7 @@ class SweepSpec(StrictModel):
     seeds: list[int] | SeedRange = Field(default_factory=lambda: [0])
     seed_key: str = "seed"
     set: dict[str, Any] = Field(default_factory=dict)
+    cells: list[CellSpec] = Field(default_factory=list)
     grid: dict[str, list[Any] | dict[str, dict[str, Any] | None]] = Field(default_factory=dict)
     exclude: list[dict[str, Any]] = Field(default_factory=list)
     # Resubmissions of a run whose task died with its workers (Dask's KilledWorker), not of a run
@@ -57,11 +74,21 @@ class SweepSpec(StrictModel):
 
     @model_validator(mode="after")
     def _check(self) -> SweepSpec:
+        cell_axes = self.cell_axes()
+        for c in self.cells:
+            if list(c.levels) != cell_axes:
+                raise ValueError(f"every cell must name the same axes in the same order ({cell_axes}), got {list(c.levels)}")
+        for axis in cell_axes:
+            if axis in self.grid:
+                raise ValueError(f"axis {axis!r} is both in cells and in the grid")
         for key in self.exclude:
             for axis in key:
-                if axis not in self.grid:
+                if axis not in self.grid and axis not in cell_axes:
                     raise ValueError(f"exclude names axis {axis!r}, which is not in the grid")
         return self
+
+    def cell_axes(self) -> list[str]:
+        return list(self.cells[0].levels) if self.cells else []
 
     def seed_values(self) -> list[int]:
         return self.seeds.values() if isinstance(self.seeds, SeedRange) else list(self.seeds)

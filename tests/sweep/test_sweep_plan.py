@@ -109,3 +109,65 @@ def test_cli_malformed_sweep_exit_2_one_line_nothing_run(toy_files, tmp_path, sw
     assert len(err) == 1 and err[0].startswith("error: ") and needle in err[0], res.stderr
     assert "Traceback" not in res.stderr
     assert not out.exists()  # nothing ran, nothing written
+
+
+def test_listed_cells_with_their_own_base_are_crossed_with_the_grid(toy_files, tmp_path):
+    (tmp_path / "fw.yaml").write_text("name: fw\nvehicle: fixed_wing\nuse_state: false\n")
+    path = toy_files("""
+        base: base.yaml
+        seeds: [0]
+        cells:
+          - {levels: {vehicle: helicopter, condition: with_state}}
+          - {levels: {vehicle: fixed_wing, condition: no_state}, base: fw.yaml, set: {sleep_s: 0.01}}
+        grid:
+          ssa.tau_b: [0.1, 0.2]
+        exclude:
+          - {vehicle: helicopter, ssa.tau_b: 0.2}
+    """)
+    plan = load_plan(path, TOY_BACKEND)
+    assert plan.axes == ("vehicle", "condition", "ssa.tau_b")
+    assert list(plan.cells()) == ["helicopter-with_state-0.1", "fixed_wing-no_state-0.1", "fixed_wing-no_state-0.2"]
+    fw = plan.runs[2]
+    assert (fw.cfg.name, fw.cfg.vehicle, fw.cfg.sleep_s, fw.cfg.ssa.tau_b) == ("fw", "fixed_wing", 0.01, 0.2)
+    assert fw.levels == {"vehicle": "fixed_wing", "condition": "no_state", "ssa.tau_b": "0.2"}
+
+
+def test_a_cell_label_contradicting_its_experiment_is_an_error(toy_files):
+    path = toy_files("""
+        base: base.yaml
+        cells:
+          - {levels: {vehicle: fixed_wing}}
+    """)
+    with pytest.raises(ConfigError, match="labelled vehicle=fixed_wing but the experiment has vehicle: helicopter"):
+        load_plan(path, TOY_BACKEND)
+
+
+def test_cells_must_name_the_same_axes(toy_files):
+    path = toy_files("""
+        base: base.yaml
+        cells:
+          - {levels: {vehicle: helicopter}}
+          - {levels: {path: simple}}
+    """)
+    with pytest.raises(ConfigError, match="same axes"):
+        load_sweep(path)
+
+
+def test_paper_table_sweep_resolves_the_nine_cells_of_section_4():
+    from conftest import ROOT
+
+    from ssa_sim.sweep.backend import SIM_BACKEND
+    from ssa_sim.sweep.paper import PAPER, paper_figure
+
+    plan = load_plan(ROOT / "experiments" / "sweeps" / "paper_table.yaml", SIM_BACKEND)
+    cells = plan.cells()
+    assert len(cells) == 9 and all(len(runs) == 5 for runs in cells.values())
+    assert {tuple(r[0].levels.values()) for r in cells.values()} == set(PAPER)
+    for runs in cells.values():
+        r = runs[0]
+        assert paper_figure(r.levels) is not None
+        assert (r.cfg.vehicle.kind, r.cfg.condition) == (r.levels["vehicle"], r.levels["condition"])
+        if r.levels["path"] == "control_250m":
+            assert r.cfg.mission.all_heights_m == 250
+        else:
+            assert r.cfg.mission.preset == r.levels["path"] and r.cfg.mission.all_heights_m is None
