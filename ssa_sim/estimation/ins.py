@@ -96,7 +96,6 @@ class InsFilter:
         self._h_gps[:, POS:POS + 6] = np.eye(6)
         self._h_yaw = np.zeros((1, NX))
         self._h_yaw[0, YAW] = 1.0
-        self._g_enu = np.array([0.0, 0.0, -G0])
         # ring buffer of [position, velocity, yaw] of the last latency_ticks + 1 ticks
         self._hist = np.zeros((latency_ticks + 1, 7))
         self._tick = 0
