@@ -7,7 +7,7 @@ seed: 0
 world: worlds/tudelft_campus.yaml
 vehicle: fixed_wing
 condition: no_state
-cruise_speed_mps: 13.0
+cruise_speed_mps: 12.0   # the EasyStar trim airspeed
 segmenter: bf_tree
 sky: clear
 mission:

@@ -159,6 +159,9 @@ class Simulation:
                        dtype=float)  # fmt: skip
         yaw = cfg.start.yaw_rad if cfg.start.yaw_rad is not None else self.mission.start_heading()
         speed = cfg.start.speed_mps if cfg.start.speed_mps is not None else cfg.cruise_speed_mps
+        trimmed = getattr(self.vehicle, "trimmed_state", None)
+        if trimmed is not None:  # fixed wing: start in trimmed level flight rather than at alpha = 0
+            return trimmed(pos, float(yaw), float(speed))
         return VehicleState(
             time_s=0.0,
             position_enu_m=pos,
@@ -257,7 +260,7 @@ class Simulation:
                     tick += 1
                     break
                 state = self._respawn(state, rec, t + dt)
-                estimator.reset(state)
+                estimator.reset(state, keep_calibration=True)  # same airframe: keep learnt biases
                 cmd = None
             est = estimator.step(sensors.step(tick + 1, state))
             if not math.isfinite(state.height_m):

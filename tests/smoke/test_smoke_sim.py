@@ -34,7 +34,7 @@ def experiment(worlds, world, vehicle="helicopter", condition="with_state", heig
         "vehicle": vehicle,
         "condition": condition,
         "segmenter": extra.pop("segmenter", "ground_truth"),
-        "cruise_speed_mps": 10.0 if vehicle == "helicopter" else 13.0,
+        "cruise_speed_mps": 10.0 if vehicle == "helicopter" else 12.0,
         "duration_s": extra.pop("duration_s", 20.0),
         "output": {"plots": extra.pop("plots", False)},
         "mission": {"waypoints": [{"x_m": 0, "y_m": 0, "height_m": height, "label": "A"},
