@@ -585,7 +585,8 @@ def _benchmark(argv: Sequence[str] | None = None) -> int:
     img = cv2.GaussianBlur(rng.integers(0, 256, (h, w, 3), dtype=np.uint8), (7, 7), 2.0)
 
     def per_frame_us(fn, frames: int) -> tuple[float, float, float]:
-        fn()
+        for _ in range(frames):  # warm-up: allocator and caches settle over the first calls
+            fn()
         wall, cpu = [], []
         for _ in range(args.repeats):
             t0, c0 = time.perf_counter(), time.process_time()
@@ -606,6 +607,9 @@ def _benchmark(argv: Sequence[str] | None = None) -> int:
     ]
     print(f"feature timings per {w}x{h} frame over {args.repeats} repeats, microseconds:")
     print(f"  {'':50s} {'wall med':>9s} {'wall min':>9s} {'cpu med':>9s}")
+    for _label, fn, frames in rows:  # settle the allocator on the largest working set first
+        for _ in range(max(frames, 1)):
+            fn()
     results = {}
     for label, fn, frames in rows:
         results[label] = r = per_frame_us(fn, max(frames, 1))
