@@ -6,9 +6,10 @@
 #   simple path (Figure 9 left): A = (-650, 130)  ->  B = (650, 130), straight east along y = 130, and back.
 #     Along it, from west to east: low buildings at x = -520, -400, -300 (9-15 m); the 14-storey
 #     faculty of architecture at x = -200 (50 m, a north-south slab 22 m x 95 m); low buildings at
-#     x = -80, 60, 170 (10-18 m); the four chimneys at x = 300 (y = 112, 124, 136, 148; 3.5 m across,
-#     98-110 m high, the tallest obstacles) in front of the power station hall at x = 335 (24 m);
-#     low buildings at x = 450, 560 (8-16 m). Nothing stands within 40 m of A or B.
+#     x = -80, 60, 170 (10-18 m); the four chimneys in a row on the path at x = 280, 292, 304, 316
+#     (y = 130; 3.5 m across; 98, 102, 106, 110 m high: the tallest obstacles), just west of the power
+#     station hall at x = 350 (24 m); low buildings at x = 450, 560 (8-16 m). Nothing stands within
+#     40 m of A or B.
 #   faculty of aerospace engineering (blue): long low building centred (0, -260), 190 m x 30 m, 18 m;
 #     its tower at (-80, -238), 26 m x 26 m, 42 m; a low lab wing at (70, -215), 12 m.
 #   Mekelpark (trees, no buildings): x -20..120, y -170..40.
@@ -28,9 +29,9 @@ ground:
     - [-770, 190, 770, 210]      # east-west road north of the path
     - [-770, -370, 770, -350]    # southern road (north of the aerospace faculty's car park)
     - [-60, -520, -40, 520]      # Mekelweg (north-south)
-    - [360, -520, 380, 520]      # north-south road east of the chimneys
+    - [390, -520, 410, 520]      # north-south road east of the power station
     - [-130, -320, 130, -290]    # aerospace forecourt
-    - [270, 90, 380, 170]        # power station yard
+    - [262, 95, 385, 165]        # power station yard
 
 materials:
   power_station: {colour: [142, 120, 104], roof_colour: [84, 80, 78], facade: industrial, storey_m: 6.0}
@@ -45,8 +46,8 @@ boxes:
   - {name: architecture_tower, x: -200, y: 130, w: 22, d: 95, height: 50, material: architecture}
   - {name: architecture_podium, x: -200, y: 60, w: 60, d: 40, height: 8, material: concrete}
   # ---- power station with the four chimneys -----------------------------------------------------
-  - {name: power_station_hall, x: 335, y: 130, w: 40, d: 60, height: 24, material: power_station}
-  - {name: power_station_annex, x: 335, y: 80, w: 30, d: 24, height: 11, material: industrial}
+  - {name: power_station_hall, x: 350, y: 130, w: 40, d: 60, height: 24, material: power_station}
+  - {name: power_station_annex, x: 350, y: 80, w: 30, d: 24, height: 11, material: industrial}
   # ---- low buildings along the simple path (y = 130) --------------------------------------------
   - {name: path_low_1, x: -520, y: 130, w: 50, d: 30, height: 12, material: brick}
   - {name: path_low_2, x: -400, y: 125, w: 40, d: 40, height: 9, material: residential_light}
@@ -62,11 +63,11 @@ boxes:
   - {name: ewi_block, x: -330, y: -250, w: 45, d: 30, height: 20, material: office_grey}
 
 cylinders:
-  # The four industrial chimneys (3.5 m across), in a row across the simple path.
-  - {name: chimney_1, x: 300, y: 112, radius: 1.75, height: 98, material: chimney}
-  - {name: chimney_2, x: 300, y: 124, radius: 1.75, height: 102, material: chimney}
-  - {name: chimney_3, x: 300, y: 136, radius: 1.75, height: 106, material: chimney}
-  - {name: chimney_4, x: 300, y: 148, radius: 1.75, height: 110, material: chimney}
+  # The four industrial chimneys (3.5 m across), in a row along the simple path.
+  - {name: chimney_1, x: 280, y: 130, radius: 1.75, height: 98, material: chimney}
+  - {name: chimney_2, x: 292, y: 130, radius: 1.75, height: 102, material: chimney}
+  - {name: chimney_3, x: 304, y: 130, radius: 1.75, height: 106, material: chimney}
+  - {name: chimney_4, x: 316, y: 130, radius: 1.75, height: 110, material: chimney}
   - {name: water_tower, x: -600, y: -420, radius: 6, height: 28, material: chimney_concrete}
 
 tree_groups:
@@ -94,7 +95,7 @@ generators:
       - [-140, -330, 140, -180]    # faculty of aerospace engineering
       - [-30, -180, 130, 50]       # Mekelpark
       - [-250, 30, -150, 190]      # architecture podium
-      - [250, 60, 400, 200]        # power station
+      - [250, 60, 420, 200]        # power station
       - [100, -100, 200, -20]      # library
       - [0, 210, 80, 270]          # aula
       - [-360, -270, -300, -230]   # EWI

@@ -28,6 +28,8 @@ from ssa_sim.render.sky import SkyModel, get_preset  # noqa: E402
 from ssa_sim.render.textures import facade_texture  # noqa: E402
 
 log = logging.getLogger(__name__)
+# PyOpenGL announces at INFO level that its optional C accelerator is missing; that is not news.
+logging.getLogger("OpenGL.acceleratesupport").setLevel(logging.WARNING)
 
 
 @dataclass(frozen=True)
@@ -47,11 +49,33 @@ class Frame:
 _OFFSCREEN = None  # the process's one pyrender.OffscreenRenderer
 
 
+def _single_sample_framebuffers() -> None:
+    """Make pyrender (0.1.45, pinned) allocate its "multisample" framebuffer with one sample.
+
+    pyrender always renders into a 4x multisampled framebuffer and blits it. We want one sample per
+    pixel, at the pixel centre: (a) the ground-truth sky mask must be the depth at the pixel centre
+    (blitting a multisampled depth buffer keeps an arbitrary sample, offset from the centre), and
+    (b) on llvmpipe multisampling costs ~40 % of the frame time. Real 160x120 cameras alias too.
+    """
+    import pyrender.renderer as pr
+
+    orig = pr.glRenderbufferStorageMultisample
+    if getattr(orig, "_ssa_single_sample", False):
+        return
+
+    def single(target, samples, fmt, width, height):
+        return orig(target, 0, fmt, width, height)
+
+    single._ssa_single_sample = True
+    pr.glRenderbufferStorageMultisample = single
+
+
 def _offscreen(width: int, height: int):
     global _OFFSCREEN
     import pyrender
 
     if _OFFSCREEN is None:
+        _single_sample_framebuffers()
         log.debug("creating OffscreenRenderer %dx%d on %s", width, height, os.environ.get("PYOPENGL_PLATFORM"))
         _OFFSCREEN = pyrender.OffscreenRenderer(width, height)
     elif (_OFFSCREEN.viewport_width, _OFFSCREEN.viewport_height) != (width, height):

@@ -83,8 +83,8 @@ def get_preset(name: str) -> SkyPreset:
 
 N_ELEV = 256  # LUT rows: dz = sin(elevation) from -1 to 1
 N_SUN = 512  # LUT columns: sin(angle to sun / 2) from 0 to 1 (fine near the sun, where it matters)
-CLOUD_TEX = 512  # power of two: wrap by bit-mask
-CLOUD_SIGMAS = (0.0, 1.5, 4.0, 10.0, 25.0, math.inf)  # blur (texels) of each cloud texture level
+CLOUD_TEX = 256  # power of two: wrap by bit-mask; small, so that random gathers stay in cache
+CLOUD_SIGMAS = (0.0, 1.5, 4.0, 12.0, math.inf)  # blur (texels) of each cloud texture level
 
 
 def _fbm_tiling(rng: np.random.Generator, size: int, octaves: int = 6, base: int = 4) -> np.ndarray:
@@ -117,7 +117,8 @@ class SkyModel:
         self.seed = seed
         self.sun = p.sun_dir_enu.astype(np.float32)
         self._lut = self._sky_lut(p).reshape(-1, 3)
-        self._lut_u8 = (self._lut * 255 + 0.5).astype(np.uint8)
+        lut4 = np.concatenate([self._lut, np.ones((len(self._lut), 1), np.float32)], axis=1)
+        self._lut_rgba = (lut4 * 255 + 0.5).astype(np.uint8).view(np.uint32).reshape(-1)
         self._horizon_row = int(round((0.0 + 1.0) * 0.5 * (N_ELEV - 1)))
         # cloud layer: equalised fBm so that `cloud_cover` is the covered fraction
         rng = child_rng(seed, f"render.sky.clouds.{p.name}")
@@ -148,12 +149,13 @@ class SkyModel:
                 al, co = _blur_wrap(alpha.astype(np.float32), sigma), _blur_wrap(ccol.astype(np.float32), sigma)
             alphas.append(al.reshape(-1))
             cols.append(co.reshape(-1, 3))
-        self._cloud_alpha = np.concatenate(alphas).astype(np.float32)
-        self._cloud_col_u8 = (np.concatenate(cols) * 255 + 0.5).astype(np.uint8)
+        # packed RGBA (alpha = coverage) in one uint32 per texel: one gather per pixel
+        rgba = np.concatenate([np.concatenate(cols), np.concatenate(alphas)[:, None]], axis=1)
+        self._cloud_rgba = (np.clip(rgba, 0, 1) * 255 + 0.5).astype(np.uint8).view(np.uint32).reshape(-1)
         self.has_clouds = p.cloud_cover > 0
         # clouds fade out towards the horizon (foreshortened, behind haze); table over the LUT rows
         dz = np.linspace(-1, 1, N_ELEV, dtype=np.float32)
-        self._cloud_fade = np.clip((dz - 0.02) / 0.1, 0, 1).astype(np.float32)
+        self._cloud_fade_255 = (np.clip((dz - 0.02) / 0.1, 0, 1) / 255.0).astype(np.float32)
         # blur level by elevation: a pixel's footprint on the layer grows ~ H / dz^2 (radially)
         texel_m = p.cloud_scale_m / CLOUD_TEX
         pix_rad = camera.hfov_rad / camera.width
@@ -210,23 +212,24 @@ class SkyModel:
         ie = ((dz + 1.0) * (0.5 * (N_ELEV - 1)) + 0.5).astype(np.intp)
         ia = (np.sqrt(np.clip(1.0 - d4[:, 3], 0.0, 2.0) * 0.5) * (N_SUN - 1) + 0.5).astype(np.intp)
         row = np.where(hit, self._horizon_row, ie)
-        bg = np.take(self._lut_u8, row * N_SUN + ia, axis=0)
+        # gathered as packed RGBA; cvtColor drops alpha much faster than a strided numpy copy
+        bg = cv2.cvtColor(np.take(self._lut_rgba, row * N_SUN + ia).view(np.uint8).reshape(h, w, 4), cv2.COLOR_RGBA2RGB)
         if self.has_clouds:
             k = (self.preset.cloud_height_m - float(cam_pos[2])) / np.maximum(dz, 0.02)
             scale = CLOUD_TEX / self.preset.cloud_scale_m
             cu = ((d4[:, 0] * k + float(cam_pos[0])) * scale).astype(np.int32) & (CLOUD_TEX - 1)
             cv = ((d4[:, 1] * k + float(cam_pos[1])) * scale).astype(np.int32) & (CLOUD_TEX - 1)
             ci = cv * CLOUD_TEX + cu + np.take(self._cloud_level, ie)
-            a = np.take(self._cloud_alpha, ci) * np.take(self._cloud_fade, ie)
-            a[hit] = 0.0
-            bg = cv2.blendLinear(bg.reshape(h, w, 3), np.take(self._cloud_col_u8, ci, axis=0).reshape(h, w, 3),
-                                 (1.0 - a).reshape(h, w), a.reshape(h, w))
+            cl = np.take(self._cloud_rgba, ci).view(np.uint8).reshape(h, w, 4)
+            a = cl[:, :, 3] * np.take(self._cloud_fade_255, ie).reshape(h, w)
+            a[hit.reshape(h, w)] = 0.0
+            bg = cv2.blendLinear(bg, cv2.cvtColor(cl, cv2.COLOR_RGBA2RGB), 1.0 - a, a)
         # aerial perspective: haze fraction from the range along the ray (z-depth / ray z)
         f = 1.0 - np.exp(flat_depth * self._inv_rayz_k)
         f[~hit] = 1.0
         w2 = f * self._vignette
         w1 = self._vignette - w2
-        out = cv2.blendLinear(rgb, bg.reshape(h, w, 3), w1.reshape(h, w), w2.reshape(h, w))
+        out = cv2.blendLinear(rgb, bg, w1.reshape(h, w), w2.reshape(h, w))
         return out, ~hit.reshape(h, w)
 
 

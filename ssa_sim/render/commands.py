@@ -1,0 +1,192 @@
+"""Commands of the render package: `view`, `flythrough` and `bench render`."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import statistics
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[2]
+DEFAULT_WORLD = REPO / "worlds" / "tudelft_campus.yaml"
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("view", help="render one onboard-camera frame of a world (and its sky mask)")
+    p.add_argument("world", help="world YAML file")
+    p.add_argument("--pose", required=True, metavar="X,Y,Z,ROLL,PITCH,YAW",
+                   help="body position (ENU, m) and attitude (degrees; yaw from north, clockwise)")
+    p.add_argument("--out", required=True, help="output PNG of the camera image")
+    p.add_argument("--mask", help="also write the ground-truth sky mask (PNG, 255 = sky)")
+    p.add_argument("--sky", default="clear", help="sky preset: clear, scattered, overcast, low_sun")
+    p.add_argument("--seed", type=int, default=0, help="seed of the sky (clouds)")
+    p.add_argument("--scale", type=int, default=1, help="upscale the written image by this factor (nearest)")
+    p.set_defaults(func=_view)
+
+    f = sub.add_parser("flythrough", help="render a short fly-through of a world to an MP4 and a few PNGs")
+    f.add_argument("world", nargs="?", default=str(DEFAULT_WORLD), help="world YAML file (default: the campus)")
+    f.add_argument("--out", default="results/flythrough", help="output folder (written atomically)")
+    f.add_argument("--seconds", type=float, default=8.0, help="length of the video at 30 frames/s")
+    f.add_argument("--sky", default="scattered", help="sky preset")
+    f.add_argument("--seed", type=int, default=0)
+    f.set_defaults(func=_flythrough)
+
+
+def register_bench(bench_sub: argparse._SubParsersAction) -> None:
+    b = bench_sub.add_parser("render", help="camera frames/s (image + sky mask) along a path over a world")
+    b.add_argument("--world", default=str(DEFAULT_WORLD), help="world YAML file (default: the campus)")
+    b.add_argument("--frames", type=int, default=600, help="frames per repeat")
+    b.add_argument("--repeats", type=int, default=5, help="repeats; the median is reported")
+    b.add_argument("--sky", default="scattered", help="sky preset (scattered: clouds, the most work)")
+    b.set_defaults(func=_bench)
+
+
+# ---- helpers -------------------------------------------------------------------------------------
+def _parse_pose(text: str) -> tuple[list[float], float, float, float]:
+    from ssa_sim.errors import InputError
+
+    parts = text.split(",")
+    try:
+        vals = [float(v) for v in parts]
+    except ValueError:
+        raise InputError("--pose", None, f"expected six numbers X,Y,Z,ROLL,PITCH,YAW, got {text!r}") from None
+    if len(vals) != 6 or not all(math.isfinite(v) for v in vals):
+        raise InputError("--pose", None, f"expected six finite numbers X,Y,Z,ROLL,PITCH,YAW, got {text!r}")
+    x, y, z, roll, pitch, yaw = vals
+    return [x, y, z], math.radians(roll), math.radians(pitch), math.radians(yaw)
+
+
+def _write_png(path: str | Path, img) -> None:
+    import cv2
+
+    from ssa_sim.atomic import atomic_file
+    from ssa_sim.errors import InputError
+
+    path = Path(path)
+    if path.suffix.lower() != ".png":
+        raise InputError(str(path), None, "output must be a .png file")
+    with atomic_file(path) as tmp:
+        if not cv2.imwrite(str(tmp), img):
+            raise InputError(str(path), None, "could not write the image")
+
+
+def flight_path(seconds: float, rate_hz: float = 30.0):
+    """Body poses (position ENU, roll, pitch, yaw) along a smooth pass over the campus's simple path.
+
+    A spline through waypoints at 25 m/s; yaw follows the track, roll is the coordinated-turn bank
+    (tan(phi) = v * yaw_rate / g) and pitch the climb angle, so the horizon moves as it would in flight.
+    """
+    import numpy as np
+    from scipy.interpolate import CubicSpline
+
+    from ssa_sim.frames import G0
+
+    wp = np.array([[-620, 100, 22], [-420, 140, 30], [-260, 105, 45], [-120, 150, 58], [60, 120, 50],
+                   [200, 150, 60], [260, 40, 70], [120, -120, 55], [-60, -150, 45], [-250, -60, 40]], float)
+    seg = np.r_[0, np.cumsum(np.linalg.norm(np.diff(wp, axis=0), axis=1))]
+    spl = CubicSpline(seg, wp, axis=0)
+    speed = 25.0
+    s = np.minimum(np.arange(0, seconds, 1 / rate_hz) * speed, seg[-1])
+    pos, vel, acc = spl(s), spl(s, 1), spl(s, 2)
+    out = []
+    for p, v, a in zip(pos, vel, acc):
+        vh = math.hypot(v[0], v[1])
+        yaw = math.atan2(v[0], v[1])
+        pitch = math.atan2(v[2], vh)
+        # yaw rate from the curvature of the horizontal track (s is arc length, so d/dt = speed d/ds)
+        curv = (v[0] * a[1] - v[1] * a[0]) / max(vh**3, 1e-9)
+        roll = math.atan(speed**2 * -curv / G0)  # right turn (clockwise) = positive roll
+        out.append((p, roll, pitch, yaw))
+    return out
+
+
+# ---- handlers ------------------------------------------------------------------------------------
+def _view(args: argparse.Namespace) -> int:
+    import cv2
+
+    from ssa_sim.render.sky import get_preset
+    from ssa_sim.world import load_world
+
+    pos, roll, pitch, yaw = _parse_pose(args.pose)
+    get_preset(args.sky)
+    world = load_world(args.world)  # bad input is reported before OpenGL is even imported
+    from ssa_sim.render.renderer import get_renderer
+
+    frame = get_renderer(world, sky=args.sky, seed=args.seed).render(pos, roll, pitch, yaw)
+    k = max(int(args.scale), 1)
+    rgb = cv2.cvtColor(frame.rgb, cv2.COLOR_RGB2BGR)
+    mask = frame.sky_mask.astype("uint8") * 255
+    if k > 1:
+        rgb = cv2.resize(rgb, None, fx=k, fy=k, interpolation=cv2.INTER_NEAREST)
+        mask = cv2.resize(mask, None, fx=k, fy=k, interpolation=cv2.INTER_NEAREST)
+    _write_png(args.out, rgb)
+    if args.mask:
+        _write_png(args.mask, mask)
+    print(f"{args.out}: {world.name}, sky {args.sky}, sky fraction {frame.sky_fraction:.3f}")
+    return 0
+
+
+def _flythrough(args: argparse.Namespace) -> int:
+    import cv2
+    from tqdm import tqdm
+
+    from ssa_sim.atomic import atomic_dir
+    from ssa_sim.errors import InputError
+    from ssa_sim.render.renderer import get_renderer
+    from ssa_sim.render.sky import get_preset
+    from ssa_sim.world import load_world
+
+    if not (0 < args.seconds <= 600):
+        raise InputError("--seconds", None, f"must be in (0, 600], got {args.seconds}")
+    get_preset(args.sky)
+    world = load_world(args.world)
+    r = get_renderer(world, sky=args.sky, seed=args.seed)
+    poses = flight_path(args.seconds)
+    scale = 4
+    w, h = r.camera.width * scale, r.camera.height * scale
+    stills = set(range(0, len(poses), max(len(poses) // 4, 1)))
+    with atomic_dir(args.out) as tmp:
+        vw = cv2.VideoWriter(str(tmp / "flythrough.mp4"), cv2.VideoWriter_fourcc(*"mp4v"), 30.0, (w, h))
+        if not vw.isOpened():
+            raise RuntimeError("OpenCV could not open an mp4v video writer")
+        try:
+            for i, (p, roll, pitch, yaw) in enumerate(tqdm(poses, desc="flythrough", unit="frame")):
+                f = r.render(p, roll, pitch, yaw)
+                bgr = cv2.cvtColor(f.rgb, cv2.COLOR_RGB2BGR)
+                vw.write(cv2.resize(bgr, (w, h), interpolation=cv2.INTER_NEAREST))
+                if i in stills:
+                    cv2.imwrite(str(tmp / f"frame_{i:04d}.png"), bgr)
+                    cv2.imwrite(str(tmp / f"frame_{i:04d}_mask.png"), f.sky_mask.astype("uint8") * 255)
+        finally:
+            vw.release()
+    print(f"{args.out}/flythrough.mp4: {len(poses)} frames of {world.name} ({args.sky} sky) and {len(stills)} stills")
+    return 0
+
+
+def _bench(args: argparse.Namespace) -> int:
+    from ssa_sim.errors import InputError
+    from ssa_sim.render.renderer import get_renderer
+    from ssa_sim.render.sky import get_preset
+    from ssa_sim.world import load_world
+
+    if args.frames < 10 or args.repeats < 1:
+        raise InputError("--frames", None, "need at least 10 frames and 1 repeat")
+    get_preset(args.sky)
+    world = load_world(args.world)
+    r = get_renderer(world, sky=args.sky, seed=0)
+    poses = flight_path(args.frames / 30.0)
+    for p in poses[:30]:  # warm-up: shader compilation, buffer upload
+        r.render(p[0], *p[1:])
+    print(f"world {world.name}: {len(world.obstacles)} obstacles, {r.n_triangles} triangles; "
+          f"{r.camera.width}x{r.camera.height}, sky {args.sky}; {args.frames} frames x {args.repeats}")
+    fps = []
+    for k in range(args.repeats):
+        t0, c0 = time.perf_counter(), time.process_time()
+        for p, roll, pitch, yaw in poses:
+            r.render(p, roll, pitch, yaw)
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+        fps.append(len(poses) / wall)
+        print(f"repeat {k + 1}: {fps[-1]:.1f} frames/s, {1e3 * cpu / len(poses):.3f} ms CPU per frame")
+    print(f"render_fps {statistics.median(fps):.1f}")
+    return 0
