@@ -10,7 +10,7 @@ The generated file defines
 Bit-exact agreement with the Python segmenter: the feature code in `cfeatures.py` mirrors the float32
 operation order of ssa_sim/vision/features.py, thresholds and uncertainties are written as C99 hex float
 literals (exact), and the file must be compiled WITHOUT floating-point contraction or fast-math
-(`-ffp-contract=off`; `compile_shared` does that), so every float32 operation rounds like numpy's.
+(`-ffp-contract=off`; `compile_shared` does that, with -O3 so that the window loops vectorise), so every float32 operation rounds like numpy's.
 """
 
 from __future__ import annotations
@@ -30,7 +30,7 @@ from ssa_sim.vision.tree import J48Tree
 
 log = logging.getLogger(__name__)
 
-CFLAGS = ["-std=c99", "-O2", "-ffp-contract=off", "-fno-fast-math", "-shared", "-fPIC"]
+CFLAGS = ["-std=c99", "-O3", "-ffp-contract=off", "-fno-fast-math", "-shared", "-fPIC"]
 
 
 def c_float(x: float) -> str:

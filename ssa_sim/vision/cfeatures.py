@@ -73,7 +73,10 @@ PRELUDE = r"""
 #include <math.h>
 
 static inline int refl(int i, int n) { return i < 0 ? -i : (i >= n ? 2 * n - 2 - i : i); }
-static inline float tab(int k) { return (float)k / 255.0f; }
+/* TAB[k] = (float)k / 255.0f, the exact float32 division of features.py, tabulated once per call. */
+static float TAB[256];
+static void init_tab(void) { for (int k = 0; k < 256; ++k) TAB[k] = (float)k / 255.0f; }
+#define tab(k) TAB[(k)]
 
 /* OpenCV / JPEG integer RGB -> YCbCr (features.py recipe 7-9). */
 static void ycc_planes(const uint8_t *rgb, int n, uint8_t *y8, uint8_t *cb8, uint8_t *cr8) {
@@ -198,18 +201,26 @@ def render(p: Plan, tree_body: str, comment: str = "", debug_planes: bool = Fals
             L.append(f"    window_sums(P2, w, h, {k}, {s.upper()});")
     if "bins" in need:
         L.append(
-            """    {   /* c_b: counts of the 5x5 window's grey values in bin b = min((10 * y8) / 255, 9) */
+            """    {   /* c_b (CNT[b * n + i]): counts of the 5x5 window's grey values in bin b = min((10 y8) / 255, 9);
+           separable: 5-row column counts of the one-hot bin image, then 5-column sums */
         int pw = w + 4;
-        memset(CNT, 0, (size_t)n * 10);
-        for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x) {
-                uint8_t *c = CNT + 10 * (y * w + x);
-                for (int dy = 0; dy < 5; ++dy)
-                    for (int dx = 0; dx < 5; ++dx) {
-                        int b = (10 * P2[(y + dy) * pw + x + dx]) / 255;
-                        c[b > 9 ? 9 : b] += 1;
-                    }
+        uint8_t binlut[256];
+        for (int v = 0; v < 256; ++v) { int b = (10 * v) / 255; binlut[v] = (uint8_t)(b > 9 ? 9 : b); }
+        uint8_t *B = (uint8_t *)malloc((size_t)pw * (size_t)(h + 4));
+        uint8_t *col = (uint8_t *)malloc((size_t)pw);
+        if (!B || !col) { free(B); free(col); goto fail; }
+        for (int j = 0; j < pw * (h + 4); ++j) B[j] = binlut[P2[j]];
+        for (int b = 0; b < 10; ++b) {
+            uint8_t *out = CNT + (size_t)b * n;
+            for (int y = 0; y < h; ++y) {
+                for (int x = 0; x < pw; ++x) {
+                    const uint8_t *q = B + y * pw + x;
+                    col[x] = (uint8_t)((q[0] == b) + (q[pw] == b) + (q[2 * pw] == b) + (q[3 * pw] == b) + (q[4 * pw] == b));
+                }
+                for (int x = 0; x < w; ++x) out[y * w + x] = (uint8_t)(col[x] + col[x + 1] + col[x + 2] + col[x + 3] + col[x + 4]);
             }
+        }
+        free(B); free(col);
     }"""
         )
     if "dxy" in need:
@@ -277,6 +288,7 @@ def render(p: Plan, tree_body: str, comment: str = "", debug_planes: bool = Fals
         "    const int n = w * h;\n"
         "    int rc = -1;\n"
         "    if (w < 3 || h < 3) return -2;\n"
+        "    init_tab();\n"
         + "\n".join(decl)
         + "\n"
         + "\n".join(L)
@@ -334,16 +346,16 @@ def _plane_code(i: int, out: str) -> str:
             f"        double num = 625.0 * s3 - 75.0 * s1 * s2 + 2.0 * (s1 * s1 * s1);\n"
             f"        {out}[i] = (float)(num / 259083984375.0);\n    }}"
         )
-    if i == 14:
+    if i == 14:  # sum of integer squares is exact, so the order does not matter
         return (
-            f"{loop}{{\n        double acc = 0.0;\n"
-            f"        for (int b = 0; b < 10; ++b) {{ double c = (double)CNT[10 * i + b]; acc += c * c; }}\n"
-            f"        {out}[i] = (float)(acc / 625.0);\n    }}"
+            f"{loop}{{\n        int acc = 0;\n"
+            f"        for (int b = 0; b < 10; ++b) {{ int c = CNT[(size_t)b * n + i]; acc += c * c; }}\n"
+            f"        {out}[i] = (float)((double)acc / 625.0);\n    }}"
         )
-    if i == 15:
+    if i == 15:  # double sum in bin order 0..9, as features.py
         return (
             f"{loop}{{\n        double acc = 0.0;\n"
-            f"        for (int b = 0; b < 10; ++b) acc += ENT[CNT[10 * i + b]];\n"
+            f"        for (int b = 0; b < 10; ++b) acc += ENT[CNT[(size_t)b * n + i]];\n"
             f"        {out}[i] = (float)acc;\n    }}"
         )
     if i == 16:
@@ -369,11 +381,15 @@ def _plane_code(i: int, out: str) -> str:
     if i == 19:
         return f"{loop}{out}[i] = tab(DY8[i]);"
     if i == 20:
-        return f"{loop}{out}[i] = (float)(DX8[i] + DY8[i]) / 255.0f;"
+        return (
+            f"    {{\n        float lut[511];\n        for (int k = 0; k < 511; ++k) lut[k] = (float)k / 255.0f;\n"
+            f"        {loop}{out}[i] = lut[DX8[i] + DY8[i]];\n    }}"
+        )
     if i == 21:
         return (
             f"    {{\n        int top = 0;\n        for (int i = 0; i < n; ++i) {{ int g = DX8[i] + DY8[i]; if (g > top) top = g; }}\n"
-            f"        {loop}{out}[i] = top == 0 ? 0.0f : (float)(DX8[i] + DY8[i]) / (float)top;\n    }}"
+            f"        float lut[511];\n        for (int k = 0; k < 511; ++k) lut[k] = top == 0 ? 0.0f : (float)k / (float)top;\n"
+            f"        {loop}{out}[i] = lut[DX8[i] + DY8[i]];\n    }}"
         )
     if i in (22, 23, 24):
         ax = "J[y * w + refl(x - 1, w)] - J[y * w + refl(x + 1, w)]"
@@ -382,7 +398,10 @@ def _plane_code(i: int, out: str) -> str:
         return f"    for (int y = 0; y < h; ++y) for (int x = 0; x < w; ++x) {out}[y * w + x] = {expr};"
     if i in (25, 26):
         pv = "p75" if i == 25 else "p0"
-        return f"{loop}{out}[i] = (float)y8[i] / (float)({pv} > 1 ? {pv} : 1);"
+        return (
+            f"    {{\n        float lut[256];\n        for (int k = 0; k < 256; ++k) lut[k] = (float)k / (float)({pv} > 1 ? {pv} : 1);\n"
+            f"        {loop}{out}[i] = lut[y8[i]];\n    }}"
+        )
     if i in (27, 28):
         if i == 27:
             fin = "(float)(a * c - b * b - 0.04 * (a + c) * (a + c))"

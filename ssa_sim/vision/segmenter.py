@@ -103,6 +103,12 @@ class Segmenter:
             return self._sk.apply(feats)
         return apply_flat(self._local, feats)
 
+    def classify_features(self, feats: np.ndarray) -> np.ndarray:
+        """Sky (bool) per row of `feats` (n, len(used_ids)), columns in `used_ids` order."""
+        if not self.used_ids:
+            return np.full(feats.shape[0], bool(self._cls[0]))
+        return self._cls[self.leaves(feats)].astype(bool)
+
     def segment(self, rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """rgb uint8 (H, W, 3) -> (sky mask bool (H, W), uncertainty float32 (H, W)).
 

@@ -1,0 +1,214 @@
+"""Training the paper's four trees from labelled mask folders (`python -m ssa_sim train-tree`).
+
+Pipeline (paper section 3.1): read the training folders with the paper's 120x120 resize-crop, optionally
+add augmented copies (augment.py: roll rotation, exposure, haze), sample 250,000 labelled pixels at random
+locations (all 34 features, the same pixels for every tree), keep 90 % for learning and 10 % as J48's
+first-impression test set, learn each tree (J48Tree) on its feature subset and write the JSON models.
+Everything random comes from `child_rng(seed, name)`: same config, same trees, bit for bit.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+from pydantic import Field
+
+from ssa_sim.config import StrictModel, load_model
+from ssa_sim.errors import ConfigError
+from ssa_sim.rng import child_rng
+
+log = logging.getLogger(__name__)
+
+FEATURE_SETS = ("all", "hsv", "no_y", "bf")
+
+
+class SourceConfig(StrictModel):
+    """One mask folder. `prefixes`: keep only names with these sequence prefixes (CamVid leakage).
+    `share`: fraction of the sampled pixels drawn from this source (None: in proportion to its pixels)."""
+
+    path: str
+    prefixes: list[str] | None = None
+    share: float | None = Field(default=None, gt=0, le=1)
+    stride: int = Field(default=1, ge=1)  # keep every stride-th image (sorted by name) ...
+    offset: int = Field(default=0, ge=0)  # ... starting at this one (validation splits of the training data)
+
+
+class AugmentConfig(StrictModel):
+    """Augmented copies added to the training images before sampling (augment.AugmentParams)."""
+
+    copies: int = Field(default=0, ge=0, le=10)  # augmented copies per training image (0: off)
+    max_roll_deg: float = Field(default=45.0, ge=0, le=180)  # roll drawn in [-max, max] degrees
+    max_ev: float = Field(default=1.0, ge=0, le=4)  # exposure change in [-max, max] stops
+    max_haze: float = Field(default=0.5, ge=0, le=1)  # haze strength in [0, max]
+    max_wb: float = Field(default=0.15, ge=0, le=1)  # log2 white-balance gain per channel in [-max, max]
+    p_roll: float = Field(default=0.5, ge=0, le=1)
+    p_exposure: float = Field(default=0.5, ge=0, le=1)
+    p_haze: float = Field(default=0.3, ge=0, le=1)
+    p_wb: float = Field(default=0.3, ge=0, le=1)
+    sources: list[str] | None = None  # sources to augment (None: all)
+
+
+class TreeSpec(StrictModel):
+    features: Literal["all", "hsv", "no_y", "bf"] | list[int]
+
+
+class TrainConfig(StrictModel):
+    seed: int = 2009
+    data_root: str = "../shared/data/sky"  # relative to the project root (the folder of pyproject.toml)
+    size: int = Field(default=120, ge=16, le=1024)
+    n_pixels: int = Field(default=250_000, ge=1000)
+    holdout_fraction: float = Field(default=0.1, ge=0.0, lt=0.9)
+    confidence: float = Field(default=0.05, gt=0, le=0.5)
+    min_leaf: int = Field(default=2000, ge=1)
+    sources: dict[str, SourceConfig]
+    augment: AugmentConfig = AugmentConfig()
+    trees: dict[str, TreeSpec]
+
+
+def feature_set(spec: TreeSpec) -> list[int]:
+    from ssa_sim.vision import features as F
+
+    if isinstance(spec.features, list):
+        return sorted(set(int(i) for i in spec.features))
+    return list({"all": F.ALL_FEATURES, "hsv": F.HSV_FEATURES, "no_y": F.NO_Y_FEATURES, "bf": F.BF_FEATURES}[spec.features])
+
+
+def project_root(start: Path) -> Path:
+    for p in [start, *start.parents]:
+        if (p / "pyproject.toml").is_file():
+            return p
+    return Path.cwd()
+
+
+def load_sources(cfg: TrainConfig, root: Path, source: str | Path) -> dict[str, list]:
+    """{source name: [LabelledImage]} pre-processed to cfg.size."""
+    from ssa_sim.vision.datasets import read_mask_folder, sequence_prefix
+
+    out = {}
+    for name, sc in cfg.sources.items():
+        folder = Path(sc.path)
+        if not folder.is_absolute():
+            folder = root / folder
+        if not folder.is_dir():
+            raise ConfigError(source, f"sources.{name}.path", f"folder not found: {folder}")
+        imgs = read_mask_folder(folder, size=cfg.size)
+        if sc.prefixes is not None:
+            imgs = [s for s in imgs if sequence_prefix(s.name) in set(sc.prefixes)]
+        imgs = imgs[sc.offset :: sc.stride]
+        if not imgs:
+            raise ConfigError(source, f"sources.{name}", "no images left after the prefix filter")
+        out[name] = imgs
+        log.info("source %s: %d images from %s", name, len(imgs), folder)
+    return out
+
+
+def augment_images(images: list, cfg: AugmentConfig, rng: np.random.Generator) -> list:
+    """`cfg.copies` augmented copies of each image (augment.augment_set without the originals)."""
+    from ssa_sim.vision import augment as A
+
+    params = A.AugmentParams(
+        max_roll_rad=float(np.deg2rad(cfg.max_roll_deg)),
+        max_ev=cfg.max_ev,
+        max_haze=cfg.max_haze,
+        max_wb=cfg.max_wb,
+        p_roll=cfg.p_roll,
+        p_exposure=cfg.p_exposure,
+        p_haze=cfg.p_haze,
+        p_wb=cfg.p_wb,
+    )
+    return A.augment_set(images, cfg.copies, rng, params)[len(images):]
+
+
+def sample_training_pixels(cfg: TrainConfig, data: dict[str, list]) -> tuple[np.ndarray, np.ndarray, dict]:
+    """All-34-feature pixel samples over the sources (shares honoured), plus a description."""
+    from ssa_sim.vision.datasets import IGNORE, sample_pixels
+    from ssa_sim.vision.features import ALL_FEATURES
+
+    ids = list(ALL_FEATURES)
+    n_lab = {k: sum(int(np.count_nonzero(s.mask != IGNORE)) for s in v) for k, v in data.items()}
+    fixed = {k: cfg.sources[k].share for k in data if cfg.sources[k].share is not None}
+    rest = [k for k in data if k not in fixed]
+    left = 1.0 - sum(fixed.values())
+    if left < -1e-9 or (rest and left <= 0):
+        raise ConfigError("train config", "sources", "the shares add up to more than 1")
+    tot_rest = sum(n_lab[k] for k in rest)
+    share = dict(fixed)
+    for k in rest:
+        share[k] = left * n_lab[k] / tot_rest
+    Xs, ys, desc = [], [], {}
+    for k, imgs in data.items():
+        n = int(round(cfg.n_pixels * share[k]))
+        X, y = sample_pixels(imgs, ids, n, rng=child_rng(cfg.seed, f"vision.sample.{k}"))
+        Xs.append(X)
+        ys.append(y)
+        desc[k] = {"images": len(imgs), "pixels": int(len(y)), "sky_fraction": float(np.mean(y)) if len(y) else 0.0}
+    X = np.concatenate(Xs)
+    y = np.concatenate(ys).astype(np.int64)
+    perm = child_rng(cfg.seed, "vision.shuffle").permutation(len(y))
+    return X[perm], y[perm], desc
+
+
+def train_trees(cfg: TrainConfig, config_path: str | Path, out_dir: str | Path, data_root: str | Path | None = None, progress: bool = True) -> dict:
+    """Train every tree of `cfg`; write `<out_dir>/<name>.json` and return a summary."""
+    from tqdm import tqdm
+
+    from ssa_sim.atomic import write_text
+    from ssa_sim.vision.features import FEATURE_NAMES
+    from ssa_sim.vision.tree import J48Tree
+
+    t0 = time.time()
+    config_path = Path(config_path)
+    root = project_root(config_path.resolve().parent)
+    droot = Path(data_root) if data_root is not None else Path(cfg.data_root)
+    if not droot.is_absolute():
+        droot = root / droot
+    data = load_sources(cfg, droot, config_path)
+    aug_desc = {}
+    if cfg.augment.copies > 0:
+        for k in list(data):
+            if cfg.augment.sources is None or k in cfg.augment.sources:
+                extra = augment_images(data[k], cfg.augment, child_rng(cfg.seed, f"vision.augment.{k}"))
+                data[k] = data[k] + extra
+                aug_desc[k] = len(extra)
+    X, y, desc = sample_training_pixels(cfg, data)
+    n_hold = int(round(cfg.holdout_fraction * len(y)))
+    Xtr, ytr, Xte, yte = X[n_hold:], y[n_hold:], X[:n_hold], y[:n_hold]
+    summary = {"samples": desc, "augmented_copies": aug_desc, "n_train": int(len(ytr)), "n_holdout": int(n_hold), "trees": {}}
+    for name, spec in tqdm(cfg.trees.items(), desc="train-tree", unit="tree", disable=not progress):
+        ids = feature_set(spec)
+        cols = [i - 1 for i in ids]
+        tree = J48Tree(confidence=cfg.confidence, min_leaf=cfg.min_leaf, feature_ids=ids, random_state=cfg.seed)
+        tree.fit(Xtr[:, cols], ytr)
+        acc = float(np.mean(tree.predict(Xte[:, cols]) == yte)) if n_hold else None
+        info = {
+            "config": str(config_path),
+            "seed": cfg.seed,
+            "sources": desc,
+            "augmented_copies": aug_desc,
+            "n_pixels": cfg.n_pixels,
+            "holdout_fraction": cfg.holdout_fraction,
+            "holdout_accuracy": acc,
+        }
+        tree.save(Path(out_dir) / f"{name}.json", name=name, feature_names=[FEATURE_NAMES[i] for i in ids], training=info)
+        summary["trees"][name] = {
+            "used_features": tree.used_feature_ids(),
+            "used_names": [FEATURE_NAMES[i] for i in tree.used_feature_ids()],
+            "leaves_grown": tree.n_leaves_grown_,
+            "leaves": tree.n_leaves_,
+            "depth": tree.tree_.depth(),
+            "holdout_accuracy": acc,
+        }
+        log.info("%s: %d leaves (grown %d), features %s, holdout accuracy %s", name, tree.n_leaves_, tree.n_leaves_grown_, tree.used_feature_ids(), acc)
+    summary["seconds"] = round(time.time() - t0, 1)
+    import json
+
+    write_text(Path(out_dir) / "training_summary.json", json.dumps(summary, indent=1) + "\n")
+    return summary
+
+
+def load_config(path: str | Path) -> TrainConfig:
+    return load_model(TrainConfig, path)
