@@ -232,10 +232,10 @@ def _noise2d(rng: np.random.Generator, shape: tuple[int, int], cells: tuple[int,
         g = rng.random((c, c)).astype(np.float32)
         out += amp * cv2.resize(g, (w, h), interpolation=cv2.INTER_CUBIC)
         amp *= 0.55
-    return (out - out.mean()) / max(float(out.std()), 1e-6)
+    return ((out - out.mean()) / max(float(out.std()), 1e-6)).astype(np.float32)
 
 
-GROUND_MAP = 2048  # texels across the inner ground map
+GROUND_MAP = 1024  # texels across the inner ground map (~2 m on the campus)
 
 
 def _ground_region(world) -> tuple[float, float, float, float]:
@@ -269,20 +269,22 @@ def _ground_map(world, region, rng) -> np.ndarray:
     big = _noise2d(rng, (s, s), (n_patch, n_patch * 3))
     t = np.clip(big * 0.6 + 0.2, 0, 1)[..., None]
     ca, cb = np.asarray(g.colour, np.float32) / 255, np.asarray(g.colour_b, np.float32) / 255
-    col = ca * (1 - t) + cb * t
+    col = (ca * (1 - t) + cb * t).astype(np.float32)
     fine = _noise2d(rng, (s, s), (s // 8, s // 2))
     grain = 0.08 if g.texture == "grass" else 0.04 if g.texture == "pavement" else 0.0
     col *= (1.0 + grain * fine)[..., None]
     xs = x0 + (np.arange(s) + 0.5) * side / s
-    ys = y1 - (np.arange(s) + 0.5) * side / s  # row 0 = north
+    ys_up = y0 + (np.arange(s) + 0.5) * side / s  # ascending; row i of the map is ys_up[s - 1 - i]
     pc = np.asarray(g.paved_colour, np.float32) / 255
     for r in g.paved:
-        cols = (xs >= r[0]) & (xs <= r[2])
-        rows = (ys >= r[1]) & (ys <= r[3])
-        blk = np.ix_(rows, cols)
-        col[blk] = pc * (1.0 + 0.05 * fine[blk])[..., None] * (1.0 + 0.04 * big[blk])[..., None]
+        c0, c1 = np.searchsorted(xs, r[0]), np.searchsorted(xs, r[2], side="right")
+        k0, k1 = np.searchsorted(ys_up, r[1]), np.searchsorted(ys_up, r[3], side="right")
+        r0, r1 = s - k1, s - k0  # row 0 = north
+        if c1 > c0 and r1 > r0:
+            blk = (slice(r0, r1), slice(c0, c1))
+            col[blk] = pc * ((1.0 + 0.05 * fine[blk]) * (1.0 + 0.04 * big[blk]))[..., None]
     # fade to the plain far-ground colour at the map's border, where the untextured ring takes over
-    edge = np.minimum(np.minimum(np.arange(s), np.arange(s)[::-1]) / (0.08 * s), 1.0)
+    edge = np.minimum(np.minimum(np.arange(s), np.arange(s)[::-1]) / (0.08 * s), 1.0).astype(np.float32)
     w = np.minimum(edge[:, None], edge[None, :])[..., None]
     col = col * w + far_ground_colour(world)[None, None] * (1 - w)
     return (np.clip(col, 0, 1) * 255 + 0.5).astype(np.uint8)
