@@ -40,6 +40,7 @@ class CellStats:
     n_missing: int = 0
     values: dict[str, list[float]] = field(default_factory=lambda: {m: [] for m in METRICS})
     run_dirs: list[Path] = field(default_factory=list)  # complete runs, for the plots
+    seeds: list[int] = field(default_factory=list)  # their seeds
     paper: PaperFigure | None = None
 
     @property
@@ -74,6 +75,7 @@ def collect(out_dir: str | Path) -> tuple[list[str], list[CellStats]]:
         summary = read_summary(folder)
         if summary is not None:
             c.run_dirs.append(folder)
+            c.seeds.append(int(rec.get("seed", len(c.seeds))))
             for m in METRICS:
                 c.values[m].append(summary.get(m))
         elif rec["status"] == "failed" or (folder / "error.txt").exists():

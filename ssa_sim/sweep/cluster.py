@@ -106,6 +106,8 @@ def connect(address: str, timeout_s: float = 10.0):
             "--scheduler", None, f"cannot reach a Dask scheduler at {address} within {timeout_s:g} s ({exc})"
         ) from None
     n = len(client.scheduler_info().get("workers", {}))
+    if n == 0:
+        log.warning("the cluster at %s has no workers yet: runs wait until workers join", address)
     log.info("connected to %s (%d workers)", address, n)
     return client
 

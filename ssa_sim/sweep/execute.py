@@ -36,6 +36,7 @@ log = logging.getLogger(__name__)
 SUMMARY = "summary.json"
 ERROR = "error.txt"
 REQUIRED_SUMMARY_KEYS = ("crashes", "height_mean_m", "height_std_m")
+MANIFEST_EVERY_S = 5.0  # rewrite manifest.json at most this often while runs complete
 
 
 def run_dir(out_dir: Path, run: RunSpec) -> Path:
@@ -146,7 +147,9 @@ def run_plan(
 
     out_dir = Path(out_dir)
     (out_dir / "runs").mkdir(parents=True, exist_ok=True)
-    write_text(out_dir / "sweep.yaml", plan.source.read_text(encoding="utf-8"))
+    # The sweep as run (command-line --set/--seeds applied); paths relative to the source file's folder.
+    effective = yaml.safe_dump(plan.spec.model_dump(mode="json"), sort_keys=False)
+    write_text(out_dir / "sweep.yaml", f"# effective sweep; source: {plan.source.resolve()}\n{effective}")
     t0 = time.perf_counter()
     records = [_record(r, "pending") for r in plan.runs]
     todo: list[int] = []
@@ -177,6 +180,7 @@ def run_plan(
         submit(i)
     bar = tqdm(total=len(todo), unit="run", desc=f"sweep {plan.name}", disable=not progress, dynamic_ncols=True)
     n_failed = 0
+    last_write = time.perf_counter()
     try:
         ac = as_completed(list(futures), loop=client.loop)
         for fut in ac:
@@ -204,6 +208,9 @@ def run_plan(
                 bar.set_postfix(failed=n_failed)
             bar.update(1)
             fut.release()
+            if time.perf_counter() - last_write > MANIFEST_EVERY_S:  # a killed client still leaves a trace
+                write_manifest(out_dir, plan, records)
+                last_write = time.perf_counter()
     except BaseException:
         for fut, i in futures.items():
             if records[i]["status"] == "pending":

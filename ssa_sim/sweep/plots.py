@@ -103,7 +103,8 @@ def plot_tracks_by_condition(plot_dir: Path, axes: list[str], cells) -> list[Pat
             for k, folder in enumerate(c.run_dirs):
                 tr = read_trajectory(folder)
                 col = colors[k % 10]
-                top.plot(tr["x_m"], tr["y_m"], color=col, lw=0.9, alpha=0.85)
+                seed = c.seeds[k] if k < len(c.seeds) else k
+                top.plot(tr["x_m"], tr["y_m"], color=col, lw=0.9, alpha=0.85, label=f"seed {seed}")
                 side.plot(tr["time_s"], tr["z_m"], color=col, lw=0.8, alpha=0.85)
                 cr = read_crashes(folder)
                 n_crash += len(cr)
@@ -111,11 +112,12 @@ def plot_tracks_by_condition(plot_dir: Path, axes: list[str], cells) -> list[Pat
                     top.scatter(cr[:, 0], cr[:, 1], marker="x", c="red", s=90, linewidths=2.2, zorder=5)
             if "obstacle_top_m" in (tr := read_trajectory(c.run_dirs[0])):
                 side.fill_between(tr["time_s"], 0, np.nan_to_num(tr["obstacle_top_m"]), color="#aaaaaa",
-                                  alpha=0.5, step="mid", label="obstacle top under track (seed 1)")  # fmt: skip
+                                  alpha=0.5, step="mid", label="obstacle top under the first seed's track")  # fmt: skip
                 side.legend(loc="upper left", fontsize=7)
             if len(wps):
                 top.plot(wps[:, 0], wps[:, 1], "--", color="#3060c0", lw=0.7)
                 top.scatter(wps[:, 0], wps[:, 1], marker="x", c="blue", s=40, zorder=4)
+            top.legend(loc="upper right", fontsize=7, ncols=2)
             top.set_aspect("equal", adjustable="datalim")
             top.autoscale_view()
             top.set_xlabel("east (m)")

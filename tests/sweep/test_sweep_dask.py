@@ -181,3 +181,19 @@ def test_a_run_that_keeps_killing_its_worker_is_recorded_failed_not_hung(toy_fil
     for f in res.failures:
         assert "KilledWorker" in f["error"]
         assert "KilledWorker" in (tmp_path / "out" / f["dir"] / "error.txt").read_text()
+
+
+def test_cli_runs_on_an_existing_cluster_with_scheduler(toy_files, tmp_path, client):
+    path = toy_files("""
+        base: base.yaml
+        seeds: [0, 1, 2]
+    """)
+    out = tmp_path / "out"
+    address = client.scheduler.address
+    res = cli("sweep", str(path), "--scheduler", address, "--out", str(out), "--backend", TOY, "--no-progress")
+    assert res.returncode == 0, res.stderr
+    assert "3 ok, 0 skipped" in res.stdout
+    man = json.loads((out / "manifest.json").read_text())
+    worker_pids = set(client.run(os.getpid).values())
+    assert {r["pid"] for r in man["runs"]} <= worker_pids  # ran on the existing cluster's workers
+    assert len(client.scheduler_info()["workers"]) == 2  # and left it running
