@@ -13,3 +13,10 @@ mission: complex
 duration_s: 1800
 rates:
   camera_hz: 30
+ssa:
+  # No state: a climb is only commanded while the autopilot's |pitch|, |roll| are "close enough to 0"
+  # (section 4.2.1). The paper gives no value. This helicopter cruises at 10 m/s about 7 deg nose down
+  # (drag), so the window must include that or the camera is never listened to in cruise (and real
+  # obstacles are missed); with 8 deg the pitch-down of each re-acceleration is taken for obstacles,
+  # the mechanism of section 4.2.2. (With the default 3 deg the 250 m control stays at 249.3 m.)
+  no_state_gate_deg: 8

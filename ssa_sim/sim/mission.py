@@ -45,7 +45,8 @@ class Waypoint(StrictModel):
 class MissionConfig(StrictModel):
     """A mission, inline or read from experiments/missions/<preset>.yaml.
 
-    all_heights_m: when set, every waypoint becomes a star at that height (the 250 m control runs).
+    all_heights_m: when set, every waypoint becomes a star at that height and leg heights are dropped
+    (the 250 m control runs, the park's 190 m control).
     """
 
     preset: str | None = None
@@ -67,7 +68,8 @@ class MissionConfig(StrictModel):
     def resolved_waypoints(self) -> list[Waypoint]:
         if self.all_heights_m is None:
             return list(self.waypoints)
-        return [w.model_copy(update={"height_m": self.all_heights_m}) for w in self.waypoints]
+        # Control runs: every waypoint a star at that height, and no leg orders anything lower.
+        return [w.model_copy(update={"height_m": self.all_heights_m, "leg_height_m": None}) for w in self.waypoints]
 
     def start_height_m(self) -> float:
         """Height at the start: the first star's forced height (10 m, or 250 m in control runs)."""
