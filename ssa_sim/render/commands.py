@@ -87,14 +87,19 @@ def flight_path(seconds: float, rate_hz: float = 30.0):
     seg = np.r_[0, np.cumsum(np.linalg.norm(np.diff(wp, axis=0), axis=1))]
     spl = CubicSpline(seg, wp, axis=0)
     speed = 25.0
-    s = np.minimum(np.arange(0, seconds, 1 / rate_hz) * speed, seg[-1])
-    pos, vel, acc = spl(s), spl(s, 1), spl(s, 2)
+    # re-parametrise by arc length (the spline's parameter is only the chord length)
+    u = np.linspace(0, seg[-1], 20000)
+    arc = np.r_[0, np.cumsum(np.linalg.norm(np.diff(spl(u), axis=0), axis=1))]
+    s = np.minimum(np.arange(0, seconds, 1 / rate_hz) * speed, arc[-1])
+    uq = np.interp(s, arc, u)
+    pos, vel, acc = spl(uq), spl(uq, 1), spl(uq, 2)
     out = []
     for p, v, a in zip(pos, vel, acc):
         vh = math.hypot(v[0], v[1])
         yaw = math.atan2(v[0], v[1])
         pitch = math.atan2(v[2], vh)
-        # yaw rate from the curvature of the horizontal track (s is arc length, so d/dt = speed d/ds)
+        # yaw rate = speed x curvature of the horizontal track (the curvature formula holds for any
+        # parametrisation)
         curv = (v[0] * a[1] - v[1] * a[0]) / max(vh**3, 1e-9)
         roll = math.atan(speed**2 * -curv / G0)  # right turn (clockwise) = positive roll
         out.append((p, roll, pitch, yaw))
