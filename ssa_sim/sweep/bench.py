@@ -39,16 +39,19 @@ def _measure(plan, warm_plan, backend, n_workers: int, repeats: int, tmp: Path) 
         if any(r["status"] != "ok" for r in warm_res):
             raise RuntimeError(f"warm-up run failed: {[r.get('error') for r in warm_res]}")
         t_warm = time.perf_counter() - t1
-        times = []
+        times, cpu = [], []
         for k in range(repeats):
             res = run_plan(plan, tmp / f"w{n_workers}_r{k}", client, backend, progress=False)
             if res.failures:
                 raise RuntimeError(f"bench run failed: {res.failures[0].get('error')}")
             times.append(res.wall_s)
+            # Share of the workers' wall time the runs actually got a CPU: ~1 on a quiet machine.
+            cpu.append(sum(r.get("cpu_s", 0.0) for r in res.records) / (res.wall_s * n_workers))
     finally:
         client.close()
         cluster.close()
-    return {"startup_s": t_start, "warm_s": t_warm, "times": times, "median_s": statistics.median(times)}
+    return {"startup_s": t_start, "warm_s": t_warm, "times": times, "median_s": statistics.median(times),
+            "cpu_share": statistics.median(cpu)}  # fmt: skip
 
 
 def bench_sweep(sweep_file: Path, *, runs: int, repeats: int, backend_name: str, duration_s: float | None) -> int:
@@ -72,7 +75,7 @@ def bench_sweep(sweep_file: Path, *, runs: int, repeats: int, backend_name: str,
             thr = len(plan.runs) / m["median_s"]
             print(f"workers {n}: start-up {m['startup_s']:.2f} s, warm-up {m['warm_s']:.2f} s, sweeps "
                   f"{', '.join(f'{t:.2f}' for t in m['times'])} s -> median {m['median_s']:.2f} s, "
-                  f"{thr:.3f} runs/s")  # fmt: skip
+                  f"{thr:.3f} runs/s; runs had a CPU {100 * m['cpu_share']:.0f} % of the time")  # fmt: skip
     # Cold: runs done (warm-up ones included, one per worker) per second since the cluster was asked for.
     cold = {n: (len(plan.runs) + n) / (m["startup_s"] + m["warm_s"] + m["times"][0]) for n, m in out.items()}
     print(f"cold speedup (start-up + warm-up + first sweep included): {cold[2] / cold[1]:.2f}")
