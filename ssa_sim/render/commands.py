@@ -16,7 +16,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("view", help="render one onboard-camera frame of a world (and its sky mask)")
     p.add_argument("world", help="world YAML file")
     p.add_argument("--pose", required=True, metavar="X,Y,Z,ROLL,PITCH,YAW",
-                   help="body position (ENU, m) and attitude (degrees; yaw from north, clockwise)")
+                   help="body position (ENU, m) and attitude (degrees; yaw from north, clockwise); "
+                        "write --pose=-100,... when X is negative")
     p.add_argument("--out", required=True, help="output PNG of the camera image")
     p.add_argument("--mask", help="also write the ground-truth sky mask (PNG, 255 = sky)")
     p.add_argument("--sky", default="clear", help="sky preset: clear, scattered, overcast, low_sun")
