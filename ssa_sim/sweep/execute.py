@@ -69,6 +69,8 @@ def execute_run(run_fn, cfg: Any, folder: str, cfg_dict: dict | None) -> dict:
     out = Path(folder)
     if out.exists() and read_summary(out) is None:
         shutil.rmtree(out)  # an earlier failure or a half-finished foreign folder: start clean
+    for stale in out.parent.glob(f".{out.name}.*.tmp"):  # left by an attempt whose worker was killed
+        shutil.rmtree(stale, ignore_errors=True)
     info = {"pid": os.getpid(), "host": socket.gethostname()}
     t0, c0 = time.perf_counter(), time.process_time()
     try:

@@ -82,22 +82,31 @@ def toy_run(cfg: ToyExperiment, out_dir: Path, *, video: bool = False, progress:
         with open(Path(cfg.log_dir) / "attempts.txt", "a", encoding="utf-8") as f:
             f.write(f"{toy_hash(cfg)[:12]} {os.getpid()}\n")
     t_start = time.perf_counter()
-    if cfg.sleep_s:
-        time.sleep(cfg.sleep_s)
-    if cfg.fail:
-        raise RuntimeError("toy run asked to fail")
-    if cfg.die:
-        os.kill(os.getpid(), signal.SIGKILL)
+    with atomic_dir(out_dir) as tmp:  # opened first, as the real run does: a killed run leaves it behind
+        if cfg.sleep_s:
+            time.sleep(cfg.sleep_s)
+        if cfg.fail:
+            raise RuntimeError("toy run asked to fail")
+        if cfg.die:
+            os.kill(os.getpid(), signal.SIGKILL)
+        summary, rows = _fake_flight(cfg, t_start)
+        (tmp / "config.yaml").write_text(yaml.safe_dump(cfg.model_dump(), sort_keys=False), encoding="utf-8")
+        (tmp / "trajectory.csv").write_text("\n".join(rows) + "\n", encoding="utf-8")
+        (tmp / "summary.json").write_text(json.dumps(summary, indent=1) + "\n", encoding="utf-8")
+    return summary
+
+
+def _fake_flight(cfg: ToyExperiment, t_start: float) -> tuple[dict, list[str]]:
+    """(summary, trajectory.csv lines) of a made-up height trace drawn from the seed."""
     rng = child_rng(cfg.seed, "toy.height")
     t = np.arange(0.0, cfg.duration_s, 0.1)
     climb = 20.0 if cfg.use_state else 60.0
     z = 10.0 + climb * (1 - np.exp(-t / 5.0)) + rng.normal(0.0, 0.5, t.size) + 100.0 * cfg.ssa.tau_b
     x = 10.0 * t * np.cos(0.1 * cfg.seed)
     y = 10.0 * t * np.sin(0.1 * cfg.seed)
-    crashes = int(rng.random() < 0.3) if cfg.vehicle == "fixed_wing" else 0
     wall = time.perf_counter() - t_start
     summary = {
-        "crashes": crashes,
+        "crashes": int(rng.random() < 0.3) if cfg.vehicle == "fixed_wing" else 0,
         "height_mean_m": float(z.mean()),
         "height_std_m": float(z.std()),
         "sim_time_s": float(cfg.duration_s),
@@ -106,12 +115,8 @@ def toy_run(cfg: ToyExperiment, out_dir: Path, *, video: bool = False, progress:
         "waypoints_reached": 2,
         "completed": True,
     }
-    with atomic_dir(out_dir) as tmp:
-        (tmp / "config.yaml").write_text(yaml.safe_dump(cfg.model_dump(), sort_keys=False), encoding="utf-8")
-        lines = ["time_s,x_m,y_m,z_m"] + [f"{a:.3f},{b:.4f},{c:.4f},{d:.4f}" for a, b, c, d in zip(t, x, y, z, strict=True)]
-        (tmp / "trajectory.csv").write_text("\n".join(lines) + "\n", encoding="utf-8")
-        (tmp / "summary.json").write_text(json.dumps(summary, indent=1) + "\n", encoding="utf-8")
-    return summary
+    rows = ["time_s,x_m,y_m,z_m"] + [f"{a:.3f},{b:.4f},{c:.4f},{d:.4f}" for a, b, c, d in zip(t, x, y, z, strict=True)]
+    return summary, rows
 
 
 TOY_BACKEND = Backend(load=load_toy, config_hash=toy_hash, to_dict=toy_to_dict, run=toy_run)

@@ -104,6 +104,7 @@ def test_killing_a_worker_mid_sweep_still_completes_every_run(toy_files, tmp_pat
     # The run the dead worker had started was run again, elsewhere, and finished there.
     assert any(pid != victim for h, pid in att if h in killed)
     assert victim not in {r["pid"] for r in res.records}
+    assert not list((tmp_path / "out" / "runs").glob(".*"))  # the dead attempt's temporary folder is gone
     client.wait_for_workers(2, timeout=30)  # the nanny restarted it
 
 
