@@ -22,6 +22,7 @@ import numpy as np
 # The platform must be chosen before the first OpenGL import. The user may ask for OSMesa.
 os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
 
+from ssa_sim.errors import InputError  # noqa: E402
 from ssa_sim.frames import camera_pose_enu, gl_pose_from_cv  # noqa: E402
 from ssa_sim.render.camera import CameraModel  # noqa: E402
 from ssa_sim.render.sky import SkyModel, get_preset  # noqa: E402
@@ -49,6 +50,20 @@ class Frame:
 _OFFSCREEN = None  # the process's one pyrender.OffscreenRenderer
 
 
+def _import_pyrender():
+    """pyrender, or a one-line InputError when the chosen OpenGL platform cannot be loaded."""
+    try:
+        import pyrender
+    except ImportError as exc:
+        if "OpenGL" not in str(exc) and "EGL" not in str(exc) and "OSMesa" not in str(exc):
+            raise
+        platform = os.environ.get("PYOPENGL_PLATFORM")
+        hint = {"osmesa": "install Mesa's OSMesa (Debian: libosmesa6) or unset it to use EGL",
+                "egl": "install Mesa's EGL (Debian: libegl1 libgl1-mesa-dri)"}.get(platform, "use egl or osmesa")
+        raise InputError("PYOPENGL_PLATFORM", None, f"OpenGL platform {platform!r} is not available ({exc.args[0]}); {hint}") from None
+    return pyrender
+
+
 def _single_sample_framebuffers() -> None:
     """Make pyrender (0.1.45, pinned) allocate its "multisample" framebuffer with one sample.
 
@@ -72,7 +87,7 @@ def _single_sample_framebuffers() -> None:
 
 def _offscreen(width: int, height: int):
     global _OFFSCREEN
-    import pyrender
+    pyrender = _import_pyrender()
 
     if _OFFSCREEN is None:
         _single_sample_framebuffers()
@@ -87,7 +102,7 @@ class Renderer:
     """Renders `world` through `camera` under sky preset `sky` (seeded)."""
 
     def __init__(self, world, camera: CameraModel | None = None, sky: str = "clear", seed: int = 0):
-        import pyrender
+        pyrender = _import_pyrender()
 
         from ssa_sim.world.geometry import build_geometry
 

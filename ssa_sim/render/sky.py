@@ -45,7 +45,7 @@ class SkyPreset:
     sky_light: float = 0.7
     sun_tint: tuple[float, float, float] = (1.0, 0.97, 0.92)
     sky_tint: tuple[float, float, float] = (0.92, 0.96, 1.05)
-    vignette: float = 0.12
+    vignette: float = 0.08
 
     @property
     def sun_dir_enu(self) -> np.ndarray:
@@ -57,19 +57,19 @@ PRESETS: dict[str, SkyPreset] = {
     "clear": SkyPreset("clear", zenith=(0.24, 0.43, 0.76), horizon=(0.74, 0.82, 0.92)),
     "scattered": SkyPreset(
         "scattered", zenith=(0.28, 0.48, 0.80), horizon=(0.78, 0.84, 0.92), sun_azimuth_deg=140.0,
-        sun_elevation_deg=38.0, cloud_cover=0.42, visibility_m=16000.0, sun_light=0.55, sky_light=0.72,
+        sun_elevation_deg=38.0, cloud_cover=0.42, cloud_bright=(1.0, 1.0, 1.0), cloud_dark=(0.84, 0.86, 0.92), visibility_m=16000.0, sun_light=0.55, sky_light=0.72,
     ),
     "overcast": SkyPreset(
-        "overcast", zenith=(0.80, 0.81, 0.83), horizon=(0.86, 0.87, 0.88), horizon_power=1.5,
+        "overcast", zenith=(0.96, 0.965, 0.975), horizon=(0.985, 0.985, 0.99), horizon_power=1.5,
         sun_elevation_deg=50.0, sun_disc_deg=0.0, glow_near=0.04, glow_wide=0.05, cloud_cover=1.0,
-        cloud_soft=0.6, cloud_bright=(0.86, 0.87, 0.89), cloud_dark=(0.70, 0.71, 0.74), cloud_scale_m=5000.0,
+        cloud_soft=0.6, cloud_bright=(1.0, 1.0, 1.0), cloud_dark=(0.88, 0.885, 0.90), cloud_scale_m=5000.0,
         visibility_m=7000.0, sun_light=0.1, sky_light=1.0, sun_tint=(1, 1, 1), sky_tint=(1, 1, 1.02),
     ),
     "low_sun": SkyPreset(
-        "low_sun", zenith=(0.36, 0.50, 0.72), horizon=(0.94, 0.82, 0.66), horizon_power=3.0,
+        "low_sun", zenith=(0.44, 0.58, 0.82), horizon=(0.97, 0.90, 0.80), horizon_power=4.0,
         sun_azimuth_deg=250.0, sun_elevation_deg=7.0, sun_disc_deg=1.6, glow=(1.0, 0.80, 0.55),
-        glow_near=0.6, glow_wide=0.35, cloud_cover=0.18, cloud_bright=(0.98, 0.86, 0.74),
-        cloud_dark=(0.55, 0.50, 0.55), visibility_m=4500.0, sun_light=0.75, sky_light=0.5,
+        glow_near=0.6, glow_wide=0.35, cloud_cover=0.18, cloud_bright=(1.0, 0.92, 0.84),
+        cloud_dark=(0.74, 0.68, 0.72), visibility_m=4500.0, sun_light=0.75, sky_light=0.5,
         sun_tint=(1.0, 0.80, 0.58), sky_tint=(0.85, 0.92, 1.08),
     ),
 }
@@ -134,7 +134,7 @@ class SkyModel:
         # light fine texture inside clouds, as in photographs
         fine = _fbm_tiling(child_rng(seed, f"render.sky.cloudfine.{p.name}"), CLOUD_TEX, 4, 32)
         fine = (fine - fine.mean()) / max(float(fine.std()), 1e-6)
-        ccol *= (1.0 + 0.035 * fine)[..., None]
+        ccol *= (1.0 + 0.02 * fine)[..., None]
         # Pre-blurred levels (a poor man's mipmap): near the horizon one pixel spans many texels and
         # point-sampling the sharp texture would give salt-and-pepper clouds. The last level is the
         # mean (the foreshortened cloud band at the horizon averages out).
