@@ -72,7 +72,7 @@ def collect(out_dir: str | Path) -> tuple[list[str], list[CellStats]]:
         c = cells.setdefault(rec["cell"], CellStats(rec["cell"], dict(rec["levels"])))
         c.n_runs += 1
         folder = out_dir / rec["dir"]
-        summary = read_summary(folder)
+        summary = read_summary(folder, rec.get("config_hash"))
         if summary is not None:
             c.run_dirs.append(folder)
             c.seeds.append(int(rec.get("seed", len(c.seeds))))

@@ -43,14 +43,18 @@ def run_dir(out_dir: Path, run: RunSpec) -> Path:
     return Path(out_dir) / "runs" / run.dir_name
 
 
-def read_summary(folder: Path) -> dict | None:
-    """The run's summary when `folder` holds a complete run, else None."""
+def read_summary(folder: Path, config_hash: str | None = None) -> dict | None:
+    """The run's summary when `folder` holds a complete run (of `config_hash`, when given and the
+    summary records one), else None."""
     try:
         data = json.loads((Path(folder) / SUMMARY).read_text(encoding="utf-8"))
     except (OSError, ValueError):
         return None
     if not isinstance(data, dict) or any(k not in data for k in REQUIRED_SUMMARY_KEYS):
         return None
+    recorded = data.get("config_hash")
+    if config_hash is not None and isinstance(recorded, str) and recorded != config_hash:
+        return None  # a folder of another configuration (renamed or copied by hand)
     return data
 
 
@@ -156,7 +160,7 @@ def run_plan(
     records = [_record(r, "pending") for r in plan.runs]
     todo: list[int] = []
     for i, run in enumerate(plan.runs):
-        if resume and read_summary(run_dir(out_dir, run)) is not None:
+        if resume and read_summary(run_dir(out_dir, run), run.config_hash) is not None:
             records[i]["status"] = "skipped"  # complete from an earlier sweep: same config hash
         else:
             todo.append(i)

@@ -106,6 +106,7 @@ def _fake_flight(cfg: ToyExperiment, t_start: float) -> tuple[dict, list[str]]:
     y = 10.0 * t * np.sin(0.1 * cfg.seed)
     wall = time.perf_counter() - t_start
     summary = {
+        "config_hash": toy_hash(cfg),
         "crashes": int(rng.random() < 0.3) if cfg.vehicle == "fixed_wing" else 0,
         "height_mean_m": float(z.mean()),
         "height_std_m": float(z.std()),

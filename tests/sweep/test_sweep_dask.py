@@ -198,3 +198,21 @@ def test_cli_runs_on_an_existing_cluster_with_scheduler(toy_files, tmp_path, cli
     worker_pids = set(client.run(os.getpid).values())
     assert {r["pid"] for r in man["runs"]} <= worker_pids  # ran on the existing cluster's workers
     assert len(client.scheduler_info()["workers"]) == 2  # and left it running
+
+
+def test_resume_skips_only_complete_runs_of_the_same_config(toy_files, tmp_path, client):
+    path = toy_files("""
+        base: base.yaml
+        seeds: [0, 1, 2]
+    """)
+    plan = load_plan(path, TOY_BACKEND)
+    out = tmp_path / "out"
+    assert run_plan(plan, out, client, TOY_BACKEND, progress=False).counts["ok"] == 3
+    a, b, _ = (run_dir(out, r) for r in plan.runs)
+    s = json.loads((a / "summary.json").read_text())
+    (a / "summary.json").write_text(json.dumps({**s, "config_hash": "0" * 64}))  # someone else's run
+    (b / "summary.json").unlink()  # incomplete
+    res = run_plan(plan, out, client, TOY_BACKEND, resume=True, progress=False)
+    assert res.counts == {"ok": 2, "skipped": 1, "failed": 0}
+    assert [r["status"] for r in res.records] == ["ok", "ok", "skipped"]
+    assert json.loads((a / "summary.json").read_text())["config_hash"] == plan.runs[0].config_hash

@@ -53,6 +53,10 @@ def test_cli_smoke_sweep_completes_and_writes_the_table(tmp_path):
         assert json.loads((p / "summary.json").read_text())["config_hash"][:12] == p.name.rsplit("_", 1)[1]
     assert len(list(out.glob("runs/*/summary.json"))) == 4
     assert (out / "plots" / "heights.png").exists()
+    # Again with --resume: every run is recognised as complete (same config hash), none runs.
+    again = cli("sweep", str(SMOKE), "--workers", "1", "--out", str(out), "--no-progress", "--resume", "--no-plots")
+    assert again.returncode == 0, again.stderr[-3000:]
+    assert "0 ok, 4 skipped (complete), 0 failed" in again.stdout
 
 
 def test_cli_unknown_parameter_path_of_the_real_experiment_exit_2(tmp_path):
