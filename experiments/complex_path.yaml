@@ -10,6 +10,12 @@ cruise_speed_mps: 10.0
 segmenter: bf_tree
 sky: clear
 mission: complex
-duration_s: 1800
+duration_s: 2400
 rates:
   camera_hz: 30
+ssa:
+  # Low-pass time constant of the bin sums (section 4.1: the filter's lag makes the helicopter climb a
+  # little beyond the height where the obstacle sinks below the horizon, so the body clears it). With
+  # 0.3 s the margin (~0.3 m at 1 m/s) is smaller than the GPS height error and the body radius: the
+  # helicopter clipped the tops of the architecture tower and a chimney (3 crashes, simple path, seed 0).
+  filter_tau_s: 1.0

@@ -14,6 +14,6 @@ mission:
   preset: simple
   settle: false        # a fixed wing cannot hover at a star: it takes the height and flies on
   reach_radius_m: 30
-duration_s: 900
+duration_s: 1200
 rates:
   camera_hz: 30

@@ -11,10 +11,15 @@ cruise_speed_mps: 10.0
 segmenter: bf_tree
 sky: clear
 mission: simple
-duration_s: 900
+duration_s: 1200
 rates:
   camera_hz: 30
 ssa:
+  # Low-pass time constant of the bin sums (section 4.1: the filter's lag makes the helicopter climb a
+  # little beyond the height where the obstacle sinks below the horizon, so the body clears it). With
+  # 0.3 s the margin (~0.3 m at 1 m/s) is smaller than the GPS height error and the body radius: the
+  # helicopter clipped the tops of the architecture tower and a chimney (3 crashes, simple path, seed 0).
+  filter_tau_s: 1.0
   # No state: a climb is only commanded while the autopilot's |pitch|, |roll| are "close enough to 0"
   # (section 4.2.1). The paper gives no value. This helicopter cruises at 10 m/s about 7 deg nose down
   # (drag), so the window must include that or the camera is never listened to in cruise (and real

@@ -18,3 +18,18 @@ trees:
   full_tree: {features: all}
   tree_without_y: {features: no_y}
   bf_tree: {features: bf}
+# One augmented copy of every training image (augment.py defaults: roll up to +-45 deg with p 0.5,
+# exposure +-1 EV p 0.5, haze up to 0.5 p 0.3, white balance p 0.3). On the validation split
+# (docs/segmentation.md) it is neutral within noise; it is kept for the flying camera's rolled horizons.
+augment:
+  copies: 1
+# Operating point of each tree (threshold shift m * sigma, m > 0 toward precision), chosen on a
+# validation split of the TRAINING data only: learn on CamVid 0016E5 + the even ADE20K train images,
+# score m in [-1, 0.5] on CamVid 0006R0 + the odd ADE20K train images, keep the best mean IoU.
+calibration:
+  train_sources:
+    camvid_train: {path: camvid/train, prefixes: [0016E5]}
+    ade20k_train: {path: ade20k_sky/train, stride: 2, offset: 0}
+  val_sources:
+    camvid_0006R0: {path: camvid/train, prefixes: [0006R0]}
+    ade20k_train_odd: {path: ade20k_sky/train, stride: 2, offset: 1}

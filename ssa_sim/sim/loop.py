@@ -230,7 +230,7 @@ class Simulation:
                 ascend, refused, gated = new_ascend, new_refused, new_gated
                 cmd = None  # recompute below
             # -- mission (on the estimated position, as the autopilot knows it) ----------------------
-            for ev in mission.update(est.position_enu_m):
+            for ev in mission.update(est.position_enu_m, t):
                 rec.event(t, ev.kind, state.position_enu_m, f"{ev.index} {ev.label}".strip())
                 if ev.kind == "waypoint" and mission.waypoints[ev.index].height_m is not None:
                     if self.rc_policy is not None:

@@ -4,7 +4,8 @@ A mission is a list of horizontal waypoints. A waypoint with `height_m` set is a
 vehicle reaches it, the height reference is forced back to that height (10 m in the paper's missions,
 250 m in the control runs). Between stars the height reference is whatever the SSA policy made it
 (climbs only raise it). With `settle: true` (helicopter) the vehicle stays at a star until its height
-is within `settle_tolerance_m` of the forced height before leaving for the next waypoint, as in
+is within `settle_tolerance_m` of the forced height (or `settle_timeout_s` has passed: the SSA may hold it
+higher) before leaving for the next waypoint, as in
 section 4.2.1 ("after reaching this waypoint, the MAV is ordered to move to a height of 10 m again.
 Subsequently, it leaves for another waypoint"); a fixed wing cannot hover, so it sets the height and
 flies on (`settle: false`).
@@ -55,6 +56,9 @@ class MissionConfig(StrictModel):
     reach_radius_m: float = Field(10.0, gt=0.0)
     settle: bool = True
     settle_tolerance_m: float = Field(1.0, gt=0.0)
+    # The SSA may keep the vehicle above the forced height (obstacles in view while descending): after
+    # this long at a star the mission goes on anyway ("settled" with detail "timeout").
+    settle_timeout_s: float = Field(60.0, gt=0.0)
     all_heights_m: float | None = None
     # The first waypoint is where the vehicle starts; the first leg flies to waypoints[1].
     start_at_first: bool = True
@@ -134,6 +138,7 @@ class Mission:
         self.reached = 0
         self.completed = False
         self._settling = False
+        self._settle_start_s = 0.0
         if cfg.start_at_first:
             self.reached = 1  # the start waypoint counts as reached
         self._apply_leg_height()
@@ -171,17 +176,19 @@ class Mission:
         """SSA climbs only ever raise the height reference."""
         self.height_ref_m = max(self.height_ref_m, float(height_m))
 
-    def update(self, position_enu: np.ndarray) -> list[MissionEvent]:
-        """Advance the mission for the vehicle at `position_enu` (3,); return what happened."""
+    def update(self, position_enu: np.ndarray, time_s: float = 0.0) -> list[MissionEvent]:
+        """Advance the mission for the vehicle at `position_enu` (3,) at `time_s`; return what happened."""
         if self.completed:
             return []
         events: list[MissionEvent] = []
         i = self.target_index
         w = self.waypoints[i]
         if self._settling:
-            if abs(float(position_enu[2]) - self.height_ref_m) <= self.cfg.settle_tolerance_m:
+            reached = abs(float(position_enu[2]) - self.height_ref_m) <= self.cfg.settle_tolerance_m
+            timeout = time_s - self._settle_start_s >= self.cfg.settle_timeout_s
+            if reached or timeout:
                 self._settling = False
-                events.append(MissionEvent("settled", i, w.label))
+                events.append(MissionEvent("settled", i, w.label if reached else f"{w.label} timeout".strip()))
                 self._advance(events)
             return events
         dx = float(position_enu[0]) - w.x_m
@@ -193,6 +200,7 @@ class Mission:
                 self.height_ref_m = float(w.height_m)
                 if self.cfg.settle and abs(float(position_enu[2]) - self.height_ref_m) > self.cfg.settle_tolerance_m:
                     self._settling = True
+                    self._settle_start_s = float(time_s)
                     return events
             self._advance(events)
         return events

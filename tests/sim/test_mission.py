@@ -81,3 +81,13 @@ def test_leg_height_applies_when_targeted():
     assert m.height_ref_m == 12.0  # a leg waypoint is not a star: the raised height stays
     m.update(np.array([0.0, 0, 12]))
     assert m.height_ref_m == 0.0  # star 30 m then the next leg orders 0 m again
+
+
+def test_settle_timeout():
+    m = Mission(cfg(settle=True, settle_timeout_s=30.0))
+    m.update(np.array([100.0, 0, 40]), 10.0)
+    m.update(np.array([100.0, 100, 40]), 20.0)
+    assert m.settling
+    assert m.update(np.array([100.0, 100, 25]), 49.0) == []  # the SSA holds it at 25 m
+    ev = m.update(np.array([100.0, 100, 25]), 50.0)
+    assert [e.kind for e in ev] == ["settled", "completed"] and ev[0].label == "B timeout"
