@@ -121,3 +121,11 @@ def _fake_flight(cfg: ToyExperiment, t_start: float) -> tuple[dict, list[str]]:
 
 
 TOY_BACKEND = Backend(load=load_toy, config_hash=toy_hash, to_dict=toy_to_dict, run=toy_run)
+
+
+def renderer_cache_size() -> int:
+    """How many renderers this process has built and cached (for tests, via client.run on workers)."""
+    import sys
+
+    mod = sys.modules.get("ssa_sim.render.renderer")
+    return len(getattr(mod, "_CACHE", {})) if mod is not None else 0

@@ -66,3 +66,19 @@ def test_cli_unknown_parameter_path_of_the_real_experiment_exit_2(tmp_path):
     assert res.returncode == 2
     assert res.stderr.strip() == f"error: {sweep}: grid.ssa.tau_q.1: ssa.tau_q: unknown key"
     assert not Path(tmp_path / "out").exists()
+
+
+def test_each_worker_builds_its_renderer_once_and_reuses_it(tmp_path, client):
+    from ssa_sim.sweep.testing import renderer_cache_size
+
+    plan = load_plan(SMOKE, SIM_BACKEND)  # 4 runs, one world and sky: one renderer per worker
+    res = run_plan(plan, tmp_path / "out", client, SIM_BACKEND, progress=False)
+    assert res.counts["ok"] == 4, res.failures
+    runs_per_pid = {}
+    for r in res.records:
+        runs_per_pid[r["pid"]] = runs_per_pid.get(r["pid"], 0) + 1
+    pids, cached = client.run(os.getpid), client.run(renderer_cache_size)  # worker address -> value
+    sizes = {pids[a]: cached[a] for a in pids}
+    assert max(runs_per_pid.values()) >= 2
+    for pid in runs_per_pid:
+        assert sizes[pid] == 1, (runs_per_pid, sizes)
