@@ -122,22 +122,25 @@ static void pad_u8(const uint8_t *src, int w, int h, int p, uint8_t *dst) {
     }
 }
 
-/* 5x5 window sums of pw-strided padded grey powers (exact integers). */
-static void window_sums(const uint8_t *P, int w, int h, int power, int32_t *out) {
+/* 5x5 window sums of the padded grey image raised to `power` (exact integers): running column sums
+   down the rows, then 5-wide horizontal sums (both loops vectorise). */
+static void window_sums(const uint8_t *restrict P, int w, int h, int power, int32_t *restrict out) {
     int pw = w + 4;
-    int32_t *col = (int32_t *)malloc(sizeof(int32_t) * pw);
+    int32_t *restrict col = (int32_t *)calloc((size_t)pw, sizeof(int32_t));
+    int32_t *restrict pv = (int32_t *)malloc(sizeof(int32_t) * 256);
+    if (!col || !pv) { free(col); free(pv); return; }
+    for (int v = 0; v < 256; ++v) pv[v] = power == 1 ? v : (power == 2 ? v * v : v * v * v);
+    for (int k = 0; k < 4; ++k)
+        for (int x = 0; x < pw; ++x) col[x] += pv[P[k * pw + x]];
     for (int y = 0; y < h; ++y) {
-        for (int x = 0; x < pw; ++x) {
-            int32_t s = 0;
-            for (int k = 0; k < 5; ++k) {
-                int32_t v = P[(y + k) * pw + x];
-                s += power == 1 ? v : (power == 2 ? v * v : v * v * v);
-            }
-            col[x] = s;
-        }
-        for (int x = 0; x < w; ++x) out[y * w + x] = col[x] + col[x + 1] + col[x + 2] + col[x + 3] + col[x + 4];
+        const uint8_t *add = P + (y + 4) * pw;
+        for (int x = 0; x < pw; ++x) col[x] += pv[add[x]];
+        int32_t *o = out + y * w;
+        for (int x = 0; x < w; ++x) o[x] = col[x] + col[x + 1] + col[x + 2] + col[x + 3] + col[x + 4];
+        const uint8_t *sub = P + y * pw;
+        for (int x = 0; x < pw; ++x) col[x] -= pv[sub[x]];
     }
-    free(col);
+    free(col); free(pv);
 }
 """
 
@@ -206,18 +209,20 @@ def render(p: Plan, tree_body: str, comment: str = "", debug_planes: bool = Fals
         int pw = w + 4;
         uint8_t binlut[256];
         for (int v = 0; v < 256; ++v) { int b = (10 * v) / 255; binlut[v] = (uint8_t)(b > 9 ? 9 : b); }
-        uint8_t *B = (uint8_t *)malloc((size_t)pw * (size_t)(h + 4));
-        uint8_t *col = (uint8_t *)malloc((size_t)pw);
+        uint8_t *restrict B = (uint8_t *)malloc((size_t)pw * (size_t)(h + 4));
+        uint8_t *restrict col = (uint8_t *)malloc((size_t)pw);
         if (!B || !col) { free(B); free(col); goto fail; }
         for (int j = 0; j < pw * (h + 4); ++j) B[j] = binlut[P2[j]];
         for (int b = 0; b < 10; ++b) {
-            uint8_t *out = CNT + (size_t)b * n;
+            uint8_t *restrict out = CNT + (size_t)b * n;
+            const uint8_t bb = (uint8_t)b;
             for (int y = 0; y < h; ++y) {
-                for (int x = 0; x < pw; ++x) {
-                    const uint8_t *q = B + y * pw + x;
-                    col[x] = (uint8_t)((q[0] == b) + (q[pw] == b) + (q[2 * pw] == b) + (q[3 * pw] == b) + (q[4 * pw] == b));
-                }
-                for (int x = 0; x < w; ++x) out[y * w + x] = (uint8_t)(col[x] + col[x + 1] + col[x + 2] + col[x + 3] + col[x + 4]);
+                const uint8_t *restrict q0 = B + y * pw, *restrict q1 = q0 + pw, *restrict q2 = q1 + pw;
+                const uint8_t *restrict q3 = q2 + pw, *restrict q4 = q3 + pw;
+                for (int x = 0; x < pw; ++x)
+                    col[x] = (uint8_t)((q0[x] == bb) + (q1[x] == bb) + (q2[x] == bb) + (q3[x] == bb) + (q4[x] == bb));
+                uint8_t *restrict o = out + y * w;
+                for (int x = 0; x < w; ++x) o[x] = (uint8_t)(col[x] + col[x + 1] + col[x + 2] + col[x + 3] + col[x + 4]);
             }
         }
         free(B); free(col);
@@ -315,7 +320,7 @@ def _fisher_code(name: str, out: str) -> str:
         "cb": "tab(cb8[i])",
         "cr": "tab(cr8[i])",
     }
-    lines = [f"    for (int i = 0; i < n; ++i) {{", f"        float f = {_cf(weights[0])} * {src[chans[0]]};"]
+    lines = ["    for (int i = 0; i < n; ++i) {", f"        float f = {_cf(weights[0])} * {src[chans[0]]};"]
     for c, w in zip(chans[1:], weights[1:], strict=True):
         lines.append(f"        f = f + {_cf(w)} * {src[c]};")
     lines.append(f"        {out}[i] = f + {_cf(bias)};")
@@ -348,9 +353,11 @@ def _plane_code(i: int, out: str) -> str:
         )
     if i == 14:  # sum of integer squares is exact, so the order does not matter
         return (
-            f"{loop}{{\n        int acc = 0;\n"
-            f"        for (int b = 0; b < 10; ++b) {{ int c = CNT[(size_t)b * n + i]; acc += c * c; }}\n"
-            f"        {out}[i] = (float)((double)acc / 625.0);\n    }}"
+            f"    {{\n        int32_t *restrict acc = (int32_t *)calloc((size_t)n, sizeof(int32_t));\n"
+            f"        if (!acc) goto fail;\n"
+            f"        for (int b = 0; b < 10; ++b) {{\n            const uint8_t *restrict c = CNT + (size_t)b * n;\n"
+            f"            for (int i = 0; i < n; ++i) acc[i] += (int32_t)c[i] * (int32_t)c[i];\n        }}\n"
+            f"        {loop}{out}[i] = (float)((double)acc[i] / 625.0);\n        free(acc);\n    }}"
         )
     if i == 15:  # double sum in bin order 0..9, as features.py
         return (

@@ -25,7 +25,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
     p = sub.add_parser("export-c", help="write the portable C99 segmenter (tree + its features)")
     p.add_argument("--tree", default="bf_tree", help="shipped tree name or a model JSON path")
-    p.add_argument("--m", type=float, default=0.0, help="threshold shift in sigmas (m > 0: precision)")
+    p.add_argument("--m", type=float, default=None, help="threshold shift in sigmas (m > 0: precision; default: the model's operating point)")
     p.add_argument("--out", required=True, help="output .c file")
     p.set_defaults(func=_export_c)
 
@@ -40,7 +40,7 @@ def register_bench(bench: argparse._SubParsersAction) -> None:
     p.set_defaults(func=_bench_segment)
 
 
-def _segmenter(name: str, m: float = 0.0):
+def _segmenter(name: str, m: float | None = None):
     from ssa_sim.vision.segmenter import ALIASES, MODEL_NAMES, Segmenter, load_segmenter
 
     if ALIASES.get(name, name) in MODEL_NAMES:
@@ -94,8 +94,8 @@ def _export_c(args: argparse.Namespace) -> int:
     from ssa_sim.atomic import write_text
     from ssa_sim.vision.cexport import generate_c
 
-    seg = _segmenter(args.tree)
-    write_text(args.out, generate_c(seg.tree, seg.name, m=args.m))
+    seg = _segmenter(args.tree, args.m)
+    write_text(args.out, generate_c(seg.tree, seg.name, m=seg.m))
     print(f"wrote {args.out} (features {seg.used_ids}); compile with: cc -std=c99 -O2 -ffp-contract=off -c {args.out}")
     return 0
 
@@ -136,7 +136,7 @@ def _bench_segment(args: argparse.Namespace) -> int:
 
         from ssa_sim.vision.cexport import CSegmenter
 
-        cseg = CSegmenter.build(seg.tree, seg.name)
+        cseg = CSegmenter.build(seg.tree, seg.name, m=seg.m)
         sky = np.empty((120, 160), np.uint8)
         unc = np.empty((120, 160), np.float32)
 
@@ -146,13 +146,16 @@ def _bench_segment(args: argparse.Namespace) -> int:
         run = seg.segment
     for f in frames[:10]:
         run(f)  # warm-up
-    rates = []
+    rates, cpu_rates = [], []
     for _ in range(args.repeats):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.thread_time()
         for k in range(args.frames):
             run(frames[k % len(frames)])
         rates.append(args.frames / (time.perf_counter() - t0))
-    print(f"tree {seg.name}, backend {args.backend}, features {seg.used_ids}, {len(frames)} distinct 160x120 frames", file=sys.stderr)
+        cpu_rates.append(args.frames / max(time.thread_time() - c0, 1e-9))
+    print(f"tree {seg.name} (m = {seg.m}), backend {args.backend}, features {seg.used_ids}, {len(frames)} distinct 160x120 frames", file=sys.stderr)
     print("fps per repeat: " + ", ".join(f"{r:.0f}" for r in rates))
+    # Frames per second of this thread's CPU time: less sensitive to other processes on a loaded machine.
+    print(f"segment_fps_cpu_time {statistics.median(cpu_rates):.0f}")
     print(f"segment_fps {statistics.median(rates):.0f}")
     return 0

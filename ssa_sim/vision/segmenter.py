@@ -8,7 +8,9 @@ with a pure-numpy fallback (`apply_flat`) used if that private sklearn structure
 Threshold shift for precision-recall curves (paper section 3.3): `Segmenter(tree, m=...)` moves every
 node's threshold by m * sigma(feature) (sigma from the training set, stored in the JSON) so that the
 sky-rich side of each test shrinks for m > 0: **m > 0 moves toward precision (fewer sky pixels), m < 0
-toward recall**; m = 0 is the tree as learned.
+toward recall**; m = 0 is the tree as learned. Each shipped model also stores an operating point
+`operating_m`, chosen by `train-tree` on a validation split of the training data (never the test
+splits); `load_segmenter(name)` uses it, `load_segmenter(name, m=0.0)` gives the learned tree.
 """
 
 from __future__ import annotations
@@ -68,11 +70,12 @@ def _sklearn_tree(tree: FlatTree, cols: np.ndarray, threshold: np.ndarray, n_fea
 
 
 class Segmenter:
-    """Sky segmenter around a `J48Tree`. `m` shifts thresholds (m > 0: precision, m < 0: recall)."""
+    """Sky segmenter around a `J48Tree`. `m` shifts thresholds (m > 0: precision, m < 0: recall);
+    m=None uses the model's shipped operating point (`operating_m` in the JSON, 0 if absent)."""
 
-    def __init__(self, tree: J48Tree, m: float = 0.0, name: str = ""):
+    def __init__(self, tree: J48Tree, m: float | None = None, name: str = ""):
         self.tree = tree
-        self.m = float(m)
+        self.m = float(getattr(tree, "operating_m_", 0.0) if m is None else m)
         self.name = name or getattr(tree, "name_", "")
         t = tree.tree_
         # Features actually tested, as paper numbers, and the column of each tree feature among them.
@@ -89,10 +92,11 @@ class Segmenter:
         self._cls, self._unc = t.leaf_values()
 
     @classmethod
-    def from_file(cls, path: str | Path, m: float = 0.0) -> Segmenter:
+    def from_file(cls, path: str | Path, m: float | None = None) -> Segmenter:
         return cls(load_tree(path), m=m, name=Path(path).stem)
 
-    def with_shift(self, m: float) -> Segmenter:
+    def with_shift(self, m: float | None) -> Segmenter:
+        """The same tree at shift m (absolute, not relative to this one's; None: operating point)."""
         return Segmenter(self.tree, m=m, name=self.name)
 
     # -- inference -----------------------------------------------------------------------------
@@ -132,7 +136,8 @@ class Segmenter:
         return self.segment(rgb)
 
 
-def load_segmenter(name: str = DEFAULT_MODEL, m: float = 0.0) -> Segmenter:
-    """A shipped tree by name (hsv_tree, full_tree, tree_without_y, bf_tree; default bf_tree)."""
+def load_segmenter(name: str = DEFAULT_MODEL, m: float | None = None) -> Segmenter:
+    """A shipped tree by name (hsv_tree, full_tree, tree_without_y, bf_tree; default bf_tree), at its
+    shipped operating point unless m is given (m = 0: the tree as learned)."""
     name = ALIASES.get(name, name)
     return Segmenter(load_tree(model_path(name)), m=m, name=name)

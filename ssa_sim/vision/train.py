@@ -56,6 +56,19 @@ class TreeSpec(StrictModel):
     features: Literal["all", "hsv", "no_y", "bf"] | list[int]
 
 
+class CalibrationConfig(StrictModel):
+    """Choice of each tree's operating point m on a validation split of the TRAINING data.
+
+    Trees are learned (same settings) on `train_sources`, scored over `m_grid` on `val_sources`; the m
+    with the best mean (over validation sources) sky IoU becomes `operating_m` of the final trees,
+    which are then learned on all of `sources`. The test splits are never used.
+    """
+
+    train_sources: dict[str, SourceConfig]
+    val_sources: dict[str, SourceConfig]
+    m_grid: list[float] = [round(-1.0 + 0.1 * k, 1) for k in range(16)]  # -1.0 .. 0.5
+
+
 class TrainConfig(StrictModel):
     seed: int = 2009
     data_root: str = "../shared/data/sky"  # relative to the project root (the folder of pyproject.toml)
@@ -67,6 +80,7 @@ class TrainConfig(StrictModel):
     sources: dict[str, SourceConfig]
     augment: AugmentConfig = AugmentConfig()
     trees: dict[str, TreeSpec]
+    calibration: CalibrationConfig | None = None
 
 
 def feature_set(spec: TreeSpec) -> list[int]:
@@ -84,23 +98,23 @@ def project_root(start: Path) -> Path:
     return Path.cwd()
 
 
-def load_sources(cfg: TrainConfig, root: Path, source: str | Path) -> dict[str, list]:
+def load_sources(cfg: TrainConfig, root: Path, source: str | Path, sources: dict | None = None, where: str = "sources") -> dict[str, list]:
     """{source name: [LabelledImage]} pre-processed to cfg.size."""
     from ssa_sim.vision.datasets import read_mask_folder, sequence_prefix
 
     out = {}
-    for name, sc in cfg.sources.items():
+    for name, sc in (cfg.sources if sources is None else sources).items():
         folder = Path(sc.path)
         if not folder.is_absolute():
             folder = root / folder
         if not folder.is_dir():
-            raise ConfigError(source, f"sources.{name}.path", f"folder not found: {folder}")
+            raise ConfigError(source, f"{where}.{name}.path", f"folder not found: {folder}")
         imgs = read_mask_folder(folder, size=cfg.size)
         if sc.prefixes is not None:
             imgs = [s for s in imgs if sequence_prefix(s.name) in set(sc.prefixes)]
         imgs = imgs[sc.offset :: sc.stride]
         if not imgs:
-            raise ConfigError(source, f"sources.{name}", "no images left after the prefix filter")
+            raise ConfigError(source, f"{where}.{name}", "no images left after the prefix / stride filter")
         out[name] = imgs
         log.info("source %s: %d images from %s", name, len(imgs), folder)
     return out
@@ -123,14 +137,15 @@ def augment_images(images: list, cfg: AugmentConfig, rng: np.random.Generator) -
     return A.augment_set(images, cfg.copies, rng, params)[len(images):]
 
 
-def sample_training_pixels(cfg: TrainConfig, data: dict[str, list]) -> tuple[np.ndarray, np.ndarray, dict]:
+def sample_training_pixels(cfg: TrainConfig, data: dict[str, list], sources: dict | None = None) -> tuple[np.ndarray, np.ndarray, dict]:
     """All-34-feature pixel samples over the sources (shares honoured), plus a description."""
     from ssa_sim.vision.datasets import IGNORE, sample_pixels
     from ssa_sim.vision.features import ALL_FEATURES
 
     ids = list(ALL_FEATURES)
     n_lab = {k: sum(int(np.count_nonzero(s.mask != IGNORE)) for s in v) for k, v in data.items()}
-    fixed = {k: cfg.sources[k].share for k in data if cfg.sources[k].share is not None}
+    srcs = sources if sources is not None else cfg.sources
+    fixed = {k: srcs[k].share for k in data if srcs[k].share is not None}
     rest = [k for k in data if k not in fixed]
     left = 1.0 - sum(fixed.values())
     if left < -1e-9 or (rest and left <= 0):
@@ -152,21 +167,9 @@ def sample_training_pixels(cfg: TrainConfig, data: dict[str, list]) -> tuple[np.
     return X[perm], y[perm], desc
 
 
-def train_trees(cfg: TrainConfig, config_path: str | Path, out_dir: str | Path, data_root: str | Path | None = None, progress: bool = True) -> dict:
-    """Train every tree of `cfg`; write `<out_dir>/<name>.json` and return a summary."""
-    from tqdm import tqdm
-
-    from ssa_sim.atomic import write_text
-    from ssa_sim.vision.features import FEATURE_NAMES
-    from ssa_sim.vision.tree import J48Tree
-
-    t0 = time.time()
-    config_path = Path(config_path)
-    root = project_root(config_path.resolve().parent)
-    droot = Path(data_root) if data_root is not None else Path(cfg.data_root)
-    if not droot.is_absolute():
-        droot = root / droot
-    data = load_sources(cfg, droot, config_path)
+def _prepare(cfg: TrainConfig, droot: Path, config_path: Path, sources: dict, where: str) -> tuple:
+    """Load, augment and sample one set of training sources -> (X, y, description, augmented counts)."""
+    data = load_sources(cfg, droot, config_path, sources, where)
     aug_desc = {}
     if cfg.augment.copies > 0:
         for k in list(data):
@@ -174,16 +177,85 @@ def train_trees(cfg: TrainConfig, config_path: str | Path, out_dir: str | Path, 
                 extra = augment_images(data[k], cfg.augment, child_rng(cfg.seed, f"vision.augment.{k}"))
                 data[k] = data[k] + extra
                 aug_desc[k] = len(extra)
-    X, y, desc = sample_training_pixels(cfg, data)
+    X, y, desc = sample_training_pixels(cfg, data, sources)
+    return X, y, desc, aug_desc
+
+
+def _fit(cfg: TrainConfig, X: np.ndarray, y: np.ndarray, progress: bool, label: str) -> dict:
+    """{tree name: (J48Tree, feature ids, holdout accuracy)} learned on 1 - holdout_fraction of X."""
+    from tqdm import tqdm
+
+    from ssa_sim.vision.tree import J48Tree
+
     n_hold = int(round(cfg.holdout_fraction * len(y)))
     Xtr, ytr, Xte, yte = X[n_hold:], y[n_hold:], X[:n_hold], y[:n_hold]
-    summary = {"samples": desc, "augmented_copies": aug_desc, "n_train": int(len(ytr)), "n_holdout": int(n_hold), "trees": {}}
-    for name, spec in tqdm(cfg.trees.items(), desc="train-tree", unit="tree", disable=not progress):
+    out = {}
+    for name, spec in tqdm(cfg.trees.items(), desc=label, unit="tree", disable=not progress):
         ids = feature_set(spec)
         cols = [i - 1 for i in ids]
         tree = J48Tree(confidence=cfg.confidence, min_leaf=cfg.min_leaf, feature_ids=ids, random_state=cfg.seed)
         tree.fit(Xtr[:, cols], ytr)
         acc = float(np.mean(tree.predict(Xte[:, cols]) == yte)) if n_hold else None
+        out[name] = (tree, ids, acc)
+    return out
+
+
+def calibrate(cfg: TrainConfig, droot: Path, config_path: Path, progress: bool) -> dict:
+    """{tree name: {"operating_m": m, "table": [[m, mean IoU, {source: IoU}], ...]}} (CalibrationConfig)."""
+    from ssa_sim.vision.evaluate import confusion, scores
+    from ssa_sim.vision.features import compute_features
+    from ssa_sim.vision.segmenter import Segmenter
+
+    cal = cfg.calibration
+    X, y, _, _ = _prepare(cfg, droot, config_path, cal.train_sources, "calibration.train_sources")
+    fitted = _fit(cfg, X, y, progress, "calibrate")
+    val = load_sources(cfg, droot, config_path, cal.val_sources, "calibration.val_sources")
+    out = {}
+    for name, (tree, _, _) in fitted.items():
+        segs = [Segmenter(tree, m=m) for m in cal.m_grid]
+        ids = segs[0].used_ids
+        per_src = {}
+        for src, imgs in val.items():
+            counts = np.zeros((len(segs), 4), np.int64)
+            for s in imgs:
+                h, w = s.mask.shape
+                feats = compute_features(s.rgb, ids).reshape(h * w, len(ids))
+                for k, seg in enumerate(segs):
+                    counts[k] += confusion(seg.classify_features(feats).reshape(h, w), s.mask)
+            per_src[src] = [scores(c)["iou"] or 0.0 for c in counts]
+        mean = np.mean([per_src[k] for k in per_src], axis=0)
+        # Best mean IoU; ties to the smallest |m| (closest to the learned tree).
+        best = max(range(len(segs)), key=lambda k: (round(float(mean[k]), 6), -abs(cal.m_grid[k])))
+        out[name] = {
+            "operating_m": float(cal.m_grid[best]),
+            "table": [[float(m), round(float(mean[k]), 4), {s: round(v[k], 4) for s, v in per_src.items()}] for k, m in enumerate(cal.m_grid)],
+        }
+        log.info("%s: operating point m = %.2f (validation mean IoU %.3f; at m = 0: %s)", name, cal.m_grid[best], mean[best],
+                 f"{mean[cal.m_grid.index(0.0)]:.3f}" if 0.0 in cal.m_grid else "n/a")
+    return out
+
+
+def train_trees(cfg: TrainConfig, config_path: str | Path, out_dir: str | Path, data_root: str | Path | None = None, progress: bool = True) -> dict:
+    """Train every tree of `cfg` (after choosing operating points if configured); write
+    `<out_dir>/<name>.json` and `<out_dir>/training_summary.json`; return the summary."""
+    import json
+
+    from ssa_sim.atomic import write_text
+    from ssa_sim.vision.features import FEATURE_NAMES
+
+    t0 = time.time()
+    config_path = Path(config_path)
+    root = project_root(config_path.resolve().parent)
+    droot = Path(data_root) if data_root is not None else Path(cfg.data_root)
+    if not droot.is_absolute():
+        droot = root / droot
+    cal = calibrate(cfg, droot, config_path, progress) if cfg.calibration is not None else {}
+    X, y, desc, aug_desc = _prepare(cfg, droot, config_path, cfg.sources, "sources")
+    fitted = _fit(cfg, X, y, progress, "train-tree")
+    n_hold = int(round(cfg.holdout_fraction * len(y)))
+    summary = {"samples": desc, "augmented_copies": aug_desc, "n_train": int(len(y) - n_hold), "n_holdout": n_hold, "trees": {}}
+    for name, (tree, ids, acc) in fitted.items():
+        tree.operating_m_ = cal.get(name, {}).get("operating_m", 0.0)
         info = {
             "config": str(config_path),
             "seed": cfg.seed,
@@ -193,6 +265,8 @@ def train_trees(cfg: TrainConfig, config_path: str | Path, out_dir: str | Path, 
             "holdout_fraction": cfg.holdout_fraction,
             "holdout_accuracy": acc,
         }
+        if name in cal:
+            info["calibration"] = cal[name]
         tree.save(Path(out_dir) / f"{name}.json", name=name, feature_names=[FEATURE_NAMES[i] for i in ids], training=info)
         summary["trees"][name] = {
             "used_features": tree.used_feature_ids(),
@@ -201,11 +275,10 @@ def train_trees(cfg: TrainConfig, config_path: str | Path, out_dir: str | Path, 
             "leaves": tree.n_leaves_,
             "depth": tree.tree_.depth(),
             "holdout_accuracy": acc,
+            "operating_m": tree.operating_m_,
         }
         log.info("%s: %d leaves (grown %d), features %s, holdout accuracy %s", name, tree.n_leaves_, tree.n_leaves_grown_, tree.used_feature_ids(), acc)
     summary["seconds"] = round(time.time() - t0, 1)
-    import json
-
     write_text(Path(out_dir) / "training_summary.json", json.dumps(summary, indent=1) + "\n")
     return summary
 

@@ -453,6 +453,8 @@ class J48Tree:
             "features": [int(i) for i in self.feature_ids_],
             "feature_names": list(feature_names) if feature_names is not None else [str(i) for i in self.feature_ids_],
             "feature_sigma": [float(s) for s in self.feature_sigma_],
+            # Shipped operating point: thresholds shifted by operating_m * sigma (m > 0: precision).
+            "operating_m": float(getattr(self, "operating_m_", 0.0)),
             "nodes": nodes,
             "training": {
                 **getattr(self, "training_", {}),
@@ -577,7 +579,10 @@ def tree_from_dict(data: Any, source: str | Path = "<model>") -> J48Tree:
             seen[right[k]] += 1
     bad = [k for k in range(1, n) if seen[k] != 1]
     _need(not bad, source, f"nodes[{bad[0] if bad else 0}]", "node is unreachable or has more than one parent")
+    op_m = data.get("operating_m", 0.0)
+    _need(_is_num(op_m) and -5.0 <= op_m <= 5.0, source, "operating_m", f"expected a number in [-5, 5], got {op_m!r}")
     est = J48Tree(feature_ids=list(feats))
+    est.operating_m_ = float(op_m)
     tr = data.get("training", {})
     _need(isinstance(tr, dict), source, "training", "expected an object")
     for key in ("confidence", "min_leaf", "random_state"):
@@ -612,3 +617,20 @@ def load_tree(path: str | Path) -> J48Tree:
     except json.JSONDecodeError as exc:
         raise ModelFileError(path, f"line {exc.lineno}, column {exc.colno}", f"invalid JSON: {exc.msg}") from None
     return tree_from_dict(data, path)
+
+
+def write_arff(path: str | Path, X: np.ndarray, y: np.ndarray, names: list[str], relation: str = "sky") -> None:
+    """WEKA ARFF file of samples X (n, k) and labels y (0 not sky, 1 sky), for cross-checks with J48.
+
+    Values are written with 9 significant digits, enough to round-trip float32 exactly.
+    """
+    from ssa_sim.atomic import write_text
+
+    lines = [f"@relation {relation}", ""]
+    lines += [f"@attribute {n} numeric" for n in names]
+    lines += ["@attribute class {not_sky,sky}", "", "@data"]
+    cls = np.asarray(CLASSES)[np.asarray(y, np.int64)]
+    X = np.asarray(X, np.float32)
+    for row, c in zip(X, cls, strict=True):
+        lines.append(",".join(f"{float(v):.9g}" for v in row) + f",{c}")
+    write_text(path, "\n".join(lines) + "\n")

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from ssa_sim.vision.tree import J48Tree, _Node, _counts, add_errs, estimated_errors, java_float, prune
+from ssa_sim.vision.tree import J48Tree, _counts, _Node, add_errs, estimated_errors, java_float, prune
 
 
 def _wilson_cc(n, e, z):
