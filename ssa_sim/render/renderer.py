@@ -26,7 +26,7 @@ from ssa_sim.errors import InputError  # noqa: E402
 from ssa_sim.frames import camera_pose_enu, gl_pose_from_cv  # noqa: E402
 from ssa_sim.render.camera import CameraModel  # noqa: E402
 from ssa_sim.render.sky import SkyModel, get_preset  # noqa: E402
-from ssa_sim.render.textures import facade_texture  # noqa: E402
+from ssa_sim.render.textures import facade_atlas  # noqa: E402
 
 log = logging.getLogger(__name__)
 # PyOpenGL announces at INFO level that its optional C accelerator is missing; that is not news.
@@ -117,6 +117,7 @@ class Renderer:
         sun = self.preset.sun_dir_enu.astype(np.float32)
         tint_sun, tint_sky = np.asarray(p.sun_tint, np.float32), np.asarray(p.sky_tint, np.float32)
         prims = []
+        atlas = facade_atlas(world.seed)
         for name, batch in geom.batches.items():
             if batch.n_triangles == 0:
                 continue
@@ -124,8 +125,8 @@ class Renderer:
             tex = None
             if name == "ground":
                 tex = geom.ground_map
-            elif name in ("office", "residential", "industrial"):
-                tex = facade_texture(name, world.seed)
+            else:
+                tex = atlas
             mat = pyrender.MetallicRoughnessMaterial(
                 baseColorFactor=[1.0, 1.0, 1.0, 1.0],
                 baseColorTexture=pyrender.Texture(source=tex, source_channels="RGB") if tex is not None else None,

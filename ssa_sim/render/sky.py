@@ -214,16 +214,21 @@ class SkyModel:
         row = np.where(hit, self._horizon_row, ie)
         # gathered as packed RGBA; cvtColor drops alpha much faster than a strided numpy copy
         bg = cv2.cvtColor(np.take(self._lut_rgba, row * N_SUN + ia).view(np.uint8).reshape(h, w, 4), cv2.COLOR_RGBA2RGB)
-        if self.has_clouds:
-            k = (self.preset.cloud_height_m - float(cam_pos[2])) / np.maximum(dz, 0.02)
+        sky_rows = np.flatnonzero(~hit.reshape(h, w).all(axis=1)) if self.has_clouds else ()
+        if len(sky_rows):
+            # clouds only on the band of rows that contains sky (often half the image)
+            r0, r1 = int(sky_rows[0]), int(sky_rows[-1]) + 1
+            sl = slice(r0 * w, r1 * w)
+            d, iel = d4[sl], ie[sl]
+            k = (self.preset.cloud_height_m - float(cam_pos[2])) / np.maximum(d[:, 2], 0.02)
             scale = CLOUD_TEX / self.preset.cloud_scale_m
-            cu = ((d4[:, 0] * k + float(cam_pos[0])) * scale).astype(np.int32) & (CLOUD_TEX - 1)
-            cv = ((d4[:, 1] * k + float(cam_pos[1])) * scale).astype(np.int32) & (CLOUD_TEX - 1)
-            ci = cv * CLOUD_TEX + cu + np.take(self._cloud_level, ie)
-            cl = np.take(self._cloud_rgba, ci).view(np.uint8).reshape(h, w, 4)
-            a = cl[:, :, 3] * np.take(self._cloud_fade_255, ie).reshape(h, w)
-            a[hit.reshape(h, w)] = 0.0
-            bg = cv2.blendLinear(bg, cv2.cvtColor(cl, cv2.COLOR_RGBA2RGB), 1.0 - a, a)
+            cu = ((d[:, 0] * k + float(cam_pos[0])) * scale).astype(np.int32) & (CLOUD_TEX - 1)
+            cv = ((d[:, 1] * k + float(cam_pos[1])) * scale).astype(np.int32) & (CLOUD_TEX - 1)
+            ci = cv * CLOUD_TEX + cu + np.take(self._cloud_level, iel)
+            cl = np.take(self._cloud_rgba, ci).view(np.uint8).reshape(r1 - r0, w, 4)
+            a = cl[:, :, 3] * np.take(self._cloud_fade_255, iel).reshape(r1 - r0, w)
+            a[hit[sl].reshape(r1 - r0, w)] = 0.0
+            bg[r0:r1] = cv2.blendLinear(bg[r0:r1], cv2.cvtColor(cl, cv2.COLOR_RGBA2RGB), 1.0 - a, a)
         # aerial perspective: haze fraction from the range along the ray (z-depth / ray z)
         f = 1.0 - np.exp(flat_depth * self._inv_rayz_k)
         f[~hit] = 1.0

@@ -59,3 +59,13 @@ def facade_texture(style: str, seed: int) -> np.ndarray:
             if style == "residential":
                 img[y0 + wy1:y0 + wy1 + 2, x0 + wx0 - 1:x0 + wx1 + 1] = 0.9  # sill
     return (np.clip(img, 0, 1) * 255 + 0.5).astype(np.uint8)
+
+
+def facade_atlas(seed: int) -> np.ndarray:
+    """The facade atlas: the styles of ssa_sim.world.geometry.FACADE_BANDS stacked top to bottom,
+    each CELL * TILE texels square; the last band ("plain") is white. (len * 128, 128, 3) uint8."""
+    from ssa_sim.world.geometry import FACADE_BANDS
+
+    bands = [facade_texture(s, seed) if s != "plain" else np.full((CELL * TILE, CELL * TILE, 3), 255, np.uint8)
+             for s in FACADE_BANDS]
+    return np.concatenate(bands, axis=0)

@@ -5,10 +5,11 @@ colours (see `Batch.lit_colours`) and the whole scene drawn with pyrender's FLAT
 draw call per batch. Triangle counts are kept small on purpose: llvmpipe pays ~0.3 us per visible
 triangle, so detail lives in textures, not in geometry. Batches:
 - "ground": one textured square over the obstacles (an albedo map: fields, grass, paved areas),
-- "office", "residential", "industrial": facades with that window texture (u = metres / bay,
-  v = metres / storey, so windows keep their real size),
-- "plain": roofs, chimneys, trees and the far ground ring (vertex colours only),
-- "double": mesh files (unknown winding: drawn two-sided).
+- "main": everything else, textured with the facade atlas: facades in their style's band (windows at
+  their real size: the material's bay and storey), roofs, chimneys, trees and the far ground ring at
+  a plain white point of the atlas (vertex colour only),
+- "double": mesh files (unknown winding: drawn two-sided; same atlas).
+pyrender costs ~0.1 ms per primitive per frame, hence so few batches.
 
 Each vertex carries its albedo (sRGB 0..1), normal, texture coordinates and an ambient-occlusion factor
 (darker at the foot of chimneys and under tree crowns), so relighting for another sky is one cheap pass.
@@ -23,7 +24,23 @@ import numpy as np
 
 from ssa_sim.rng import child_rng
 
-BATCHES = ("ground", "office", "residential", "industrial", "plain", "double")
+BATCHES = ("ground", "main", "double")
+
+# The facade atlas (ssa_sim.render.textures.facade_atlas): one texture, bands stacked in v, each band a
+# tile of TILE_BAYS x TILE_STOREYS windows that repeats in u; the last band is plain white, sampled at a
+# constant point by untextured surfaces (roofs, chimneys, trees), so that they share the one draw call.
+FACADE_BANDS = ("office", "residential", "industrial", "plain")
+TILE_BAYS = 4
+TILE_STOREYS = 4
+BAND_V = 1.0 / len(FACADE_BANDS)
+
+
+def band_v0(style: str) -> float:
+    """Lowest v of a style's band (image row 0 is the top: the first band is at the top, v near 1)."""
+    return 1.0 - (FACADE_BANDS.index(style) + 1) * BAND_V
+
+
+WHITE_UV = (0.5, band_v0("plain") + 0.5 * BAND_V)
 
 
 _QUAD = np.array([[0, 1, 2], [0, 2, 3]], np.uint32)
@@ -73,7 +90,7 @@ class _Builder:
         self.pos.append(np.asarray(pos, dtype=np.float32))
         self.nrm.append(np.broadcast_to(np.asarray(nrm, dtype=np.float32), (n, 3)))
         self.alb.append(np.broadcast_to(np.asarray(alb, dtype=np.float32), (n, 3)))
-        self.uv.append(np.zeros((n, 2), np.float32) if uv is None else np.asarray(uv, dtype=np.float32))
+        self.uv.append(np.broadcast_to(np.asarray(WHITE_UV if uv is None else uv, dtype=np.float32), (n, 2)))
         self.ao.append(np.ones(n, np.float32) if ao is None else np.broadcast_to(np.asarray(ao, np.float32), (n,)))
 
     def quad(self, a, b, c, d, nrm, alb, uv=None, ao=None) -> None:
@@ -122,20 +139,39 @@ def _jitter(rng: np.random.Generator, colour, amount: float) -> np.ndarray:
 
 
 def _walls(b: _Builder, corners: list[tuple[float, float]], z0: float, z1: float, alb, mat, rng) -> None:
-    """Vertical walls along a closed counter-clockwise polygon, one quad each (2 triangles)."""
+    """Vertical walls along a closed counter-clockwise polygon.
+
+    Textured walls are cut at the atlas tile's height (TILE_STOREYS storeys) so that v never wraps out
+    of the style's band; u repeats (TILE_BAYS bays per unit) along the wall.
+    """
     n = len(corners)
-    v0, v1 = z0 / mat.storey_m, z1 / mat.storey_m
+    style = mat.facade
+    if style == "plain":
+        cuts = [z0, z1]
+    else:
+        tile_h = TILE_STOREYS * mat.storey_m
+        k0, k1 = math.floor(z0 / tile_h), math.ceil(z1 / tile_h)
+        cuts = sorted({z0, z1, *[k * tile_h for k in range(k0 + 1, k1) if z0 < k * tile_h < z1]})
+    v_lo = band_v0(style)
     for k in range(n):
         (ax, ay), (bx, by) = corners[k], corners[(k + 1) % n]
         length = math.hypot(bx - ax, by - ay)
         if length <= 1e-6:
             continue
         nrm = ((by - ay) / length, -(bx - ax) / length, 0.0)  # outward for a CCW polygon
-        u0 = float(rng.integers(0, 4))  # texture offset (whole bays) so neighbouring walls differ
-        u1 = u0 + max(round(length / mat.bay_m), 1)  # whole bays: a window never cut at a corner
+        u0 = float(rng.integers(0, TILE_BAYS)) / TILE_BAYS  # offset by whole bays: walls differ
+        u1 = u0 + max(round(length / mat.bay_m), 1) / TILE_BAYS  # whole bays: no window cut at a corner
         w_alb = np.clip(alb * (1.0 + 0.04 * rng.uniform(-1, 1)), 0, 1)
-        b.quad((ax, ay, z0), (bx, by, z0), (bx, by, z1), (ax, ay, z1), nrm, w_alb,
-               uv=[(u0, v0), (u1, v0), (u1, v1), (u0, v1)])
+        for za, zb in zip(cuts[:-1], cuts[1:]):
+            if style == "plain":
+                uv = None
+            else:
+                tile_h = TILE_STOREYS * mat.storey_m
+                base = math.floor(za / tile_h + 1e-9) * tile_h
+                va = v_lo + BAND_V * (za - base) / tile_h
+                vb = v_lo + BAND_V * min((zb - base) / tile_h, 1.0)
+                uv = [(u0, va), (u1, va), (u1, vb), (u0, vb)]
+            b.quad((ax, ay, za), (bx, by, za), (bx, by, zb), (ax, ay, zb), nrm, w_alb, uv=uv)
 
 
 def _box(batches: dict[str, _Builder], o, rng) -> None:
@@ -143,9 +179,9 @@ def _box(batches: dict[str, _Builder], o, rng) -> None:
     alb = _jitter(rng, mat.colour, mat.jitter)
     roof = _jitter(rng, mat.roof_colour or mat.colour, mat.jitter * 1.5)
     corners = p.corners()  # CCW seen from above (a clockwise yaw keeps the orientation)
-    _walls(batches[mat.facade], corners, p.z0, p.z1, alb, mat, rng)
+    _walls(batches["main"], corners, p.z0, p.z1, alb, mat, rng)
     c3 = [(x, y, p.z1) for x, y in corners]
-    batches["plain"].quad(c3[0], c3[1], c3[2], c3[3], (0, 0, 1), roof)
+    batches["main"].quad(c3[0], c3[1], c3[2], c3[3], (0, 0, 1), roof)
 
 
 def _cylinder(batches: dict[str, _Builder], o, rng, n: int = 12) -> None:
@@ -162,7 +198,7 @@ def _cylinder(batches: dict[str, _Builder], o, rng, n: int = 12) -> None:
     k = np.arange(n)
     kn = (k + 1) % n
     side = np.stack([np.stack([k, kn, n + kn], 1), np.stack([k, n + kn, n + k], 1)], 1).reshape(-1, 3)
-    pl = batches["plain"]
+    pl = batches["main"]
     for lo, hi, col in ((z0, zb, alb), (zb, z1, alb * 0.5)):
         pos = np.concatenate([np.c_[ring, np.full(n, lo)], np.c_[ring, np.full(n, hi)]])
         pl.add(pos, np.concatenate([nr, nr]), col, ao=np.r_[np.full(n, 0.8 if lo == z0 else 1.0), np.ones(n)], idx=side)
@@ -186,7 +222,7 @@ def _unit_crown(subdiv: int = 0) -> tuple[np.ndarray, np.ndarray]:
 def _tree(batches: dict[str, _Builder], o, rng) -> None:
     """Three-sided trunk into an icosahedral crown (26 triangles: trees are many, pixels few)."""
     s = o.spec
-    pl = batches["plain"]
+    pl = batches["main"]
     b = (s.height - s.trunk_height) / 2
     zc = s.trunk_height + b
     a = np.linspace(0, 2 * np.pi, 4)[:3] + rng.uniform(0, 2 * np.pi)
@@ -303,7 +339,7 @@ def _ground(batches: dict[str, _Builder], world, rng) -> np.ndarray:
     batches["ground"].quad((x0, y0, 0), (x1, y0, 0), (x1, y1, 0), (x0, y1, 0), (0, 0, 1), (1, 1, 1),
                            uv=[(0, 0), (1, 0), (1, 1), (0, 1)])
     far = far_ground_colour(world)
-    pl = batches["plain"]
+    pl = batches["main"]
     for a, b, c, d in (
         ((-half, -half), (half, -half), (half, y0), (-half, y0)),  # south strip
         ((-half, y1), (half, y1), (half, half), (-half, half)),  # north strip
