@@ -58,7 +58,7 @@ class MissionConfig(StrictModel):
     settle_tolerance_m: float = Field(1.0, gt=0.0)
     # The SSA may keep the vehicle above the forced height (obstacles in view while descending): after
     # this long at a star the mission goes on anyway ("settled" with detail "timeout").
-    settle_timeout_s: float = Field(60.0, gt=0.0)
+    settle_timeout_s: float = Field(150.0, gt=0.0)  # a descent from 110 m at 1.5 m/s takes 70 s
     all_heights_m: float | None = None
     # The first waypoint is where the vehicle starts; the first leg flies to waypoints[1].
     start_at_first: bool = True
