@@ -129,3 +129,8 @@ def renderer_cache_size() -> int:
 
     mod = sys.modules.get("ssa_sim.render.renderer")
     return len(getattr(mod, "_CACHE", {})) if mod is not None else 0
+
+
+def environ_get(name: str) -> str | None:
+    """os.environ.get in the calling process (a bound os.environ.get would pickle the caller's copy)."""
+    return os.environ.get(name)

@@ -14,7 +14,7 @@ from conftest import TOY, cli
 from ssa_sim.sweep.aggregate import aggregate
 from ssa_sim.sweep.execute import run_dir, run_plan
 from ssa_sim.sweep.plan import load_plan
-from ssa_sim.sweep.testing import TOY_BACKEND
+from ssa_sim.sweep.testing import TOY_BACKEND, environ_get
 
 
 def _attempts(log_dir: Path) -> list[tuple[str, int]]:
@@ -22,6 +22,14 @@ def _attempts(log_dir: Path) -> list[tuple[str, int]]:
     if not p.exists():
         return []
     return [(h, int(pid)) for h, pid in (line.split() for line in p.read_text().splitlines() if line.strip())]
+
+
+def test_workers_are_single_threaded_processes_with_egl_set_before_any_import(client):
+    info = client.scheduler_info()["workers"]
+    assert len(info) == 2 and all(w["nthreads"] == 1 for w in info.values())
+    for var, want in (("PYOPENGL_PLATFORM", "egl"), ("LP_NUM_THREADS", "1"), ("OMP_NUM_THREADS", "1")):
+        assert set(client.run(environ_get, var).values()) == {want}, var
+    assert len(set(client.run(os.getpid).values()) | {os.getpid()}) == 3  # separate processes
 
 
 def test_small_sweep_completes_with_results_table_and_plots(toy_files, tmp_path, client):
