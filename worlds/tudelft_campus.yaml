@@ -71,9 +71,9 @@ cylinders:
   - {name: water_tower, x: -600, y: -420, radius: 6, height: 28, material: chimney_concrete}
 
 tree_groups:
-  - {name: mekelpark, region: [-20, -170, 120, 40], count: 45, height_m: [9, 17], min_spacing_m: 9}
-  - {name: path_trees, region: [-620, 80, 620, 180], count: 30, height_m: [7, 13], min_spacing_m: 25}
-  - {name: south_trees, region: [-700, -480, 700, -380], count: 25, height_m: [8, 15], min_spacing_m: 20}
+  - {name: mekelpark, region: [-20, -170, 120, 40], count: 36, height_m: [9, 17], min_spacing_m: 9}
+  - {name: path_trees, region: [-620, 80, 620, 180], count: 26, height_m: [7, 13], min_spacing_m: 25}
+  - {name: south_trees, region: [-700, -480, 700, -380], count: 20, height_m: [8, 15], min_spacing_m: 20}
 
 generators:
   - kind: city_blocks
@@ -89,7 +89,7 @@ generators:
     tall_fraction: 0.0
     empty_fraction: 0.3
     materials: [brick, brick_dark, concrete, office_grey, residential_light, industrial]
-    street_trees: 0.15
+    street_trees: 0.12
     exclude:
       - [-760, 70, 760, 190]       # the simple path's corridor (explicit buildings only)
       - [-140, -330, 140, -180]    # faculty of aerospace engineering

@@ -206,21 +206,25 @@ def _cylinder(batches: dict[str, _Builder], o, rng, n: int = 12) -> None:
     pl.add(cap, (0, 0, 1), top, idx=np.stack([np.zeros(n - 2, int), np.arange(1, n - 1), np.arange(2, n)], 1))
 
 
-_ICO: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+def _unit_crown(sides: int = 5) -> tuple[np.ndarray, np.ndarray]:
+    """(F, 3, 3) triangles and (F, 3) outward face normals of a unit bipyramid (2 * sides faces).
 
-
-def _unit_crown(subdiv: int = 0) -> tuple[np.ndarray, np.ndarray]:
-    """(F, 3, 3) triangles of a unit icosphere and their (F, 3) face normals (cached)."""
-    if subdiv not in _ICO:
-        import trimesh
-
-        m = trimesh.creation.icosphere(subdivisions=subdiv)
-        _ICO[subdiv] = (np.asarray(m.triangles, np.float32), np.asarray(m.face_normals, np.float32))
-    return _ICO[subdiv]
+    Trees are many and small on screen, and llvmpipe pays per triangle: ten faces read as a crown."""
+    a = np.linspace(0, 2 * np.pi, sides, endpoint=False)
+    ring = np.stack([np.cos(a), np.sin(a), np.zeros(sides)], axis=1)
+    top, bot = np.array([0, 0, 1.0]), np.array([0, 0, -1.0])
+    tris = []
+    for k in range(sides):
+        p, q = ring[k], ring[(k + 1) % sides]
+        tris.append([p, q, top])  # counter-clockwise seen from outside
+        tris.append([q, p, bot])
+    tris = np.asarray(tris, np.float32)
+    fn = np.cross(tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0])
+    return tris, (fn / np.linalg.norm(fn, axis=1, keepdims=True)).astype(np.float32)
 
 
 def _tree(batches: dict[str, _Builder], o, rng) -> None:
-    """Three-sided trunk into an icosahedral crown (26 triangles: trees are many, pixels few)."""
+    """Three-sided trunk into a bipyramid crown (16 triangles: trees are many, pixels few)."""
     s = o.spec
     pl = batches["main"]
     b = (s.height - s.trunk_height) / 2
@@ -233,7 +237,7 @@ def _tree(batches: dict[str, _Builder], o, rng) -> None:
         pb = (s.x + s.trunk_radius * math.cos(a1), s.y + s.trunk_radius * math.sin(a1))
         m = (a0 + a1) / 2 if a1 > a0 else (a0 + a1 + 2 * np.pi) / 2
         pl.quad((*pa, 0.0), (*pb, 0.0), (*pb, zc), (*pa, zc), (math.cos(m), math.sin(m), 0), trunk)
-    tris, fn = _unit_crown(0)
+    tris, fn = _unit_crown()
     # Rotate and squash each crown a little so that no two trees look the same.
     yaw = rng.uniform(0, 2 * np.pi)
     rz = np.array([[math.cos(yaw), -math.sin(yaw), 0], [math.sin(yaw), math.cos(yaw), 0], [0, 0, 1]], np.float32)
