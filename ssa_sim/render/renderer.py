@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import logging
 import os
+from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
@@ -165,16 +166,26 @@ class Renderer:
         return Frame(rgb, sky, depth_m)
 
 
-_CACHE: dict[tuple, Renderer] = {}
+_CACHE: OrderedDict[tuple, Renderer] = OrderedDict()
+_CACHE_SIZE = 4  # a few (world, sky) scenes; pyrender keeps only the scene last drawn on the GPU
 
 
 def get_renderer(world, camera: CameraModel | None = None, sky: str = "clear", seed: int = 0) -> Renderer:
-    """The cached Renderer for (world, camera, sky, seed); all share the process's one GL context."""
+    """The cached Renderer for (world, camera, sky, seed); all share the process's one GL context.
+
+    Worlds loaded from the same file share a renderer (a sweep loading the campus for every run builds
+    the scene once); worlds built in memory are told apart by identity. Least recently used beyond
+    four are dropped.
+    """
     camera = camera or CameraModel()
-    key = (id(world), camera.width, camera.height, camera.hfov_rad, camera.tilt_rad, camera.offset_body_m,
+    wkey = ("file", str(world.source)) if world.source != "<memory>" else ("obj", id(world))
+    key = (wkey, camera.width, camera.height, camera.hfov_rad, camera.tilt_rad, camera.offset_body_m,
            camera.near_m, camera.far_m, sky, int(seed))
     r = _CACHE.get(key)
-    if r is None or r.world is not world:
+    if r is None or (wkey[0] == "obj" and r.world is not world):
         r = Renderer(world, camera, sky, seed)
         _CACHE[key] = r
+    _CACHE.move_to_end(key)
+    while len(_CACHE) > _CACHE_SIZE:
+        _CACHE.popitem(last=False)
     return r

@@ -135,3 +135,25 @@ def test_unknown_preset(field: World):
 
     with pytest.raises(InputError, match="unknown sky preset"):
         get_renderer(field, CAM, "purple")
+
+
+def test_renderer_cache_shares_file_worlds_and_is_bounded(field: World):
+    from ssa_sim.render import renderer as rmod
+
+    again = load_world(WORLDS / "open_field.yaml")
+    assert get_renderer(field, CAM, "clear") is get_renderer(again, CAM, "clear")
+    for s in ["clear", "scattered", "overcast", "low_sun", "clear"]:
+        get_renderer(field, CAM, s, seed=99)
+    assert len(rmod._CACHE) <= rmod._CACHE_SIZE
+
+
+def test_mesh_file_is_rendered(tmp_path: Path):
+    import trimesh
+
+    trimesh.creation.box((20, 20, 60)).apply_translation((0, 0, 30)).export(tmp_path / "tower.obj")
+    (tmp_path / "w.yaml").write_text("name: m\nmeshes: [{name: tower, file: tower.obj, x: 0, y: 100}]\n")
+    w = load_world(tmp_path / "w.yaml")
+    f = get_renderer(w, CAM, "clear").render([0, 0, 10], 0.0, 0.0, 0.0)
+    # the tower (x -10..10 at 100 m, up to 60 m) covers the middle columns above the horizon
+    assert not f.sky_mask[30, 80] and f.sky_mask[30, 10] and f.sky_mask[30, 150]
+    assert f.depth_m[40, 80] == pytest.approx(90.0 - CAM.offset_body_m[0], abs=0.2)
