@@ -95,7 +95,7 @@ def flight_path(seconds: float, rate_hz: float = 30.0):
     uq = np.interp(s, arc, u)
     pos, vel, acc = spl(uq), spl(uq, 1), spl(uq, 2)
     out = []
-    for p, v, a in zip(pos, vel, acc):
+    for p, v, a in zip(pos, vel, acc, strict=True):
         vh = math.hypot(v[0], v[1])
         yaw = math.atan2(v[0], v[1])
         pitch = math.atan2(v[2], vh)

@@ -162,7 +162,7 @@ def _walls(b: _Builder, corners: list[tuple[float, float]], z0: float, z1: float
         u0 = float(rng.integers(0, TILE_BAYS)) / TILE_BAYS  # offset by whole bays: walls differ
         u1 = u0 + max(round(length / mat.bay_m), 1) / TILE_BAYS  # whole bays: no window cut at a corner
         w_alb = np.clip(alb * (1.0 + 0.04 * rng.uniform(-1, 1)), 0, 1)
-        for za, zb in zip(cuts[:-1], cuts[1:]):
+        for za, zb in zip(cuts[:-1], cuts[1:], strict=True):
             if style == "plain":
                 uv = None
             else:

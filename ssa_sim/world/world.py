@@ -31,7 +31,15 @@ from ssa_sim.world.collision import (
 )
 from ssa_sim.world.generator import expand_city_blocks, expand_tree_group
 from ssa_sim.world.materials import BUILTIN_MATERIALS
-from ssa_sim.world.schema import BoxSpec, CylinderSpec, GroundSpec, MaterialSpec, MeshSpec, TreeSpec, WorldSpec
+from ssa_sim.world.schema import (
+    BoxSpec,
+    CylinderSpec,
+    GroundSpec,
+    MaterialSpec,
+    MeshSpec,
+    TreeSpec,
+    WorldSpec,
+)
 
 log = logging.getLogger(__name__)
 
