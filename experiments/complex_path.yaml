@@ -19,3 +19,7 @@ ssa:
   # 0.3 s the margin (~0.3 m at 1 m/s) is smaller than the GPS height error and the body radius: the
   # helicopter clipped the tops of the architecture tower and a chimney (3 crashes, simple path, seed 0).
   filter_tau_s: 1.0
+  # Threshold on a centre bin. A thin obstacle (a 3.5 m chimney is ~12 px wide near by) stops the climb
+  # while its top is still tau_b / width px above the horizon: with the default 30 px the helicopter
+  # clipped a chimney top (1 crash, simple path, seed 0); with 15 px it cleared everything.
+  tau_b_px: 15
