@@ -20,6 +20,7 @@ from ssa_sim.sim.recorder import Recorder
 
 # Summary keys whose values legitimately differ between identical runs (everything else must not).
 TIMING_KEYS = ("wall_time_s", "rtf")
+FOLLOW_ON_S = 5.0
 
 
 def _f(v: float) -> float | None:
@@ -60,6 +61,11 @@ def build_summary(
         "avoidance": cfg.avoidance,
         "crashes": len(crashes),
         "crash_obstacles": [e[5] for e in crashes],
+        # crashes within 5 s of the previous one: usually a follow-on of being put back above an obstacle
+        # next to a taller one (the row of chimneys)
+        "crashes_within_5s_of_previous": sum(
+            1 for a, b in zip(crashes[:-1], crashes[1:]) if b[0] - a[0] <= FOLLOW_ON_S
+        ),
         "height_mean_m": _f(np.mean(z)) if len(z) else None,
         "height_std_m": _f(np.std(z)) if len(z) else None,
         "height_max_m": _f(np.max(z)) if len(z) else None,
