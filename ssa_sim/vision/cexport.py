@@ -41,8 +41,8 @@ def c_float(x: float) -> str:
     return f"{v.hex()}f"
 
 
-def tree_c_body(tree: J48Tree, var_of: dict[int, str], thresholds: np.ndarray | None = None, indent: str = "        ") -> str:
-    """Nested if/else evaluating the tree for pixel `i`; `var_of[paper_id]` names each feature's value."""
+def tree_c_body(tree: J48Tree, cond, thresholds: np.ndarray | None = None, indent: str = "        ") -> str:
+    """Nested if/else evaluating the tree for pixel `i`; `cond(paper_id, threshold)` is the C test."""
     t = tree.tree_
     thr = t.threshold if thresholds is None else np.asarray(thresholds, np.float32)
     cls, unc = t.leaf_values()
@@ -53,7 +53,7 @@ def tree_c_body(tree: J48Tree, var_of: dict[int, str], thresholds: np.ndarray | 
             out.append(f"{ind}sky = {int(cls[k])}; unc = {c_float(unc[k])}; /* leaf {k}: {t.counts[k][0]:.0f}/{t.counts[k][1]:.0f} */")
             return
         fid = tree.feature_ids_[t.feature[k]]
-        out.append(f"{ind}if ({var_of[fid]} <= {c_float(thr[k])}) {{ /* f{fid} <= {float(thr[k]):.7g} */")
+        out.append(f"{ind}if ({cond(fid, float(thr[k]))}) {{ /* f{fid} <= {float(thr[k]):.7g} */")
         visit(int(t.left[k]), ind + "    ")
         out.append(f"{ind}}} else {{")
         visit(int(t.right[k]), ind + "    ")
@@ -69,10 +69,9 @@ def generate_c(tree: J48Tree, name: str = "tree", m: float = 0.0, debug_planes: 
     from ssa_sim.vision.tree import shifted_thresholds
 
     used = sorted(set(int(tree.feature_ids_[f]) for f in tree.tree_.feature if f >= 0))
-    plan = cfeatures.plan(used)
+    plan = cfeatures.plan(used, debug_planes=debug_planes)
     thr = None if m == 0.0 else shifted_thresholds(tree.tree_, tree.feature_sigma_, m)
-    var_of = {fid: f"{plan.plane_of[fid]}[i]" for fid in used}
-    body = tree_c_body(tree, var_of, thr)
+    body = tree_c_body(tree, lambda fid, t: cfeatures.condition(plan, fid, t), thr)
     return cfeatures.render(
         plan, body, comment=f"ssa_sim sky segmenter '{name}' (m = {m}), features {used}", debug_planes=debug_planes
     )
@@ -93,10 +92,15 @@ def find_compiler() -> str:
     return cc
 
 
-def compile_shared(source: str, out_dir: str | Path | None = None) -> Path:
-    """Compile C source to a shared library (cached by content hash); returns its path."""
+def compile_shared(source: str, out_dir: str | Path | None = None, native: bool = False) -> Path:
+    """Compile C source to a shared library (cached by content hash and flags); returns its path.
+
+    native=True adds `-march=native` (vector units of this CPU; the float results are unchanged because
+    contraction stays off) and falls back to the portable flags if the compiler refuses it.
+    """
     cc = find_compiler()
-    key = hashlib.sha256((source + " ".join(CFLAGS) + cc).encode()).hexdigest()[:16]
+    flags = [*CFLAGS, "-march=native"] if native else list(CFLAGS)
+    key = hashlib.sha256((source + " ".join(flags) + cc).encode()).hexdigest()[:16]
     out_dir = Path(out_dir) if out_dir is not None else cache_dir()
     out_dir.mkdir(parents=True, exist_ok=True)
     lib = out_dir / f"ssa_seg_{key}.so"
@@ -106,8 +110,11 @@ def compile_shared(source: str, out_dir: str | Path | None = None) -> Path:
         src = Path(tmp) / "seg.c"
         src.write_text(source)
         tmp_lib = Path(tmp) / lib.name
-        proc = subprocess.run([cc, *CFLAGS, "-o", str(tmp_lib), str(src), "-lm"], capture_output=True, text=True)
+        proc = subprocess.run([cc, *flags, "-o", str(tmp_lib), str(src), "-lm"], capture_output=True, text=True)
         if proc.returncode != 0:
+            if native:
+                log.info("-march=native refused by %s; compiling with portable flags", cc)
+                return compile_shared(source, out_dir, native=False)
             raise RuntimeError(f"C compilation failed ({cc}):\n{proc.stderr[-4000:]}")
         os.replace(tmp_lib, lib)
     return lib
@@ -127,8 +134,10 @@ class CSegmenter:
         self.lib_path = Path(lib_path)
 
     @classmethod
-    def build(cls, tree: J48Tree, name: str = "tree", m: float = 0.0, out_dir: str | Path | None = None) -> CSegmenter:
-        return cls(compile_shared(generate_c(tree, name, m), out_dir))
+    def build(
+        cls, tree: J48Tree, name: str = "tree", m: float = 0.0, out_dir: str | Path | None = None, native: bool = False
+    ) -> CSegmenter:
+        return cls(compile_shared(generate_c(tree, name, m), out_dir, native=native))
 
     def segment_into(self, rgb: np.ndarray, sky: np.ndarray, unc: np.ndarray) -> None:
         h, w = rgb.shape[:2]

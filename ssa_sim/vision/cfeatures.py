@@ -9,6 +9,7 @@ bit when compiled without FP contraction.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -21,12 +22,12 @@ _NEEDS: dict[int, tuple[str, ...]] = {
     **{i: ("hsv",) for i in (4, 5, 6)},
     **{i: ("ycc",) for i in (7, 8, 9, 29, 33, 34)},
     10: ("ycc", "pad2", "s1"),
-    11: ("ycc", "pad2", "s1", "s2"),
-    12: ("ycc", "pad2", "s1", "s2"),
+    11: ("ycc", "pad2", "s1", "s2", "q"),
+    12: ("ycc", "pad2", "s1", "s2", "q"),
     13: ("ycc", "pad2", "s1", "s2", "s3"),
-    14: ("ycc", "pad2", "bins"),
+    14: ("ycc", "pad2", "bins", "u"),
     15: ("ycc", "pad2", "bins"),
-    16: ("ycc", "pad2"),
+    16: ("ycc", "pad2", "tsum"),
     17: (),
     **{i: ("ycc", "dxy") for i in (18, 19, 20, 21)},
     **{i: ("hsv", "blue") for i in (22, 23, 24)},
@@ -38,7 +39,43 @@ _NEEDS: dict[int, tuple[str, ...]] = {
     31: ("hsv",),
     32: ("hsv",),
 }
-_ORDER = ("ycc", "hsv", "pad2", "s1", "s2", "s3", "bins", "dxy", "blue", "pct", "struct")
+_ORDER = ("ycc", "hsv", "pad2", "s1", "s2", "s3", "q", "bins", "u", "tsum", "dxy", "blue", "pct", "struct")
+
+# Features that are a monotone non-decreasing function f(k) of an exact integer k computed in C: the tree
+# compares k <= bound(t) instead of f(k) <= t (same decision, bit-exact, no float division or sqrt per
+# pixel). feature: (C integer plane, largest k, f replicating features.py's float arithmetic).
+INT_KEYS = {
+    10: ("S1", 25 * 255, lambda k: np.float32(k / 6375.0)),
+    11: ("Q", 25 * 25 * 255 * 255, lambda k: np.float32(math.sqrt(k / 40640625.0))),
+    12: ("Q", 25 * 25 * 255 * 255, lambda k: np.float32(1.0 - 1.0 / (1.0 + k / 40640625.0))),
+    14: ("U", 625, lambda k: np.float32(k / 625.0)),
+    16: ("T", 24 * 255, lambda k: np.float32(k / 6120.0)),
+}
+
+
+def int_bound(fid: int, threshold: float) -> int:
+    """Largest integer key k with f(k) <= threshold (f of INT_KEYS, float32 threshold); -1 if none."""
+    _, kmax, f = INT_KEYS[fid]
+    t = np.float32(threshold)
+    if f(0) > t:
+        return -1
+    lo, hi = 0, kmax  # invariant: f(lo) <= t
+    if f(hi) <= t:
+        return hi
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if f(mid) <= t:
+            lo = mid
+        else:
+            hi = mid
+    return lo
+
+
+def condition(p: Plan, fid: int, threshold: float) -> str:
+    """C expression of the test `feature fid <= threshold` for pixel i."""
+    if fid in INT_KEYS:
+        return f"{INT_KEYS[fid][0]}[i] <= {int_bound(fid, threshold)}"
+    return f"{p.plane_of[fid]}[i] <= {_cf(threshold)}"
 
 
 @dataclass
@@ -46,15 +83,17 @@ class Plan:
     ids: list[int]
     needs: list[str] = field(default_factory=list)
     plane_of: dict[int, str] = field(default_factory=dict)
+    float_planes: list[int] = field(default_factory=list)  # features that need a float plane
 
 
-def plan(ids: list[int]) -> Plan:
+def plan(ids: list[int], debug_planes: bool = False) -> Plan:
     needs: set[str] = set()
     for i in ids:
         if i not in _NEEDS:
             raise KeyError(f"no C code for feature {i}")
         needs.update(_NEEDS[i])
-    return Plan(ids=list(ids), needs=[n for n in _ORDER if n in needs], plane_of={i: f"F{i}" for i in ids})
+    floats = [i for i in ids if debug_planes or i not in INT_KEYS]
+    return Plan(ids=list(ids), needs=[n for n in _ORDER if n in needs], plane_of={i: f"F{i}" for i in ids}, float_planes=floats)
 
 
 def _cf(x: float) -> str:
@@ -78,18 +117,27 @@ static float TAB[256];
 static void init_tab(void) { for (int k = 0; k < 256; ++k) TAB[k] = (float)k / 255.0f; }
 #define tab(k) TAB[(k)]
 
-/* OpenCV / JPEG integer RGB -> YCbCr (features.py recipe 7-9). */
-static void ycc_planes(const uint8_t *rgb, int n, uint8_t *y8, uint8_t *cb8, uint8_t *cr8) {
-    for (int i = 0; i < n; ++i) {
-        int r = rgb[3 * i], g = rgb[3 * i + 1], b = rgb[3 * i + 2];
-        int y = (4899 * r + 9617 * g + 1868 * b + 8192) >> 14;
-        int cr = (r - y) * 11682 + (128 << 14) + 8192;
-        int cb = (b - y) * 9241 + (128 << 14) + 8192;
-        cr = cr < 0 ? 0 : cr >> 14;
-        cb = cb < 0 ? 0 : cb >> 14;
-        y8[i] = (uint8_t)y;
-        cr8[i] = (uint8_t)(cr > 255 ? 255 : cr);
-        cb8[i] = (uint8_t)(cb > 255 ? 255 : cb);
+/* OpenCV / JPEG integer RGB -> YCbCr (features.py recipe 7-9). The (256 << 14) offset makes the
+   shifted value non-negative, so `>> 14` is a floor division in portable C; branch-free, vectorisable. */
+static void ycc_planes(const uint8_t *restrict rgb, int n, uint8_t *restrict y8, uint8_t *restrict cb8, uint8_t *restrict cr8) {
+    /* In blocks: de-interleave, then the integer arithmetic on planes (vectorises). */
+    enum { BLK = 256 };
+    uint8_t R[BLK], G[BLK], B[BLK];
+    for (int i0 = 0; i0 < n; i0 += BLK) {
+        int m = n - i0 < BLK ? n - i0 : BLK;
+        const uint8_t *restrict p = rgb + 3 * i0;
+        for (int j = 0; j < m; ++j) { R[j] = p[3 * j]; G[j] = p[3 * j + 1]; B[j] = p[3 * j + 2]; }
+        for (int j = 0; j < m; ++j) {
+            int r = R[j], g = G[j], b = B[j];
+            int y = (4899 * r + 9617 * g + 1868 * b + 8192) >> 14;
+            int cr = (((r - y) * 11682 + (128 << 14) + 8192 + (256 << 14)) >> 14) - 256;
+            int cb = (((b - y) * 9241 + (128 << 14) + 8192 + (256 << 14)) >> 14) - 256;
+            cr = cr < 0 ? 0 : (cr > 255 ? 255 : cr);
+            cb = cb < 0 ? 0 : (cb > 255 ? 255 : cb);
+            y8[i0 + j] = (uint8_t)y;
+            cr8[i0 + j] = (uint8_t)cr;
+            cb8[i0 + j] = (uint8_t)cb;
+        }
     }
 }
 
@@ -118,7 +166,8 @@ static void pad_u8(const uint8_t *src, int w, int h, int p, uint8_t *dst) {
     for (int y = -p; y < h + p; ++y) {
         const uint8_t *row = src + refl(y, h) * w;
         uint8_t *out = dst + (y + p) * pw;
-        for (int x = -p; x < w + p; ++x) out[x + p] = row[refl(x, w)];
+        memcpy(out + p, row, (size_t)w);
+        for (int x = 1; x <= p; ++x) { out[p - x] = row[refl(-x, w)]; out[p + w - 1 + x] = row[refl(w - 1 + x, w)]; }
     }
 }
 
@@ -176,15 +225,21 @@ def render(p: Plan, tree_body: str, comment: str = "", debug_planes: bool = Fals
     for s in ("s1", "s2", "s3"):
         if s in need:
             names += [("int32_t", s.upper(), "n")]
+    if "q" in need:
+        names += [("int32_t", "Q", "n")]
     if "bins" in need:
-        names += [("uint8_t", "CNT", "n * 10")]
+        names += [("uint64_t", "CNT", "n")]
+    if "u" in need:
+        names += [("int32_t", "U", "n")]
+    if "tsum" in need:
+        names += [("int32_t", "T", "n")]
     if "dxy" in need:
         names += [("uint8_t", "DX8", "n"), ("uint8_t", "DY8", "n")]
     if "blue" in need:
         names += [("float", "J", "n")]
     if "struct" in need:
         names += [("int32_t", "PXX", "n"), ("int32_t", "PXY", "n"), ("int32_t", "PYY", "n")]
-    for i in p.ids:
+    for i in p.float_planes:
         names += [("float", p.plane_of[i], "n")]
     for ctype, name, _ in names:
         decl.append(f"    {ctype} *{name} = NULL;")
@@ -202,30 +257,53 @@ def render(p: Plan, tree_body: str, comment: str = "", debug_planes: bool = Fals
     for k, s in enumerate(("s1", "s2", "s3"), start=1):
         if s in need:
             L.append(f"    window_sums(P2, w, h, {k}, {s.upper()});")
+    if "q" in need:  # 25 S2 - S1^2 = L^2 * 255^2 * variance, exact (< 2^31)
+        L.append("    for (int i = 0; i < n; ++i) Q[i] = 25 * S2[i] - S1[i] * S1[i];")
     if "bins" in need:
         L.append(
-            """    {   /* c_b (CNT[b * n + i]): counts of the 5x5 window's grey values in bin b = min((10 y8) / 255, 9);
-           separable: 5-row column counts of the one-hot bin image, then 5-column sums */
+            """    {   /* Packed bin counts: the 5x5 window sum of onehot[y8] = 1 << (5 b), b = min((10 y8) / 255, 9),
+           holds all ten counts c_b (<= 25 < 32) in 5-bit fields of one uint64: CNT[i] >> (5 b) & 31. */
         int pw = w + 4;
-        uint8_t binlut[256];
-        for (int v = 0; v < 256; ++v) { int b = (10 * v) / 255; binlut[v] = (uint8_t)(b > 9 ? 9 : b); }
-        uint8_t *restrict B = (uint8_t *)malloc((size_t)pw * (size_t)(h + 4));
-        uint8_t *restrict col = (uint8_t *)malloc((size_t)pw);
-        if (!B || !col) { free(B); free(col); goto fail; }
-        for (int j = 0; j < pw * (h + 4); ++j) B[j] = binlut[P2[j]];
-        for (int b = 0; b < 10; ++b) {
-            uint8_t *restrict out = CNT + (size_t)b * n;
-            const uint8_t bb = (uint8_t)b;
-            for (int y = 0; y < h; ++y) {
-                const uint8_t *restrict q0 = B + y * pw, *restrict q1 = q0 + pw, *restrict q2 = q1 + pw;
-                const uint8_t *restrict q3 = q2 + pw, *restrict q4 = q3 + pw;
-                for (int x = 0; x < pw; ++x)
-                    col[x] = (uint8_t)((q0[x] == bb) + (q1[x] == bb) + (q2[x] == bb) + (q3[x] == bb) + (q4[x] == bb));
-                uint8_t *restrict o = out + y * w;
-                for (int x = 0; x < w; ++x) o[x] = (uint8_t)(col[x] + col[x + 1] + col[x + 2] + col[x + 3] + col[x + 4]);
-            }
+        uint64_t onehot[256];
+        for (int v = 0; v < 256; ++v) { int b = (10 * v) / 255; onehot[v] = (uint64_t)1 << (5 * (b > 9 ? 9 : b)); }
+        uint64_t *restrict col = (uint64_t *)calloc((size_t)pw, sizeof(uint64_t));
+        if (!col) goto fail;
+        for (int k = 0; k < 4; ++k)
+            for (int x = 0; x < pw; ++x) col[x] += onehot[P2[k * pw + x]];
+        for (int y = 0; y < h; ++y) {
+            const uint8_t *add = P2 + (y + 4) * pw, *sub = P2 + y * pw;
+            for (int x = 0; x < pw; ++x) col[x] += onehot[add[x]];
+            uint64_t *restrict o = CNT + (size_t)y * w;
+            for (int x = 0; x < w; ++x) o[x] = col[x] + col[x + 1] + col[x + 2] + col[x + 3] + col[x + 4];
+            for (int x = 0; x < pw; ++x) col[x] -= onehot[sub[x]];
         }
-        free(B); free(col);
+        free(col);
+    }"""
+        )
+    if "u" in need:  # sum of squared bin counts (exact integers)
+        L.append(
+            """    for (int i = 0; i < n; ++i) {
+        uint64_t k = CNT[i];
+        int32_t acc = 0;
+        for (int b = 0; b < 10; ++b) { int32_t c = (int32_t)((k >> (5 * b)) & 31u); acc += c * c; }
+        U[i] = acc;
+    }"""
+        )
+    if "tsum" in need:
+        L.append(
+            """    {   /* T = sum over the 24 neighbours of |y8_i - y8_centre| (reflect-101 padding) */
+        int pw = w + 4;
+        for (int y = 0; y < h; ++y) {
+            const uint8_t *c0 = P2 + (y + 2) * pw + 2;
+            int32_t *restrict Trow = T + y * w;
+            for (int x = 0; x < w; ++x) Trow[x] = 0;
+            for (int dy = -2; dy <= 2; ++dy)
+                for (int dx = -2; dx <= 2; ++dx) {
+                    if (dy == 0 && dx == 0) continue;
+                    const uint8_t *q = c0 + dy * pw + dx;
+                    for (int x = 0; x < w; ++x) { int d = (int)q[x] - (int)c0[x]; Trow[x] += d < 0 ? -d : d; }
+                }
+        }
     }"""
         )
     if "dxy" in need:
@@ -271,7 +349,7 @@ def render(p: Plan, tree_body: str, comment: str = "", debug_planes: bool = Fals
         )
 
     # Feature planes.
-    for i in p.ids:
+    for i in p.float_planes:
         L.append(f"    /* feature {i}: {F.FEATURE_NAMES[i]} */")
         L.append(_plane_code(i, p.plane_of[i]))
 
@@ -309,16 +387,17 @@ def render(p: Plan, tree_body: str, comment: str = "", debug_planes: bool = Fals
 
 def _fisher_code(name: str, out: str) -> str:
     chans, weights, bias = F.FISHER_WEIGHTS[name]
+    # (float)k / 255.0f is TAB[k] exactly; dividing (vectorised) is faster here than gathering TAB.
     src = {
-        "r": "tab(rgb[3 * i])",
-        "g": "tab(rgb[3 * i + 1])",
-        "b": "tab(rgb[3 * i + 2])",
+        "r": "((float)rgb[3 * i] / 255.0f)",
+        "g": "((float)rgb[3 * i + 1] / 255.0f)",
+        "b": "((float)rgb[3 * i + 2] / 255.0f)",
         "h": "Hh[i]",
         "s": "Ss[i]",
         "v": "Vv[i]",
-        "y": "tab(y8[i])",
-        "cb": "tab(cb8[i])",
-        "cr": "tab(cr8[i])",
+        "y": "((float)y8[i] / 255.0f)",
+        "cb": "((float)cb8[i] / 255.0f)",
+        "cr": "((float)cr8[i] / 255.0f)",
     }
     lines = ["    for (int i = 0; i < n; ++i) {", f"        float f = {_cf(weights[0])} * {src[chans[0]]};"]
     for c, w in zip(chans[1:], weights[1:], strict=True):
@@ -338,49 +417,25 @@ def _plane_code(i: int, out: str) -> str:
         return f"{loop}{out}[i] = tab({['y8', 'cb8', 'cr8'][i - 7]}[i]);"
     if i == 10:
         return f"{loop}{out}[i] = (float)((double)S1[i] / 6375.0);"
-    if i in (11, 12):
-        expr = "sqrt(var)" if i == 11 else "1.0 - 1.0 / (1.0 + var)"
-        return (
-            f"{loop}{{\n        double s1 = (double)S1[i];\n"
-            f"        double var = (25.0 * (double)S2[i] - s1 * s1) / 40640625.0;\n"
-            f"        {out}[i] = (float)({expr});\n    }}"
-        )
+    if i in (11, 12):  # var = Q / 40640625 in double, as features.py
+        expr = "sqrt((double)Q[i] / 40640625.0)" if i == 11 else "1.0 - 1.0 / (1.0 + (double)Q[i] / 40640625.0)"
+        return f"{loop}{out}[i] = (float)({expr});"
     if i == 13:
         return (
             f"{loop}{{\n        double s1 = (double)S1[i], s2 = (double)S2[i], s3 = (double)S3[i];\n"
             f"        double num = 625.0 * s3 - 75.0 * s1 * s2 + 2.0 * (s1 * s1 * s1);\n"
             f"        {out}[i] = (float)(num / 259083984375.0);\n    }}"
         )
-    if i == 14:  # sum of integer squares is exact, so the order does not matter
-        return (
-            f"    {{\n        int32_t *restrict acc = (int32_t *)calloc((size_t)n, sizeof(int32_t));\n"
-            f"        if (!acc) goto fail;\n"
-            f"        for (int b = 0; b < 10; ++b) {{\n            const uint8_t *restrict c = CNT + (size_t)b * n;\n"
-            f"            for (int i = 0; i < n; ++i) acc[i] += (int32_t)c[i] * (int32_t)c[i];\n        }}\n"
-            f"        {loop}{out}[i] = (float)((double)acc[i] / 625.0);\n        free(acc);\n    }}"
-        )
+    if i == 14:
+        return f"{loop}{out}[i] = (float)((double)U[i] / 625.0);"
     if i == 15:  # double sum in bin order 0..9, as features.py
         return (
             f"{loop}{{\n        double acc = 0.0;\n"
-            f"        for (int b = 0; b < 10; ++b) acc += ENT[CNT[(size_t)b * n + i]];\n"
+            f"        for (int b = 0; b < 10; ++b) acc += ENT[(CNT[i] >> (5 * b)) & 31u];\n"
             f"        {out}[i] = (float)acc;\n    }}"
         )
     if i == 16:
-        return f"""    {{   /* T = sum over the 24 neighbours of |y8_i - y8_centre| (reflect-101 padding) */
-        int pw = w + 4;
-        for (int y = 0; y < h; ++y) {{
-            const uint8_t *c0 = P2 + (y + 2) * pw + 2;
-            int T[w];
-            for (int x = 0; x < w; ++x) T[x] = 0;
-            for (int dy = -2; dy <= 2; ++dy)
-                for (int dx = -2; dx <= 2; ++dx) {{
-                    if (dy == 0 && dx == 0) continue;
-                    const uint8_t *q = c0 + dy * pw + dx;
-                    for (int x = 0; x < w; ++x) {{ int d = (int)q[x] - (int)c0[x]; T[x] += d < 0 ? -d : d; }}
-                }}
-            for (int x = 0; x < w; ++x) {out}[y * w + x] = (float)((double)T[x] / 6120.0);
-        }}
-    }}"""
+        return f"{loop}{out}[i] = (float)((double)T[i] / 6120.0);"
     if i == 17:
         return f"    for (int y = 0; y < h; ++y) for (int x = 0; x < w; ++x) {out}[y * w + x] = (float)y / (float)h;"
     if i == 18:

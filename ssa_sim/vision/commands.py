@@ -37,6 +37,7 @@ def register_bench(bench: argparse._SubParsersAction) -> None:
     p.add_argument("--frames", type=int, default=200, help="frames per repeat")
     p.add_argument("--repeats", type=int, default=5)
     p.add_argument("--data", default=None, help="mask folder whose photos (resized to 160x120) are the frames")
+    p.add_argument("--portable", action="store_true", help="C backend: no -march=native")
     p.set_defaults(func=_bench_segment)
 
 
@@ -136,7 +137,7 @@ def _bench_segment(args: argparse.Namespace) -> int:
 
         from ssa_sim.vision.cexport import CSegmenter
 
-        cseg = CSegmenter.build(seg.tree, seg.name, m=seg.m)
+        cseg = CSegmenter.build(seg.tree, seg.name, m=seg.m, native=not args.portable)
         sky = np.empty((120, 160), np.uint8)
         unc = np.empty((120, 160), np.float32)
 

@@ -50,8 +50,8 @@ def _chain_tree(ids, thresholds):
     return tree_from_dict({"format": "ssa_sim-tree", "version": 1, "features": list(ids), "feature_sigma": [1.0] * len(ids), "nodes": nodes})
 
 
-@pytest.fixture(scope="module")
-def chain_lib(tmp_path_factory):
+@pytest.fixture(scope="module", params=[False, True], ids=["portable", "native"])
+def chain_lib(request, tmp_path_factory):
     ids = list(range(1, 35))
     ref = IMAGES[1] if len(IMAGES) > 3 else IMAGES[-2]
     feats = F.compute_features(ref, ids).reshape(-1, 34)
@@ -59,7 +59,7 @@ def chain_lib(tmp_path_factory):
     thr = [float(np.quantile(feats[:, k], 0.6, method="lower")) for k in range(34)]
     tree = _chain_tree(ids, thr)
     src = generate_c(tree, "chain", debug_planes=True)
-    lib = compile_shared(src, tmp_path_factory.mktemp("cseg"))
+    lib = compile_shared(src, tmp_path_factory.mktemp("cseg"), native=request.param)
     return tree, lib, ids
 
 
@@ -106,7 +106,7 @@ def test_shipped_tree_agrees(name, tmp_path):
     seg = load_segmenter(name)
     for m in (0.0, 0.5):
         s = seg.with_shift(m)
-        cseg = CSegmenter.build(s.tree, name, m=m, out_dir=tmp_path)
+        cseg = CSegmenter.build(s.tree, name, m=m, out_dir=tmp_path, native=True)
         for img in IMAGES:
             ps, pu = s.segment(img)
             cs, cu = cseg.segment(img)
