@@ -89,7 +89,8 @@ class Segmenter:
         # The same tree with feature indices into the used-feature stack (for apply_flat).
         self._local = FlatTree(np.where(t.feature >= 0, remap[np.maximum(t.feature, 0)], -1), self.thresholds, t.left, t.right, t.counts)
         self._sk = _sklearn_tree(self._local, np.arange(max(len(used_cols), 1)), self.thresholds, max(len(used_cols), 1))
-        self._cls, self._unc = t.leaf_values()
+        cls, self._unc = t.leaf_values()
+        self._cls = cls.astype(bool)
 
     @classmethod
     def from_file(cls, path: str | Path, m: float | None = None) -> Segmenter:
@@ -111,7 +112,7 @@ class Segmenter:
         """Sky (bool) per row of `feats` (n, len(used_ids)), columns in `used_ids` order."""
         if not self.used_ids:
             return np.full(feats.shape[0], bool(self._cls[0]))
-        return self._cls[self.leaves(feats)].astype(bool)
+        return self._cls[self.leaves(feats)]
 
     def segment(self, rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """rgb uint8 (H, W, 3) -> (sky mask bool (H, W), uncertainty float32 (H, W)).
@@ -130,7 +131,7 @@ class Segmenter:
             leaf = self.leaves(feats)
         else:
             leaf = np.zeros(h * w, np.int64)
-        return self._cls[leaf].reshape(h, w).astype(bool), self._unc[leaf].reshape(h, w)
+        return self._cls[leaf].reshape(h, w), self._unc[leaf].reshape(h, w)
 
     def __call__(self, rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         return self.segment(rgb)
