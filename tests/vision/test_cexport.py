@@ -112,3 +112,13 @@ def test_shipped_tree_agrees(name, tmp_path):
             cs, cu = cseg.segment(img)
             assert np.array_equal(ps, cs), f"{name} m={m} {img.shape}: {(ps != cs).sum()} pixels differ"
             assert np.array_equal(pu, cu)
+
+
+def test_missing_compiler_is_a_clear_error(monkeypatch):
+    import ssa_sim.vision.cexport as cx
+    from ssa_sim.errors import InputError
+
+    monkeypatch.delenv("CC", raising=False)
+    monkeypatch.setattr(cx.shutil, "which", lambda name: None)
+    with pytest.raises(InputError, match="no C compiler found"):
+        cx.compile_shared("int x;")
