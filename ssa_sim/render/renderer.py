@@ -26,6 +26,7 @@ os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
 from ssa_sim.errors import InputError  # noqa: E402
 from ssa_sim.frames import camera_pose_enu, gl_pose_from_cv  # noqa: E402
 from ssa_sim.render.camera import CameraModel  # noqa: E402
+from ssa_sim.render.shadows import bake_shadows, shadow_factor  # noqa: E402
 from ssa_sim.render.sky import SkyModel, get_preset  # noqa: E402
 from ssa_sim.render.textures import facade_atlas  # noqa: E402
 
@@ -125,7 +126,8 @@ class Renderer:
             colours = batch.lit_colours(sun, p.sun_light, p.sky_light, tint_sun, tint_sky)
             tex = None
             if name == "ground":
-                tex = geom.ground_map
+                tex = bake_shadows(geom.ground_map, geom.ground_region, world, sun,
+                                   shadow_factor(sun, p.sun_light, p.sky_light))
             else:
                 tex = atlas
             mat = pyrender.MetallicRoughnessMaterial(

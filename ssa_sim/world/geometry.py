@@ -108,7 +108,8 @@ class _Builder:
 @dataclass
 class SceneGeometry:
     batches: dict[str, Batch]
-    ground_map: np.ndarray  # (S, S, 3) uint8 albedo map of the inner ground (batch "ground")
+    ground_map: np.ndarray  # (S, S, 3) uint8 albedo map of the inner ground (batch "ground"), row 0 north
+    ground_region: tuple[float, float, float, float]  # (x0, y0, x1, y1) that the map covers, m
 
     @property
     def n_triangles(self) -> int:
@@ -369,4 +370,4 @@ def build_geometry(world) -> SceneGeometry:
             _tree(batches, o, rng)
         elif o.kind == "mesh":
             _mesh(batches, o, rng)
-    return SceneGeometry({k: v.build() for k, v in batches.items()}, ground_map)
+    return SceneGeometry({k: v.build() for k, v in batches.items()}, ground_map, _ground_region(world))
