@@ -194,8 +194,10 @@ def prune(node: _Node, X: np.ndarray, y: np.ndarray, cf: float, subtree_raising:
         return
     prune(node.left, X, y, cf, subtree_raising)
     prune(node.right, X, y, cf, subtree_raising)
-    # Distribution.maxBag(): the bag with the most instances, ties to the first (left) bag.
-    largest = node.left if node.left.counts.sum() >= node.right.counts.sum() else node.right
+    # Distribution.maxBag(): the bag with the most instances; WEKA compares with Utils.grOrEq, so a tie
+    # (within SMALL) goes to the last bag, the right one.
+    n_left, n_right = float(node.left.counts.sum()), float(node.right.counts.sum())
+    largest = node.right if (n_left - n_right < _SMALL or n_right >= n_left) else node.left
     if subtree_raising:
         errors_largest = _branch_estimated_errors(largest, X, y, node.idx, cf)
     else:

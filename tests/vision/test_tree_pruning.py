@@ -125,3 +125,23 @@ def test_fit_is_deterministic():
     a = J48Tree(min_leaf=200, random_state=5).fit(X, y).to_json()
     b = J48Tree(min_leaf=200, random_state=5).fit(X, y).to_json()
     assert a == b
+
+
+def test_raising_tie_goes_to_the_right_branch():
+    # Both branches hold 100 instances: WEKA's maxBag (Utils.grOrEq) picks the right one, whose clean
+    # x1 test, raised over all 200 instances, beats keeping the useless x0 split.
+    rng = np.random.default_rng(2)
+    x1 = rng.uniform(-1, 1, 200)
+    y = (x1 > 0).astype(np.int64)
+    x0 = np.r_[-np.ones(100), np.ones(100)]
+    X = np.stack([x0, x1], axis=1).astype(np.float32)
+    idx = np.arange(200)
+    li, ri = idx[:100], idx[100:]
+    root = _Node(idx=idx, counts=_counts(y, idx), feature=0, threshold=0.0)
+    root.left = _Node(idx=li, counts=_counts(y, li))
+    right = _Node(idx=ri, counts=_counts(y, ri), feature=1, threshold=0.0)
+    rl, rr = ri[X[ri, 1] <= 0], ri[X[ri, 1] > 0]
+    right.left, right.right = _Node(idx=rl, counts=_counts(y, rl)), _Node(idx=rr, counts=_counts(y, rr))
+    root.right = right
+    prune(root, X, y, java_float(0.05))
+    assert root.feature == 1 and root.left.counts.sum() + root.right.counts.sum() == 200
