@@ -42,6 +42,12 @@ def register_bench(bench_sub: argparse._SubParsersAction) -> None:
     b.add_argument("--sky", default="scattered", help="sky preset (scattered: clouds, the most work)")
     b.set_defaults(func=_bench)
 
+    c = bench_sub.add_parser("collide", help="world collision queries: microseconds per swept-sphere query")
+    c.add_argument("--world", default=str(DEFAULT_WORLD), help="world YAML file (default: the campus)")
+    c.add_argument("--queries", type=int, default=20000, help="queries per repeat")
+    c.add_argument("--repeats", type=int, default=5)
+    c.set_defaults(func=_bench_collide)
+
 
 # ---- helpers -------------------------------------------------------------------------------------
 def _parse_pose(text: str) -> tuple[list[float], float, float, float]:
@@ -195,4 +201,32 @@ def _bench(args: argparse.Namespace) -> int:
         fps.append(len(poses) / wall)
         print(f"repeat {k + 1}: {fps[-1]:.1f} frames/s, {1e3 * cpu / len(poses):.3f} ms CPU per frame")
     print(f"render_fps {statistics.median(fps):.1f}")
+    return 0
+
+
+def _bench_collide(args: argparse.Namespace) -> int:
+    """Steps of 30 m/s at 120 Hz (0.25 m) along a weaving line through the obstacles at 5-60 m."""
+    import numpy as np
+
+    from ssa_sim.errors import InputError
+    from ssa_sim.world import load_world
+
+    if args.queries < 100 or args.repeats < 1:
+        raise InputError("--queries", None, "need at least 100 queries and 1 repeat")
+    world = load_world(args.world)
+    bb = np.array([o.primitive.bbox_xy for o in world.obstacles]) if world.obstacles else np.array([[-500, -500, 500, 500]])
+    x0, x1 = float(bb[:, 0].min()), float(bb[:, 2].max())
+    yc = float((bb[:, 1].min() + bb[:, 3].max()) / 2)
+    n = args.queries + 1
+    x = x0 + np.arange(n) * 0.25
+    x = x0 + (x - x0) % max(x1 - x0, 1.0)
+    pts = np.stack([x, yc + 60 * np.sin(np.arange(n) / 400.0), 5 + 55 * (0.5 + 0.5 * np.sin(np.arange(n) / 900.0))], 1)
+    seg = [(tuple(a), tuple(b)) for a, b in zip(pts[:-1], pts[1:], strict=True)]
+    us, hits = [], 0
+    for _ in range(args.repeats):
+        t0 = time.perf_counter()
+        hits = sum(1 for a, b in seg if world.collide_segment(a, b, 0.3) is not None)
+        us.append(1e6 * (time.perf_counter() - t0) / len(seg))
+    print(f"world {world.name}: {len(world.obstacles)} obstacles; {len(seg)} queries x {args.repeats}, {hits} hits per repeat")
+    print(f"collide_us {statistics.median(us):.2f}")
     return 0

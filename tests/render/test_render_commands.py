@@ -60,3 +60,9 @@ def test_flight_path_is_smooth_and_banked():
     assert np.allclose(step, 25.0 / 30.0, rtol=0.02)
     rolls = np.array([p[1] for p in poses])
     assert np.abs(rolls).max() > math.radians(5) and np.abs(rolls).max() < math.radians(60)
+
+
+def test_bench_collide_prints_metric_line(capsys):
+    assert main(["bench", "collide", "--queries", "500", "--repeats", "1"]) == 0
+    name, value = capsys.readouterr().out.strip().splitlines()[-1].split()
+    assert name == "collide_us" and float(value) > 0
