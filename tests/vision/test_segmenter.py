@@ -90,3 +90,15 @@ def test_threshold_shift_trades_recall_for_precision():
     assert np.all(np.diff(prec) >= -1e-3) and prec[-1] > prec[0] + 0.1
     # m = 0 is the tree as learned.
     assert np.array_equal(tree.predict(Xt, m=0.0), tree.predict(Xt))
+
+
+def test_compiled_walk_matches_numpy_walk():
+    from ssa_sim.vision.tree import apply_flat
+
+    seg = load_segmenter("full_tree", m=-0.3)
+    rng = np.random.default_rng(1)
+    sigma = seg.tree.feature_sigma_[[seg.tree.feature_ids_.index(i) for i in seg.used_ids]]
+    centre = np.array([float(np.median(seg.thresholds[seg.tree.tree_.feature >= 0]))] * len(seg.used_ids))
+    feats = (centre + sigma * rng.standard_normal((5000, len(seg.used_ids))) * 3).astype(np.float32)
+    assert seg._sk is not None  # sklearn's compiled tree could be rebuilt
+    assert np.array_equal(seg.leaves(feats), apply_flat(seg._local, feats))
