@@ -20,11 +20,11 @@ from pydantic import BaseModel, Field, field_validator
 
 from ssa_sim.config import StrictModel, load_yaml, parse_model
 from ssa_sim.errors import ConfigError
-from ssa_sim.sim.mission import MissionConfig, resolve_mission_data
-from ssa_sim.render.camera import CameraModel
 from ssa_sim.estimation.config import EstimatorConfig
+from ssa_sim.render.camera import CameraModel
 from ssa_sim.sensors import SensorsConfig
 from ssa_sim.sensors.infrared import SkyPreset
+from ssa_sim.sim.mission import MissionConfig, resolve_mission_data
 from ssa_sim.ssa.config import SsaConfig
 
 PROJECT_ROOT = Path(__file__).resolve().parents[2]
@@ -102,6 +102,9 @@ class ExperimentConfig(StrictModel):
     condition: Literal["with_state", "no_state"] = "with_state"
     cruise_speed_mps: float = Field(10.0, gt=0.0)
     avoidance: bool = True  # False: SSA never commands anything (crash tests, baselines)
+    # SSA armed only after this much simulated time (the state estimate settles in the first seconds;
+    # a real MAV would arm its avoidance after take-off). 0 = from the start.
+    avoidance_after_s: float = Field(0.0, ge=0.0)
     segmenter: str = "bf_tree"  # a vision segmenter name, or "ground_truth" (the renderer's sky mask)
     sky: SkyPreset = "clear"  # the renderer's sky and the IR thermopiles' contrast
     # Seed of the sky's clouds; kept apart from `seed` so that runs over seeds share one scene (and one

@@ -309,7 +309,7 @@ class Simulation:
                 # elevation of the obstacle top above the world horizontal as the autopilot knows it.
                 theta_r = det.theta_r_centre_rad + (0.0 if cfg.ssa.use_state else est.pitch_rad)
                 flag = self.fw_policy.theta_r_exceeded(theta_r, state.alpha_rad)
-            if cfg.avoidance:
+            if cfg.avoidance and t >= cfg.avoidance_after_s:
                 z_ref = self.mission.height_ref_m
                 new_z, raised = self.fw_policy.update(
                     adc[0], adc[1], est.roll_rad, est.pitch_rad, z_ref, float(est.position_enu_m[2])
@@ -318,7 +318,7 @@ class Simulation:
                     self.mission.set_height_ref(new_z)
                 ascend = raised
                 gated = not raised and self.fw_policy.triggered(adc[0], adc[1])
-        elif cfg.avoidance:
+        elif cfg.avoidance and t >= cfg.avoidance_after_s:
             decision = self.rc_policy.decide(det, est.roll_rad, est.pitch_rad)
             ascend, refused, gated = decision.ascend, decision.refused_uncertain, decision.gated
         if self.camera_sink is not None:

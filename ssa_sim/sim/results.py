@@ -64,7 +64,7 @@ def build_summary(
         # crashes within 5 s of the previous one: usually a follow-on of being put back above an obstacle
         # next to a taller one (the row of chimneys)
         "crashes_within_5s_of_previous": sum(
-            1 for a, b in zip(crashes[:-1], crashes[1:]) if b[0] - a[0] <= FOLLOW_ON_S
+            1 for a, b in zip(crashes[:-1], crashes[1:], strict=False) if b[0] - a[0] <= FOLLOW_ON_S
         ),
         "height_mean_m": _f(np.mean(z)) if len(z) else None,
         "height_std_m": _f(np.std(z)) if len(z) else None,
