@@ -38,6 +38,9 @@ class CameraConfig(StrictModel):
     hfov_deg: float = Field(90.0, gt=0.0, lt=180.0)
     tilt_deg: float = 0.0
     offset_body_m: tuple[float, float, float] = (0.15, 0.0, 0.0)
+    # The SSA side believes the camera is mounted untilted: with no state it then counts the top half of
+    # the image, whatever the mount (the BlackFin of section 5.1). False: it knows tilt_deg.
+    ssa_assumes_untilted: bool = False
 
     def model(self) -> CameraModel:
         return CameraModel(
@@ -47,6 +50,13 @@ class CameraConfig(StrictModel):
             tilt_rad=math.radians(self.tilt_deg),
             offset_body_m=self.offset_body_m,
         )
+
+    def ssa_model(self) -> CameraModel:
+        """The camera as the SSA perception knows it (tilt dropped with ssa_assumes_untilted)."""
+        cam = self.model()
+        if self.ssa_assumes_untilted and cam.tilt_rad != 0.0:
+            return CameraModel(cam.width, cam.height, cam.hfov_rad, 0.0, cam.offset_body_m)
+        return cam
 
 
 class RatesConfig(StrictModel):

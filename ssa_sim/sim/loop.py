@@ -139,7 +139,7 @@ class Simulation:
         self.estimator = Estimator(cfg.estimator, self.physics_hz)
         self.renderer = _get_renderer(self.world, self.camera, cfg.sky, cfg.sky_seed)
         self.segmenter = None if cfg.segmenter == "ground_truth" else cached_segmenter(cfg.segmenter)
-        self.perception = SsaPerception(self.camera, cfg.ssa)
+        self.perception = SsaPerception(cfg.camera.ssa_model(), cfg.ssa)
         self.is_fixed_wing = cfg.vehicle.kind == "fixed_wing"
         if self.is_fixed_wing:
             self.link = AdcLink.for_binner(cfg.ssa.fixed_wing, self.perception.binner)

@@ -128,3 +128,11 @@ def test_apply_overrides_does_not_touch_input():
     data2 = {"ssa": {"tau_b_px": 1}}
     out = apply_overrides(data2, ["ssa.tau_b_px=2"])
     assert data2 == {"ssa": {"tau_b_px": 1}} and out["ssa"]["tau_b_px"] == 2
+
+
+def test_camera_models(exp):
+    cfg = load_experiment(exp(), ["camera.tilt_deg=3"])
+    assert cfg.camera.model().tilt_rad == pytest.approx(0.05235987756) and cfg.camera.ssa_model().tilt_rad > 0
+    cfg = load_experiment(exp(), ["camera.tilt_deg=3", "camera.ssa_assumes_untilted=true"])
+    assert cfg.camera.model().tilt_rad > 0 and cfg.camera.ssa_model().tilt_rad == 0.0
+    assert cfg.camera.ssa_model().fx == cfg.camera.model().fx
