@@ -23,13 +23,23 @@ trees:
 # (docs/segmentation.md) it is neutral within noise; it is kept for the flying camera's rolled horizons.
 augment:
   copies: 1
-# Operating point of each tree (threshold shift m * sigma, m > 0 toward precision), chosen on a
-# validation split of the TRAINING data only: learn on CamVid 0016E5 + the even ADE20K train images,
-# score m in [-1, 0.5] on CamVid 0006R0 + the odd ADE20K train images, keep the best mean IoU.
+# Operating point of each tree (threshold shift m * sigma, m > 0 toward precision), chosen on validation
+# splits of the TRAINING data only, two folds: learn on CamVid 0016E5 + the even ADE20K train images and
+# score on CamVid 0006R0 + the odd ADE20K train images, then the other way round; keep the m with the best
+# mean IoU over the four (fold, source) scores. The ADE20K validation images are those with sky
+# (sky_images_only): the cross-domain target, ADE20K val, is outdoor scenes, while 63 % of ADE20K train
+# are indoor negatives, whose false positives would otherwise decide the operating point.
 calibration:
   train_sources:
     camvid_train: {path: camvid/train, prefixes: [0016E5]}
     ade20k_train: {path: ade20k_sky/train, stride: 2, offset: 0}
   val_sources:
     camvid_0006R0: {path: camvid/train, prefixes: [0006R0]}
-    ade20k_train_odd: {path: ade20k_sky/train, stride: 2, offset: 1}
+    ade20k_train_odd: {path: ade20k_sky/train, stride: 2, offset: 1, sky_images_only: true}
+  extra_folds:
+    - train_sources:
+        camvid_train: {path: camvid/train, prefixes: [0006R0]}
+        ade20k_train: {path: ade20k_sky/train, stride: 2, offset: 1}
+      val_sources:
+        camvid_0016E5: {path: camvid/train, prefixes: [0016E5]}
+        ade20k_train_even: {path: ade20k_sky/train, stride: 2, offset: 0, sky_images_only: true}

@@ -35,6 +35,9 @@ class SourceConfig(StrictModel):
     share: float | None = Field(default=None, gt=0, le=1)
     stride: int = Field(default=1, ge=1)  # keep every stride-th image (sorted by name) ...
     offset: int = Field(default=0, ge=0)  # ... starting at this one (validation splits of the training data)
+    # Keep only images with at least one sky pixel (validation sources standing for an outdoor test
+    # domain: ADE20K val is outdoor scenes, ADE20K train is 63 % indoor negatives).
+    sky_images_only: bool = False
 
 
 class AugmentConfig(StrictModel):
@@ -56,16 +59,25 @@ class TreeSpec(StrictModel):
     features: Literal["all", "hsv", "no_y", "bf"] | list[int]
 
 
-class CalibrationConfig(StrictModel):
-    """Choice of each tree's operating point m on a validation split of the TRAINING data.
+class FoldConfig(StrictModel):
+    """One more calibration fold: learn on `train_sources`, score on `val_sources`."""
 
-    Trees are learned (same settings) on `train_sources`, scored over `m_grid` on `val_sources`; the m
-    with the best mean (over validation sources) sky IoU becomes `operating_m` of the final trees,
-    which are then learned on all of `sources`. The test splits are never used.
+    train_sources: dict[str, SourceConfig]
+    val_sources: dict[str, SourceConfig]
+
+
+class CalibrationConfig(StrictModel):
+    """Choice of each tree's operating point m on validation splits of the TRAINING data.
+
+    Trees are learned (same settings) on `train_sources`, scored over `m_grid` on `val_sources` (and
+    likewise for every fold of `extra_folds`); the m with the best mean sky IoU over all (fold,
+    validation source) pairs becomes `operating_m` of the final trees, which are then learned on all of
+    `sources`. The test splits are never used.
     """
 
     train_sources: dict[str, SourceConfig]
     val_sources: dict[str, SourceConfig]
+    extra_folds: list[FoldConfig] = []
     m_grid: list[float] = [round(-1.0 + 0.1 * k, 1) for k in range(16)]  # -1.0 .. 0.5
 
 
@@ -113,6 +125,8 @@ def load_sources(cfg: TrainConfig, root: Path, source: str | Path, sources: dict
         if sc.prefixes is not None:
             imgs = [s for s in imgs if sequence_prefix(s.name) in set(sc.prefixes)]
         imgs = imgs[sc.offset :: sc.stride]
+        if sc.sky_images_only:
+            imgs = [s for s in imgs if np.any(s.mask == 255)]
         if not imgs:
             raise ConfigError(source, f"{where}.{name}", "no images left after the prefix / stride filter")
         out[name] = imgs
@@ -201,34 +215,39 @@ def _fit(cfg: TrainConfig, X: np.ndarray, y: np.ndarray, progress: bool, label: 
 
 
 def calibrate(cfg: TrainConfig, droot: Path, config_path: Path, progress: bool) -> dict:
-    """{tree name: {"operating_m": m, "table": [[m, mean IoU, {source: IoU}], ...]}} (CalibrationConfig)."""
+    """{tree name: {"operating_m": m, "table": [[m, mean IoU, {fold/source: IoU}], ...]}} (CalibrationConfig)."""
     from ssa_sim.vision.evaluate import confusion, scores
     from ssa_sim.vision.features import compute_features
     from ssa_sim.vision.segmenter import Segmenter
 
     cal = cfg.calibration
-    X, y, _, _ = _prepare(cfg, droot, config_path, cal.train_sources, "calibration.train_sources")
-    fitted = _fit(cfg, X, y, progress, "calibrate")
-    val = load_sources(cfg, droot, config_path, cal.val_sources, "calibration.val_sources")
+    folds = [(cal.train_sources, cal.val_sources, "calibration")]
+    folds += [(f.train_sources, f.val_sources, f"calibration.extra_folds.{k}") for k, f in enumerate(cal.extra_folds)]
+    per_src: dict[str, dict[str, list[float]]] = {name: {} for name in cfg.trees}
+    for k, (train_sources, val_sources, where) in enumerate(folds):
+        X, y, _, _ = _prepare(cfg, droot, config_path, train_sources, f"{where}.train_sources")
+        fitted = _fit(cfg, X, y, progress, f"calibrate fold {k}")
+        val = load_sources(cfg, droot, config_path, val_sources, f"{where}.val_sources")
+        for name, (tree, _, _) in fitted.items():
+            segs = [Segmenter(tree, m=m) for m in cal.m_grid]
+            ids = segs[0].used_ids
+            for src, imgs in val.items():
+                counts = np.zeros((len(segs), 4), np.int64)
+                for s in imgs:
+                    h, w = s.mask.shape
+                    feats = compute_features(s.rgb, ids).reshape(h * w, len(ids))
+                    for j, seg in enumerate(segs):
+                        counts[j] += confusion(seg.classify_features(feats).reshape(h, w), s.mask)
+                key = src if k == 0 else f"fold{k}.{src}"
+                per_src[name][key] = [scores(c)["iou"] or 0.0 for c in counts]
     out = {}
-    for name, (tree, _, _) in fitted.items():
-        segs = [Segmenter(tree, m=m) for m in cal.m_grid]
-        ids = segs[0].used_ids
-        per_src = {}
-        for src, imgs in val.items():
-            counts = np.zeros((len(segs), 4), np.int64)
-            for s in imgs:
-                h, w = s.mask.shape
-                feats = compute_features(s.rgb, ids).reshape(h * w, len(ids))
-                for k, seg in enumerate(segs):
-                    counts[k] += confusion(seg.classify_features(feats).reshape(h, w), s.mask)
-            per_src[src] = [scores(c)["iou"] or 0.0 for c in counts]
-        mean = np.mean([per_src[k] for k in per_src], axis=0)
+    for name, table in per_src.items():
+        mean = np.mean([table[k] for k in table], axis=0)
         # Best mean IoU; ties to the smallest |m| (closest to the learned tree).
-        best = max(range(len(segs)), key=lambda k: (round(float(mean[k]), 6), -abs(cal.m_grid[k])))
+        best = max(range(len(cal.m_grid)), key=lambda j: (round(float(mean[j]), 6), -abs(cal.m_grid[j])))
         out[name] = {
             "operating_m": float(cal.m_grid[best]),
-            "table": [[float(m), round(float(mean[k]), 4), {s: round(v[k], 4) for s, v in per_src.items()}] for k, m in enumerate(cal.m_grid)],
+            "table": [[float(m), round(float(mean[j]), 4), {s: round(v[j], 4) for s, v in table.items()}] for j, m in enumerate(cal.m_grid)],
         }
         log.info("%s: operating point m = %.2f (validation mean IoU %.3f; at m = 0: %s)", name, cal.m_grid[best], mean[best],
                  f"{mean[cal.m_grid.index(0.0)]:.3f}" if 0.0 in cal.m_grid else "n/a")
