@@ -21,8 +21,18 @@ segmenter: bf_tree
 sky: clear
 mission: park
 duration_s: 240
+camera:
+  # The BlackFin counts obstacle pixels in the top half of its image (section 5.1) and knows nothing of
+  # its mount. Tilted up 3 deg, the top half starts 3 deg above the horizontal in level flight, so the
+  # small nose-down of the descent (and of the roll-out of a turn) does not show ground in it; without
+  # the tilt those transients raised the waypoint to 36 m before the trees were ever in view.
+  tilt_deg: 3.0
+  ssa_assumes_untilted: true
 ssa:
   fixed_wing:
     sb_source: all     # section 5.1: the maximal bin sum over the 10 bins of the top half
+    # The paper's suggestion (5.2): set the waypoint at once to the aircraft's height on a detection,
+    # then raise it by 0.5 m per frame.
+    raise_mode: to_aircraft_height
 output:
   signal_plot: park_signal.png
