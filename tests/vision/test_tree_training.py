@@ -82,3 +82,30 @@ def test_bad_config_exits_2(setup, capsys, edit, field):
     assert main(["train-tree", "--config", str(cfg), "--out", str(tmp / "c")]) == 2
     err = capsys.readouterr().err
     assert field in err and str(cfg) in err and "Traceback" not in err
+
+
+def test_sky_images_only_and_extra_folds(setup):
+    """`sky_images_only` drops images without sky; `extra_folds` adds its (fold, source) scores."""
+    from ssa_sim.vision.train import load_config, load_sources, train_trees
+
+    cfg_path, tmp = setup
+    d = tmp / "sky" / "toy"
+    cv2.imwrite(str(d / "images" / "seq1_900.png"), np.full((40, 48, 3), 200, np.uint8))
+    cv2.imwrite(str(d / "masks" / "seq1_900.png"), np.zeros((40, 48), np.uint8))
+    text = cfg_path.read_text().replace(
+        "  m_grid:",
+        "  extra_folds:\n    - train_sources: {toy: {path: toy, prefixes: [seq1]}}\n"
+        "      val_sources: {toy_v0: {path: toy, prefixes: [seq0], sky_images_only: true}}\n  m_grid:",
+    )
+    cfg_path.write_text(text)
+    cfg = load_config(cfg_path)
+    both = {"all": cfg.sources["toy"], "sky": cfg.sources["toy"].model_copy(update={"sky_images_only": True})}
+    got = load_sources(cfg, tmp / "sky", cfg_path, both)
+    assert len(got["all"]) == 7 and len(got["sky"]) == 6
+    assert all(np.any(s.mask == 255) for s in got["sky"])
+    summary = train_trees(cfg, cfg_path, tmp / "out", progress=False)
+    assert summary["trees"]["bf_tree"]["operating_m"] in (-0.5, 0.0, 0.5)
+    table = json.loads((tmp / "out" / "bf_tree.json").read_text())["training"]["calibration"]["table"]
+    for m, mean, per in table:
+        assert set(per) == {"toy_val", "fold1.toy_v0"}
+        assert mean == pytest.approx(np.mean(list(per.values())), abs=1e-3)
