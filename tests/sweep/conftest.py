@@ -2,21 +2,10 @@
 
 from __future__ import annotations
 
-import subprocess
-import sys
-import textwrap
 from pathlib import Path
 
 import pytest
-
-TOY = "ssa_sim.sweep.testing:TOY_BACKEND"
-ROOT = Path(__file__).resolve().parents[2]
-
-
-def write(path: Path, text: str) -> Path:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(textwrap.dedent(text), encoding="utf-8")
-    return path
+from sweep_helpers import write
 
 
 @pytest.fixture
@@ -28,12 +17,6 @@ def toy_files(tmp_path: Path):
         return write(tmp_path / name, text)
 
     return sweep
-
-
-def cli(*args: str, timeout: float = 120) -> subprocess.CompletedProcess:
-    """`python -m ssa_sim ARGS` in the project root."""
-    return subprocess.run([sys.executable, "-m", "ssa_sim", *args], capture_output=True, text=True,
-                          cwd=ROOT, timeout=timeout)  # fmt: skip
 
 
 @pytest.fixture(scope="module")

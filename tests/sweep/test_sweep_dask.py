@@ -9,7 +9,7 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-from conftest import TOY, cli
+from sweep_helpers import TOY, cli
 
 from ssa_sim.sweep.aggregate import aggregate
 from ssa_sim.sweep.execute import run_dir, run_plan
@@ -120,7 +120,7 @@ def test_interrupted_sweep_resumed_runs_only_what_was_missing(toy_files, tmp_pat
     import subprocess
     import sys
 
-    from conftest import ROOT
+    from sweep_helpers import ROOT
 
     log_dir = tmp_path / "log"
     log_dir.mkdir()

@@ -6,7 +6,7 @@ import socket
 
 import pytest
 import yaml
-from conftest import TOY, cli
+from sweep_helpers import TOY, cli
 
 from ssa_sim.errors import ConfigError
 from ssa_sim.sweep.plan import expand, load_plan, yaml_value
@@ -154,7 +154,7 @@ def test_cells_must_name_the_same_axes(toy_files):
 
 
 def test_paper_table_sweep_resolves_the_nine_cells_of_section_4():
-    from conftest import ROOT
+    from sweep_helpers import ROOT
 
     from ssa_sim.sweep.backend import SIM_BACKEND
     from ssa_sim.sweep.paper import PAPER, paper_figure

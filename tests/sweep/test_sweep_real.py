@@ -9,7 +9,7 @@ os.environ.setdefault("PYOPENGL_PLATFORM", "egl")  # before anything imports Ope
 import json  # noqa: E402
 from pathlib import Path  # noqa: E402
 
-from conftest import ROOT, cli  # noqa: E402
+from sweep_helpers import ROOT, cli  # noqa: E402
 
 from ssa_sim.sweep.backend import SIM_BACKEND  # noqa: E402
 from ssa_sim.sweep.execute import run_dir, run_plan  # noqa: E402
