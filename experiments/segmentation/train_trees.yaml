@@ -18,11 +18,12 @@ trees:
   full_tree: {features: all}
   tree_without_y: {features: no_y}
   bf_tree: {features: bf}
-# One augmented copy of every training image (augment.py defaults: roll up to +-45 deg with p 0.5,
-# exposure +-1 EV p 0.5, haze up to 0.5 p 0.3, white balance p 0.3). On the validation split
-# (docs/segmentation.md) it is neutral within noise; it is kept for the flying camera's rolled horizons.
+# Two augmented copies of every training image (augment.py defaults: roll up to +-45 deg with p 0.5,
+# exposure +-1 EV p 0.5, haze up to 0.5 p 0.3, white balance p 0.3). On the two calibration folds
+# (docs/segmentation.md) two copies raised the BF-tree's validation IoU by 0.04 over one copy for two
+# seeds (0.763 / 0.756 vs 0.719 / 0.729) with the full tree unchanged (0.758 / 0.748 vs 0.767 / 0.736).
 augment:
-  copies: 1
+  copies: 2
 # Operating point of each tree (threshold shift m * sigma, m > 0 toward precision), chosen on validation
 # splits of the TRAINING data only, two folds: learn on CamVid 0016E5 + the even ADE20K train images and
 # score on CamVid 0006R0 + the odd ADE20K train images, then the other way round; keep the m with the best
