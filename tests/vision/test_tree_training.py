@@ -106,6 +106,6 @@ def test_sky_images_only_and_extra_folds(setup):
     summary = train_trees(cfg, cfg_path, tmp / "out", progress=False)
     assert summary["trees"]["bf_tree"]["operating_m"] in (-0.5, 0.0, 0.5)
     table = json.loads((tmp / "out" / "bf_tree.json").read_text())["training"]["calibration"]["table"]
-    for m, mean, per in table:
+    for _m, mean, per in table:
         assert set(per) == {"toy_val", "fold1.toy_v0"}
         assert mean == pytest.approx(np.mean(list(per.values())), abs=1e-3)
