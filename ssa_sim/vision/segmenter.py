@@ -9,7 +9,7 @@ Threshold shift for precision-recall curves (paper section 3.3): `Segmenter(tree
 node's threshold by m * sigma(feature) (sigma from the training set, stored in the JSON) so that the
 sky-rich side of each test shrinks for m > 0: **m > 0 moves toward precision (fewer sky pixels), m < 0
 toward recall**; m = 0 is the tree as learned. Each shipped model also stores an operating point
-`operating_m`, chosen by `train-tree` on a validation split of the training data (never the test
+`operating_m`, chosen by `train-tree` on validation folds of the training data (never the test
 splits); `load_segmenter(name)` uses it, `load_segmenter(name, m=0.0)` gives the learned tree.
 """
 
