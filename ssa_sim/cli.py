@@ -41,12 +41,7 @@ def build_parser() -> argparse.ArgumentParser:
     bench_sub = bench.add_subparsers(dest="bench", metavar="BENCH")
     bench.set_defaults(func=lambda args: (bench.print_help(), 2)[1])
     for name in COMMAND_MODULES:
-        try:
-            mod = importlib.import_module(name)
-        except ModuleNotFoundError as exc:
-            if exc.name and name.startswith(exc.name):  # that part is not written yet
-                continue
-            raise
+        mod = importlib.import_module(name)
         if hasattr(mod, "register"):
             mod.register(sub)
         if hasattr(mod, "register_bench"):

@@ -18,13 +18,6 @@ from ssa_sim.sim.results import build_summary, write_run_files
 log = logging.getLogger(__name__)
 
 
-def _readable(folder: Path) -> None:
-    """mkdtemp/mkstemp create 0700/0600 entries; results are meant to be shared (0755/0644)."""
-    folder.chmod(0o755)
-    for p in folder.iterdir():
-        p.chmod(0o644)
-
-
 def run_experiment(cfg: ExperimentConfig, out_dir: Path, *, video: bool = False, progress: bool = True) -> dict:
     """Simulate `cfg`, write `out_dir` (config.yaml, trajectory.csv, events.csv, summary.json, plots,
     onboard.mp4 with video) in one rename, and return the summary."""
@@ -55,6 +48,5 @@ def run_experiment(cfg: ExperimentConfig, out_dir: Path, *, video: bool = False,
         threshold = cfg.ssa.fixed_wing.threshold_counts if sim.is_fixed_wing else None
         write_run_files(tmp, cfg, res.recorder, summary, footprints=sim.world.footprints(),
                         signal_threshold=threshold)  # fmt: skip
-        _readable(tmp)
     log.info("%s: %s", cfg.name, json.dumps({k: summary[k] for k in ("crashes", "height_mean_m", "rtf")}))
     return summary
