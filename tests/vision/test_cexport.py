@@ -99,11 +99,9 @@ def test_chain_tree_segmentation_agrees(chain_lib):
 
 @pytest.mark.parametrize("name", ["bf_tree", "full_tree"])
 def test_shipped_tree_agrees(name, tmp_path):
-    from ssa_sim.vision.segmenter import load_segmenter, model_path
+    from ssa_sim.vision.segmenter import load_segmenter
 
-    if not model_path(name).is_file():
-        pytest.skip(f"{name} not shipped yet")
-    seg = load_segmenter(name)
+    seg = load_segmenter(name)  # both models ship: a missing one must fail, not skip
     for m in (0.0, 0.5):
         s = seg.with_shift(m)
         cseg = CSegmenter.build(s.tree, name, m=m, out_dir=tmp_path, native=True)
