@@ -233,7 +233,26 @@ def experiment_from_dict(data: dict, source: str | Path, overrides: Sequence[str
     cfg = parse_model(ExperimentConfig, data, source)
     if not cfg.world_path().is_file():
         raise ConfigError(source, "world", f"world file not found: {cfg.world}")
+    _check_parts(cfg, source)
     return cfg
+
+
+def _check_parts(cfg: ExperimentConfig, source: str | Path) -> None:
+    """Values parsed by other packages, checked at load so that a bad one names the experiment's field and
+    a sweep fails before any run starts (not on the workers)."""
+    from ssa_sim.vehicles.params import DEFAULT_FILES, load_vehicle_params
+    from ssa_sim.vision.segmenter import ALIASES, MODEL_NAMES
+
+    known = ("ground_truth", *MODEL_NAMES, *ALIASES)
+    if cfg.segmenter not in known:
+        raise ConfigError(source, "segmenter", f"unknown segmenter {cfg.segmenter!r} (one of {', '.join(known)})")
+    if cfg.vehicle.params:
+        kind = cfg.vehicle.kind
+        try:
+            load_vehicle_params(DEFAULT_FILES[kind], overrides=cfg.vehicle.params, kind=kind)
+        except ConfigError as exc:
+            field = f"vehicle.params.{exc.field}" if exc.field else "vehicle.params"
+            raise ConfigError(source, field, exc.message) from None
 
 
 def _sync_condition(data: dict, source: str | Path) -> None:

@@ -44,11 +44,12 @@ def test_defaults_and_shorthands(exp):
 
 def test_overrides_are_yaml_values(exp):
     cfg = load_experiment(exp(), ["condition=no_state", "seed=3", "ssa.tau_b_px=40", "vehicle=fixed_wing",
-                                  "mission.reach_radius_m=25", "vehicle.params={mass_kg: 2}"])
+                                  "mission.reach_radius_m=25",
+                                  "vehicle.params={autopilot: {altitude: {descent_max_mps: 1.0}}}"])
     assert cfg.condition == "no_state" and cfg.ssa.use_state is False
     assert cfg.seed == 3 and isinstance(cfg.seed, int)
     assert cfg.ssa.tau_b_px == 40.0
-    assert cfg.vehicle.kind == "fixed_wing" and cfg.vehicle.params == {"mass_kg": 2}
+    assert cfg.vehicle.kind == "fixed_wing" and cfg.vehicle.params == {"autopilot": {"altitude": {"descent_max_mps": 1.0}}}
     assert cfg.mission.reach_radius_m == 25.0
 
 
@@ -136,3 +137,21 @@ def test_camera_models(exp):
     cfg = load_experiment(exp(), ["camera.tilt_deg=3", "camera.ssa_assumes_untilted=true"])
     assert cfg.camera.model().tilt_rad > 0 and cfg.camera.ssa_model().tilt_rad == 0.0
     assert cfg.camera.ssa_model().fx == cfg.camera.model().fx
+
+
+def test_bad_segmenter_and_vehicle_params_fail_at_load_naming_the_field():
+    from pathlib import Path
+
+    import pytest
+
+    from ssa_sim.errors import ConfigError
+    from ssa_sim.sim.experiment import load_experiment
+
+    exp = Path(__file__).resolve().parents[2] / "experiments" / "simple_path.yaml"
+    with pytest.raises(ConfigError) as e:
+        load_experiment(exp, ["segmenter=no_such_tree"])
+    assert e.value.field == "segmenter" and str(exp) in e.value.one_line()
+    with pytest.raises(ConfigError) as e:
+        load_experiment(exp, ["vehicle.params={limits: {no_such_limit: 3}}"])
+    assert e.value.field.startswith("vehicle.params.") and str(exp) in e.value.one_line()
+    load_experiment(exp, ["segmenter=ground_truth"])  # the renderer's own mask stays allowed
