@@ -23,20 +23,11 @@ import numpy as np
 from filterpy.kalman import ExtendedKalmanFilter
 
 from ssa_sim.estimation.config import EstimatorConfig
+from ssa_sim.estimation.kinematics import ATTITUDE_JAC_ENTRIES, angle_residual, euler_predict, wrap
 from ssa_sim.frames import G0
 
 ROLL, PITCH, YAW, BP, BQ, BR, CONTRAST = range(7)
-_MAX_PITCH = math.radians(85.0)
-
-
-def _wrap(a: float) -> float:
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
-
-
-def _angle_residual(z: np.ndarray, hz: np.ndarray) -> np.ndarray:
-    y = z - hz
-    y[0] = _wrap(float(y[0]))
-    return y
+_JAC_FLAT = np.array([r * 7 + c for r, c in ATTITUDE_JAC_ENTRIES])  # into the 7x7 F
 
 
 class _KinematicEKF(ExtendedKalmanFilter):
@@ -99,43 +90,8 @@ class AttitudeFilter:
     # ---- prediction ----------------------------------------------------------------------------
     def _propagate(self, gyro: np.ndarray) -> None:
         """x <- f(x, gyro) and the Jacobian into self._F (called by filterpy's predict)."""
-        x = self.ekf.x
-        dt = self.dt
-        # plain floats: numpy scalar arithmetic is several times slower at this size
-        phi, theta, psi, bp, bq, br = x[:6].tolist()
-        g0, g1, g2 = gyro.tolist()
-        p, q, r = g0 - bp, g1 - bq, g2 - br
-        rates = self.rates
-        rates[0], rates[1], rates[2] = p, q, r
-        sphi, cphi = math.sin(phi), math.cos(phi)
-        sth, cth = math.sin(theta), math.cos(theta)
-        if cth < 0.087:  # keep away from the Euler singularity
-            cth = 0.087
-        tth = sth / cth
-        qs_rc = q * sphi + r * cphi
-        qc_rs = q * cphi - r * sphi
-        F = self._F
-        F[ROLL, ROLL] = 1.0 + dt * qc_rs * tth
-        F[ROLL, PITCH] = dt * qs_rc / (cth * cth)
-        F[ROLL, BP] = -dt
-        F[ROLL, BQ] = -dt * sphi * tth
-        F[ROLL, BR] = -dt * cphi * tth
-        F[PITCH, ROLL] = -dt * qs_rc
-        F[PITCH, BQ] = -dt * cphi
-        F[PITCH, BR] = dt * sphi
-        F[YAW, ROLL] = dt * qc_rs / cth
-        F[YAW, PITCH] = dt * qs_rc * sth / (cth * cth)
-        F[YAW, BQ] = -dt * sphi / cth
-        F[YAW, BR] = -dt * cphi / cth
-        d = self._decay
-        x[:6] = (
-            _wrap(phi + dt * (p + qs_rc * tth)),
-            min(_MAX_PITCH, max(-_MAX_PITCH, theta + dt * qc_rs)),
-            _wrap(psi + dt * qs_rc / cth),
-            bp * d,
-            bq * d,
-            br * d,
-        )
+        _, _, jac = euler_predict(self.ekf.x, gyro, self.dt, self._decay, self.rates)
+        self._F.put(_JAC_FLAT, jac)
 
     def predict(self, gyro: np.ndarray) -> None:
         self.ekf.predict(gyro)
@@ -205,7 +161,7 @@ class AttitudeFilter:
         """Yaw update from a GPS course valid when the yaw estimate was `yaw_then`; returns whether used."""
         x = self.ekf.x
         # the course is old: move it forward by the yaw change since it was valid
-        z = _wrap(course + (x[YAW] - yaw_then))
+        z = wrap(course + (x[YAW] - yaw_then))
         if not self.yaw_initialised:
             x[YAW] = z
             self.ekf.P[YAW, :] = 0.0
@@ -215,11 +171,11 @@ class AttitudeFilter:
             return True
         # Mahalanobis gate: flying backwards or sideways (course far from heading) is not a yaw fix; a
         # yaw that drifted in a long hover has a large P and passes the gate again.
-        innov = _wrap(z - x[YAW])
+        innov = wrap(z - x[YAW])
         if innov * innov > 9.0 * (self.ekf.P[YAW, YAW] + std * std):
             return False
         self.ekf.update(np.array([z]), lambda _x: self._h_yaw, lambda _x: _x[YAW:YAW + 1],
-                        R=np.array([[std * std]]), residual=_angle_residual)
+                        R=np.array([[std * std]]), residual=angle_residual)
         x = self.ekf.x
-        x[YAW] = _wrap(x[YAW])
+        x[YAW] = wrap(x[YAW])
         return True

@@ -29,30 +29,16 @@ import numpy as np
 from filterpy.kalman import ExtendedKalmanFilter
 
 from ssa_sim.estimation.config import EstimatorConfig
+from ssa_sim.estimation.kinematics import ATTITUDE_JAC_ENTRIES, angle_residual, euler_predict, wrap
 from ssa_sim.frames import G0, rot_ned_from_body
 
 ROLL, PITCH, YAW, BP, BQ, BR, CONTRAST, OFF_R, OFF_P = range(9)
 POS, VEL = 9, 12
 NX = 15
-_MAX_PITCH = math.radians(85.0)
 
 # flat indices (into the 15x15 F) of the time-varying Jacobian entries, in the order _propagate writes
-_JAC_ENTRIES = [
-    (ROLL, ROLL), (ROLL, PITCH), (ROLL, BP), (ROLL, BQ), (ROLL, BR),
-    (PITCH, ROLL), (PITCH, BQ), (PITCH, BR),
-    (YAW, ROLL), (YAW, PITCH), (YAW, BQ), (YAW, BR),
-] + [(VEL + row, col) for col in (ROLL, PITCH, YAW) for row in (0, 1, 2)]
+_JAC_ENTRIES = ATTITUDE_JAC_ENTRIES + [(VEL + row, col) for col in (ROLL, PITCH, YAW) for row in (0, 1, 2)]
 _JAC_FLAT = np.array([r * 15 + c for r, c in _JAC_ENTRIES])
-
-
-def _wrap(a: float) -> float:
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
-
-
-def _angle_residual(z: np.ndarray, hz: np.ndarray) -> np.ndarray:
-    y = z - hz
-    y[0] = _wrap(float(y[0]))
-    return y
 
 
 class _InsEKF(ExtendedKalmanFilter):
@@ -146,29 +132,13 @@ class InsFilter:
         """x <- f(x, gyro, accel); the Jacobian goes into self._F (filterpy then propagates P)."""
         x = self.ekf.x
         dt = self.dt
-        phi, theta, psi, bp, bq, br = x[:6].tolist()
-        g0, g1, g2 = gyro.tolist()
-        p, q, r = g0 - bp, g1 - bq, g2 - br
-        rates = self.rates
-        rates[0], rates[1], rates[2] = p, q, r
-        sphi, cphi = math.sin(phi), math.cos(phi)
-        sth, cth = math.sin(theta), math.cos(theta)
+        (phi, theta, psi), sth, jac = euler_predict(x, gyro, dt, self._decay, self.rates)
         spsi, cpsi = math.sin(psi), math.cos(psi)
-        if cth < 0.087:  # keep away from the Euler singularity
-            cth = 0.087
-        tth = sth / cth
-        qs_rc = q * sphi + r * cphi
-        qc_rs = q * cphi - r * sphi
         # specific force in NED; d(R f)/d(euler) = [m_roll x a, m_pitch x a, m_yaw x a] with m the
         # NED directions of the three Euler rotation axes
         an, ae, ad = (rot_ned_from_body(phi, theta, psi) @ accel).tolist()
         ct = math.cos(theta)
         m = ((cpsi * ct, spsi * ct, -sth), (-spsi, cpsi, 0.0), (0.0, 0.0, 1.0))
-        jac = [
-            1.0 + dt * qc_rs * tth, dt * qs_rc / (cth * cth), -dt, -dt * sphi * tth, -dt * cphi * tth,
-            -dt * qs_rc, -dt * cphi, dt * sphi,
-            dt * qc_rs / cth, dt * qs_rc * sth / (cth * cth), -dt * sphi / cth, -dt * cphi / cth,
-        ]
         for mx, my, mz in m:
             # NED (m x a) -> ENU rows: east, north, up
             jac.append(dt * (mz * an - mx * ad))
@@ -176,15 +146,6 @@ class InsFilter:
             jac.append(-dt * (mx * ae - my * an))
         # one vectorised write of the time-varying Jacobian entries (see _JAC_FLAT)
         self._F.put(_JAC_FLAT, jac)
-        d = self._decay
-        x[:6] = (
-            _wrap(phi + dt * (p + qs_rc * tth)),
-            min(_MAX_PITCH, max(-_MAX_PITCH, theta + dt * qc_rs)),
-            _wrap(psi + dt * qs_rc / cth),
-            bp * d,
-            bq * d,
-            br * d,
-        )
         a_e, a_n, a_u = ae, an, -ad - G0
         vx, vy, vz = x[VEL:VEL + 3].tolist()
         x[POS:POS + 6] = (
@@ -262,7 +223,7 @@ class InsFilter:
         x = self.ekf.x
         yaw_then = self._ago(self.latency_ticks)[6] if self.latency_ticks > 0 else x[YAW]
         # the course is old: move it forward by the yaw change since it was valid
-        z = _wrap(course + (x[YAW] - yaw_then))
+        z = wrap(course + (x[YAW] - yaw_then))
         if not self.yaw_initialised:
             x[YAW] = z
             self.ekf.P[YAW, :] = 0.0
@@ -272,11 +233,11 @@ class InsFilter:
             return True
         # Mahalanobis gate: flying backwards or sideways (course far from heading) is not a yaw fix; a
         # yaw that drifted in a long hover has a large P and passes the gate again.
-        innov = _wrap(z - x[YAW])
+        innov = wrap(z - x[YAW])
         if innov * innov > 9.0 * (self.ekf.P[YAW, YAW] + std * std):
             return False
         self.ekf.update(np.array([z]), lambda _x: self._h_yaw, lambda _x: _x[YAW:YAW + 1],
-                        R=np.array([[std * std]]), residual=_angle_residual)
-        self.ekf.x[YAW] = _wrap(self.ekf.x[YAW])
+                        R=np.array([[std * std]]), residual=angle_residual)
+        self.ekf.x[YAW] = wrap(self.ekf.x[YAW])
         self._hist[self._tick % self._hist.shape[0], 6] = self.ekf.x[YAW]
         return True
