@@ -63,7 +63,12 @@ def start_local(n_workers: int, *, allowed_failures: int = ALLOWED_FAILURES):
 
     if n_workers < 1:
         raise InputError("--workers", None, f"need at least one worker (got {n_workers})")
-    with dask.config.set({"distributed.scheduler.allowed-failures": allowed_failures}):
+    # worker-saturation 1.0: a worker holds only the run it executes, none queued behind it, so a run that
+    # kills its worker cannot take healthy runs down with it (each death counts against every run the
+    # worker holds; with the default 1.1 a single-threaded worker holds two).
+    settings = {"distributed.scheduler.allowed-failures": allowed_failures,
+                "distributed.scheduler.worker-saturation": 1.0}  # fmt: skip
+    with dask.config.set(settings):
         cluster = LocalCluster(
             n_workers=n_workers,
             threads_per_worker=1,
