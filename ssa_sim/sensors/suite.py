@@ -67,6 +67,12 @@ class SensorSuite:
         self._hist = np.zeros((self.gps_delay + 1, 6))
         self._next_tick = 0
 
+    def relocate(self, true_state: VehicleState) -> None:
+        """The vehicle was moved (a respawn after a crash): forget the buffered true positions, so the
+        next GPS fixes do not report where it was before the move. Noise streams are left as they are."""
+        self._hist[:, :3] = true_state.position_enu_m
+        self._hist[:, 3:] = true_state.velocity_enu_mps
+
     def step(self, tick: int, true_state: VehicleState) -> Measurements:
         """Sample the sensors at `tick` (consecutive from 0) for the true state at that tick."""
         if tick != self._next_tick:

@@ -91,6 +91,9 @@ class CrashConfig(StrictModel):
 
     stop_on_crash: bool = False
     respawn_margin_m: float = Field(5.0, ge=0.0)
+    # The respawn height clears the highest obstacle within this radius of the crash, not only the one
+    # under the vehicle: a respawn beside a taller neighbour (the chimney cluster) would crash again at once.
+    respawn_clear_radius_m: float = Field(30.0, ge=0.0)
 
 
 class OutputConfig(StrictModel):

@@ -33,7 +33,14 @@ class FixedWingConfig(StrictModel):
     threshold_counts: int = Field(32, ge=0, le=1024)
     # Optional second rule on the S_all channel (the paper's experiment uses only max S_b): None = off.
     threshold_all_counts: int | None = Field(None, ge=0, le=1024)
-    attitude_window_deg: float = Field(5.0, gt=0.0, le=90.0)  # |roll|, |pitch| <= this to act
+    attitude_window_deg: float = Field(5.0, gt=0.0, le=90.0)  # |roll|, -pitch <= this to act
+    # Nose-up side of the pitch window: act while -attitude_window_deg <= pitch <= pitch_up_window_deg.
+    # The no-state camera assumes a level horizon; nose DOWN puts ground above that line (false
+    # obstacles), nose UP only moves the true horizon down the image, hiding obstacle pixels, so a
+    # detection seen nose-up is real. 20 deg is the EasyStar autopilot's pitch limit: the window stays
+    # open over the whole climb (it climbs at 5-10 deg; the paper's symmetric +-5 deg refused raising
+    # exactly while climbing). None = attitude_window_deg, the paper's symmetric [-5, 5] deg (section 5.1).
+    pitch_up_window_deg: float | None = Field(20.0, gt=0.0, le=90.0)
     raise_step_m: float = Field(0.5, gt=0.0)  # per camera frame
     # increment: waypoint += step (the paper's experiment); to_aircraft_height: the waypoint first jumps
     # to the aircraft's (estimated) height, then keeps rising by the step (the paper's suggestion, 5.2).
@@ -49,9 +56,22 @@ class FixedWingConfig(StrictModel):
     full_scale_sb_px: float | None = Field(None, gt=0.0)
     full_scale_all_px: float | None = Field(None, gt=0.0)
 
+    # theta_max(alpha) is steep in alpha (EasyStar: -25 deg at alpha -1 deg, +19 deg at 2 deg), so the
+    # instantaneous angle of attack (gusts, pitch oscillation) gives a jumpy limit: the theta_r flag uses
+    # alpha low-passed with this time constant (s); 0 = unfiltered.
+    alpha_filter_tau_s: float = Field(2.0, ge=0.0)
+    # A crash counts as explained by theta_r > theta_max when the flag was raised at some camera frame in
+    # the last explain_window_s before it (and after the previous respawn): see ssa_sim/sim/loop.py.
+    explain_window_s: float = Field(10.0, gt=0.0)
+
     @property
     def attitude_window_rad(self) -> float:
         return math.radians(self.attitude_window_deg)
+
+    @property
+    def pitch_up_window_rad(self) -> float:
+        up = self.attitude_window_deg if self.pitch_up_window_deg is None else self.pitch_up_window_deg
+        return math.radians(up)
 
 
 class SsaConfig(StrictModel):
@@ -75,6 +95,12 @@ class SsaConfig(StrictModel):
     uncertainty_limit: float | None = Field(0.4, gt=0.0, le=1.0)
     climb_rate_mps: float = Field(1.0, gt=0.0)
     slow_speed_mps: float = Field(0.2, ge=0.0)  # rotorcraft horizontal speed while ascending
+    # Rotorcraft: after a climb the held height is the height the climb reached PLUS this margin, and the
+    # vehicle stays at the slow speed until it is within `clearance_tolerance_m` of it. The climb ends when
+    # the obstacle top sinks below the horizon, i.e. at the camera's height; without a margin the body
+    # (radius ~0.45 m) and the GPS height error (~1 m) leave it touching roofs and chimney tops.
+    clearance_m: float = Field(0.0, ge=0.0)
+    clearance_tolerance_m: float = Field(0.3, gt=0.0)
     fixed_wing: FixedWingConfig = FixedWingConfig()
 
     @model_validator(mode="after")

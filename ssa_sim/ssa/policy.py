@@ -52,8 +52,9 @@ class Decision:
 class RotorcraftPolicy:
     """Maps detections to climb / slow-down decisions, and decisions to NavCommands.
 
-    It also keeps the height reached by the last climb (`hold_height_m`), so that the vehicle does not sink
-    back onto the obstacle when the climb ends: `nav_command` holds max(waypoint z, hold height). A mission
+    It also keeps the height reached by the last climb plus a clearance margin (`hold_height_m`), so that the
+    vehicle does not sink back onto the obstacle when the climb ends: `nav_command` holds max(waypoint z,
+    hold height), and flies slowly until the margin is climbed. A mission
     that forces a height (the stars of Fig. 9) calls `release_hold()` when that waypoint becomes active.
     """
 
@@ -104,12 +105,21 @@ class RotorcraftPolicy:
         est_height_m: float,
         cruise_speed_mps: float,
     ) -> NavCommand:
-        """The autopilot command: fly to the waypoint at cruise speed, holding max(waypoint z, height
-        reached by the last climb); when ascending, at the slow speed with the configured climb rate."""
+        """The autopilot command: fly to the waypoint at cruise speed, holding max(waypoint z, hold height);
+        when ascending, at the slow speed with the configured climb rate.
+
+        The hold height is the highest estimated height reached while ascending plus cfg.clearance_m; after
+        the climb the vehicle stays slow (and keeps the climb rate) until it is within
+        cfg.clearance_tolerance_m of it, so it does not cruise into the obstacle it just climbed to."""
+        cfg = self.cfg
         wp = np.asarray(waypoint_enu_m, dtype=float)
         if decision.ascend:
-            self.hold_height_m = max(est_height_m, self.hold_height_m or -np.inf)
+            self.hold_height_m = max(est_height_m + cfg.clearance_m, self.hold_height_m or -np.inf)
             target = np.array([wp[0], wp[1], max(wp[2], self.hold_height_m)])
-            return NavCommand(target, self.cfg.slow_speed_mps, self.cfg.climb_rate_mps)
-        z = wp[2] if self.hold_height_m is None else max(wp[2], self.hold_height_m)
+            return NavCommand(target, cfg.slow_speed_mps, cfg.climb_rate_mps)
+        if self.hold_height_m is None:
+            return NavCommand(wp.copy(), cruise_speed_mps, None)
+        z = max(wp[2], self.hold_height_m)
+        if cfg.clearance_m > 0.0 and est_height_m < self.hold_height_m - cfg.clearance_tolerance_m:
+            return NavCommand(np.array([wp[0], wp[1], z]), cfg.slow_speed_mps, cfg.climb_rate_mps)
         return NavCommand(np.array([wp[0], wp[1], z]), cruise_speed_mps, None)

@@ -169,3 +169,27 @@ def test_ticks_must_be_consecutive():
     suite.step(0, VehicleState())
     with pytest.raises(ValueError):
         suite.step(2, VehicleState())
+
+
+def test_relocate_clears_the_gps_latency_buffer():
+    """After a move (respawn), the next fixes report the new place, not the buffered pre-move positions."""
+    cfg = SensorsConfig(gps=GpsConfig(position_std_horizontal_m=0.0, position_std_vertical_m=0.0,
+                                      bias_std_horizontal_m=0.0, bias_std_vertical_m=0.0))
+
+    def first_fix_after_move(relocate: bool):
+        suite = SensorSuite(cfg, 0, HZ)
+        for k in range(HZ * 2):
+            suite.step(k, _moving_state(k))
+        moved = _moving_state(HZ * 2)
+        moved.position_enu_m = moved.position_enu_m + np.array([0.0, 0.0, 50.0])
+        if relocate:
+            suite.relocate(moved)
+        k = HZ * 2
+        while True:
+            m = suite.step(k, moved)
+            if m.gps is not None:
+                return m.gps.position_enu_m
+            k += 1
+
+    assert first_fix_after_move(relocate=True)[2] == pytest.approx(80.0)
+    assert first_fix_after_move(relocate=False)[2] == pytest.approx(30.0)  # the stale buffered height

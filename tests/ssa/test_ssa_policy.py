@@ -112,3 +112,28 @@ def test_filter_lag_makes_the_climb_overshoot():
     z_filter, _ = run(1.0)
     assert z_nofilter == pytest.approx(clear_at, abs=0.05)
     assert z_filter > z_nofilter + 0.5
+
+
+def test_clearance_margin_is_climbed_slowly_before_cruising():
+    """After a climb the hold is the reached height plus clearance_m, and the vehicle stays slow (climbing)
+    until it is within the tolerance of it; then it cruises at the hold."""
+    cfg = CFG.model_copy(update={"clearance_m": 2.0, "clearance_tolerance_m": 0.3})
+    pol = RotorcraftPolicy(cfg)
+    wp = np.array([100.0, 200.0, 10.0])
+    up = pol.decide(detection(cfg, [70, 71]), 0.0, 0.0)
+    assert up.ascend
+    pol.nav_command(up, wp, est_height_m=30.0, cruise_speed_mps=10.0)
+    clear = pol.decide(detection(cfg, []), 0.0, 0.0)
+    cmd = pol.nav_command(clear, wp, est_height_m=30.1, cruise_speed_mps=10.0)
+    assert cmd.target_enu_m[2] == pytest.approx(32.0)
+    assert cmd.speed_mps == cfg.slow_speed_mps and cmd.climb_rate_mps == cfg.climb_rate_mps
+    cmd = pol.nav_command(clear, wp, est_height_m=31.8, cruise_speed_mps=10.0)
+    assert cmd.speed_mps == 10.0 and cmd.climb_rate_mps is None and cmd.target_enu_m[2] == pytest.approx(32.0)
+    # the margin does not stack on repeated short climbs: the hold stays clearance_m above the highest point
+    pol.nav_command(up, wp, est_height_m=31.0, cruise_speed_mps=10.0)
+    assert pol.hold_height_m == pytest.approx(33.0)
+    # without a margin the hold is the reached height and the vehicle cruises at once (the paper's rule)
+    plain = RotorcraftPolicy(CFG)
+    plain.nav_command(up, wp, est_height_m=30.0, cruise_speed_mps=10.0)
+    cmd = plain.nav_command(clear, wp, est_height_m=30.0, cruise_speed_mps=10.0)
+    assert cmd.target_enu_m[2] == 30.0 and cmd.speed_mps == 10.0
