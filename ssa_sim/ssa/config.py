@@ -45,6 +45,16 @@ class FixedWingConfig(StrictModel):
     # increment: waypoint += step (the paper's experiment); to_aircraft_height: the waypoint first jumps
     # to the aircraft's (estimated) height, then keeps rising by the step (the paper's suggestion, 5.2).
     raise_mode: Literal["increment", "to_aircraft_height"] = "increment"
+    # Never raise the waypoint more than this above the aircraft's (estimated) height; None = no cap (the
+    # paper). 0.5 m per frame at 30 Hz is 15 m/s of waypoint, the EasyStar climbs at <= 2.5 m/s: once the
+    # pitch window no longer pauses the raising during the climb, an uncapped waypoint runs ~100 m above
+    # the aircraft on one obstacle and it climbs on long after passing it.
+    raise_lead_max_m: float | None = Field(None, gt=0.0)
+    # A raising frame puts the waypoint at least this far above the aircraft's (estimated) height; None =
+    # off (the paper). Why: the level-horizon camera is blind below its own pitch, so a climb (nose up
+    # 8-14 deg) hides the obstacle that triggered it after 2-8 frames (1-4 m of waypoint); each detection
+    # burst must be worth a real climb, or the aircraft steps up 2-4 m per burst and clips the top.
+    raise_min_lead_m: float | None = Field(None, gt=0.0)
     # Camera side of the link.
     adc_vref_v: float = Field(3.3, gt=0.0)
     adc_max_counts: int = Field(1024, ge=1)
@@ -63,6 +73,13 @@ class FixedWingConfig(StrictModel):
     # A crash counts as explained by theta_r > theta_max when the flag was raised at some camera frame in
     # the last explain_window_s before it (and after the previous respawn): see ssa_sim/sim/loop.py.
     explain_window_s: float = Field(10.0, gt=0.0)
+
+    @model_validator(mode="after")
+    def _check_leads(self) -> FixedWingConfig:
+        lo, hi = self.raise_min_lead_m, self.raise_lead_max_m
+        if lo is not None and hi is not None and lo > hi:
+            raise ValueError(f"raise_min_lead_m ({lo:g}) must not exceed raise_lead_max_m ({hi:g})")
+        return self
 
     @property
     def attitude_window_rad(self) -> float:

@@ -8,10 +8,14 @@ The autopilot samples them with a 10-bit ADC as integers 0..1024 (counts = round
 user-set smaller full scale saturates at 1024.
 
 Autopilot side (`FixedWingPolicy`): no slow-down. When the max-S_b channel exceeds the threshold and the
-autopilot's roll and pitch estimates are within +-5 deg, the next waypoint is raised by 0.5 m per camera
-frame (raise_mode "increment"), or first set to the aircraft's height and raised from there
-("to_aircraft_height", the paper's suggestion in 5.2). `theta_r_exceeded` flags obstacles whose top is
-steeper than the aircraft can climb, theta_r > theta_max(alpha): those cannot be avoided by climbing.
+autopilot's roll estimate is within +-attitude_window_deg and its pitch estimate within
+[-attitude_window_deg, +pitch_up_window_deg] (the paper's [-5, 5] deg when pitch_up_window_deg = 5 or
+None; by default the nose-up side is open to 20 deg, see FixedWingConfig), the next waypoint is raised
+by 0.5 m per camera frame (raise_mode "increment"), or first set to the aircraft's height and raised from
+there ("to_aircraft_height", the paper's suggestion in 5.2), optionally at least raise_min_lead_m and
+at most raise_lead_max_m above the aircraft. `theta_r_exceeded` flags obstacles whose top
+is steeper than the aircraft can climb, theta_r > theta_max(alpha) with alpha low-passed
+(`filter_alpha`): those cannot be avoided by climbing.
 """
 
 from __future__ import annotations
@@ -99,6 +103,32 @@ class FixedWingPolicy:
         self.raises = 0
         self.theta_r_flags = 0
         self._flagging = False
+        self._alpha_f: float | None = None
+
+    def filter_alpha(self, alpha_rad: float, dt_s: float) -> float:
+        """First-order low-pass of the angle of attack (time constant cfg.alpha_filter_tau_s, exact
+        discretisation gain 1 - exp(-dt/tau)); the first sample initialises it. Returns the filtered value."""
+        a = float(alpha_rad)
+        if not math.isfinite(a):
+            raise ValueError(f"alpha must be finite, got {alpha_rad}")
+        tau = self.cfg.alpha_filter_tau_s
+        if self._alpha_f is None or tau == 0.0:
+            self._alpha_f = a
+        else:
+            self._alpha_f += (1.0 - math.exp(-float(dt_s) / tau)) * (a - self._alpha_f)
+        return self._alpha_f
+
+    @property
+    def alpha_filtered_rad(self) -> float | None:
+        return self._alpha_f
+
+    def attitude_ok(self, est_roll_rad: float, est_pitch_rad: float) -> bool:
+        """|roll| <= attitude window and -attitude window <= pitch <= pitch-up window (closed)."""
+        cfg = self.cfg
+        return bool(
+            abs(est_roll_rad) <= cfg.attitude_window_rad
+            and -cfg.attitude_window_rad <= est_pitch_rad <= cfg.pitch_up_window_rad
+        )
 
     def triggered(self, adc_max_sb: int, adc_s_all: int) -> bool:
         cfg = self.cfg
@@ -118,16 +148,16 @@ class FixedWingPolicy:
     ) -> tuple[float, bool]:
         """One camera frame: (new waypoint height, whether it was raised)."""
         cfg = self.cfg
-        window = cfg.attitude_window_rad
-        if not (
-            self.triggered(adc_max_sb, adc_s_all)
-            and abs(est_roll_rad) <= window
-            and abs(est_pitch_rad) <= window
-        ):
+        if not (self.triggered(adc_max_sb, adc_s_all) and self.attitude_ok(est_roll_rad, est_pitch_rad)):
             return float(waypoint_z_m), False
         base = waypoint_z_m if cfg.raise_mode == "increment" else max(waypoint_z_m, aircraft_z_m)
+        new = base + cfg.raise_step_m
+        if cfg.raise_min_lead_m is not None:  # each raising frame is worth a climb of at least this
+            new = max(new, aircraft_z_m + cfg.raise_min_lead_m)
+        if cfg.raise_lead_max_m is not None:  # capped above the aircraft, but never lowered
+            new = max(float(waypoint_z_m), min(new, aircraft_z_m + cfg.raise_lead_max_m))
         self.raises += 1
-        return float(base + cfg.raise_step_m), True
+        return float(new), True
 
     def theta_max_rad(self, alpha_rad: float) -> float:
         if self.theta_max is None:
@@ -135,7 +165,8 @@ class FixedWingPolicy:
         return float(self.theta_max(alpha_rad)) if callable(self.theta_max) else float(self.theta_max)
 
     def theta_r_exceeded(self, theta_r_rad: float | None, alpha_rad: float) -> bool:
-        """True when the obstacle top's relative pitch theta_r exceeds theta_max(alpha); logged at onset."""
+        """True when the obstacle top's relative pitch theta_r exceeds theta_max(alpha); logged at onset.
+        Pass the filtered alpha (`filter_alpha`): theta_max is steep in alpha."""
         exceeded = theta_r_rad is not None and theta_r_rad > self.theta_max_rad(alpha_rad)
         if exceeded and not self._flagging:
             self.theta_r_flags += 1

@@ -53,7 +53,9 @@ def test_encode_detection_from_the_no_state_camera():
 
 
 def test_waypoint_raise_increment():
-    pol = FixedWingPolicy(SsaConfig(fixed_wing=FixedWingConfig(threshold_counts=100)))
+    pol = FixedWingPolicy(
+        SsaConfig(fixed_wing=FixedWingConfig(threshold_counts=100, pitch_up_window_deg=None))
+    )
     z = 0.0
     for _ in range(4):
         z, raised = pol.update(300, 0, 1 * DEG, -2 * DEG, z, 30.0)
@@ -105,3 +107,178 @@ def test_theta_r_from_a_synthetic_obstacle_top():
     assert d.theta_r_rad == pytest.approx(expect, abs=1e-6)
     assert math.degrees(d.theta_r_rad) == pytest.approx(math.degrees(math.atan(7.5 / 80.0)), abs=1e-3)
     assert d.theta_r_centre_rad == pytest.approx(d.theta_r_rad)
+
+
+def test_pitch_window_is_asymmetric_by_default():
+    """Nose-up (climbing) does not stop the raising; nose-down beyond -5 deg and roll beyond 5 deg do."""
+    pol = FixedWingPolicy(FixedWingConfig(threshold_counts=100))
+    assert pol.update(300, 0, 0.0, 8 * DEG, 10.0, 10.0) == (10.5, True)  # a climb attitude
+    assert pol.update(300, 0, 0.0, 20 * DEG, 10.0, 10.0)[1]  # the closed upper end
+    assert not pol.update(300, 0, 0.0, 20.5 * DEG, 10.0, 10.0)[1]
+    assert not pol.update(300, 0, 0.0, -5.5 * DEG, 10.0, 10.0)[1]  # nose down: ground above the horizon
+    assert pol.update(300, 0, 0.0, -5 * DEG, 10.0, 10.0)[1]
+    assert not pol.update(300, 0, 5.5 * DEG, 8 * DEG, 10.0, 10.0)[1]
+    assert not pol.update(300, 0, -5.5 * DEG, 0.0, 10.0, 10.0)[1]
+    assert pol.raises == 3
+
+
+@pytest.mark.parametrize("up", [None, 5.0])
+def test_paper_symmetric_window_available(up):
+    pol = FixedWingPolicy(FixedWingConfig(threshold_counts=100, pitch_up_window_deg=up))
+    assert pol.update(300, 0, 0.0, 5 * DEG, 0.0, 10.0)[1]
+    assert not pol.update(300, 0, 0.0, 5.5 * DEG, 0.0, 10.0)[1]
+    assert not pol.update(300, 0, 0.0, -5.5 * DEG, 0.0, 10.0)[1]
+
+
+def test_alpha_filter_is_a_first_order_low_pass():
+    pol = FixedWingPolicy(FixedWingConfig(alpha_filter_tau_s=2.0))
+    assert pol.alpha_filtered_rad is None
+    assert pol.filter_alpha(0.03, 1 / 30) == pytest.approx(0.03)  # the first sample initialises
+    a = 0.0
+    for _ in range(60):  # a 2 s step to 0.1 rad: 1 - exp(-1) of the way
+        a = pol.filter_alpha(0.1, 1 / 30)
+    assert a == pytest.approx(0.03 + 0.07 * (1 - math.exp(-1.0)), rel=1e-9)
+    # a one-frame spike (a gust) moves it by only dt / tau of the spike
+    before = a
+    spike = pol.filter_alpha(-0.3, 1 / 30)
+    assert abs(spike - before) == pytest.approx((before + 0.3) * (1 - math.exp(-1 / 60)), rel=1e-9)
+    raw = FixedWingPolicy(FixedWingConfig(alpha_filter_tau_s=0.0))
+    raw.filter_alpha(0.1, 1 / 30)
+    assert raw.filter_alpha(-0.3, 1 / 30) == -0.3
+    with pytest.raises(ValueError):
+        pol.filter_alpha(float("nan"), 1 / 30)
+    pol.reset()
+    assert pol.alpha_filtered_rad is None
+
+
+def test_theta_r_flag_with_the_filtered_alpha_ignores_an_alpha_spike():
+    """theta_max steep in alpha (like the EasyStar's): a one-frame alpha dip must not raise the flag."""
+    theta_max = lambda alpha: math.radians(17.0) + 10.0 * (alpha - math.radians(1.7))  # noqa: E731
+    pol = FixedWingPolicy(FixedWingConfig(), theta_max=theta_max)
+    for _ in range(90):
+        a = pol.filter_alpha(math.radians(1.7), 1 / 30)
+    assert not pol.theta_r_exceeded(math.radians(15.0), a)
+    dip = math.radians(1.7 - 1.0)
+    assert pol.theta_r_exceeded(math.radians(15.0), dip)  # unfiltered it would flag (theta_max 7 deg)
+    pol.reset()
+    for _ in range(90):
+        a = pol.filter_alpha(math.radians(1.7), 1 / 30)
+    a = pol.filter_alpha(dip, 1 / 30)
+    assert not pol.theta_r_exceeded(math.radians(15.0), a)
+
+
+def test_raise_lead_cap_keeps_the_waypoint_near_the_aircraft():
+    cfg = FixedWingConfig(threshold_counts=100, raise_mode="to_aircraft_height", raise_lead_max_m=10.0)
+    pol = FixedWingPolicy(cfg)
+    z = 0.0
+    for _ in range(100):  # 100 frames of detection, the aircraft stays at 20 m
+        z, raised = pol.update(300, 0, 0.0, 8 * DEG, z, 20.0)
+        assert raised
+    assert z == pytest.approx(30.0)  # not 20 + 50 m
+    assert pol.update(300, 0, 0.0, 0.0, 45.0, 20.0) == (45.0, True)  # a higher waypoint is never lowered
+    uncapped = FixedWingPolicy(FixedWingConfig(threshold_counts=100, raise_mode="to_aircraft_height"))
+    z = 0.0
+    for _ in range(100):
+        z, _ = uncapped.update(300, 0, 0.0, 0.0, z, 20.0)
+    assert z == pytest.approx(70.0)
+
+
+# ---- loop level: the crash explanation (small stand-ins for the aircraft and the renderer) ----------
+class _StandInPlane:
+    """Level, kinematic, flies at cmd.speed towards the target at constant height (no climb)."""
+
+    physics_hz = 120.0
+    body_radius_m = 0.5
+
+    def __init__(self, theta_max_rad: float):
+        from ssa_sim.vehicles.state import VehicleState
+
+        self.state = VehicleState()
+        self._theta_max = theta_max_rad
+
+    def theta_max_rad(self, alpha_rad):
+        return self._theta_max
+
+    def reset(self, s):
+        self.state = s.copy()
+
+    def teleport(self, p):
+        self.state.position_enu_m = np.asarray(p, float).copy()
+
+    def step(self, cmd, nav, dt):
+        s = self.state.copy()
+        v = np.array([cmd.speed_mps, 0.0, 0.0])
+        s.position_enu_m = s.position_enu_m + v * dt
+        s.velocity_enu_mps, s.yaw_rad, s.time_s = v, math.pi / 2, s.time_s + dt
+        self.state = s
+        return s
+
+
+class _StandInRenderer:
+    """Obstacle pixels from row 20 down in the middle columns when a wall within 60 m ahead is higher."""
+
+    def __init__(self, world, camera, sky, seed=0):
+        self.world, self.camera = world, camera
+
+    def render(self, p, roll, pitch, yaw):
+        from types import SimpleNamespace
+
+        h, w = self.camera.height, self.camera.width
+        sky = np.ones((h, w), bool)
+        if any(self.world.top_height_m(p[0] + d, p[1], 3.0) > p[2] for d in (10, 30, 60)):
+            sky[20:, w // 2 - 40 : w // 2 + 40] = False
+        return SimpleNamespace(rgb=np.zeros((h, w, 3), np.uint8), sky_mask=sky)
+
+
+@pytest.mark.parametrize("theta_max_deg, explained", [(3.0, True), (60.0, False)])
+def test_crash_explained_by_theta_r(tmp_path, monkeypatch, theta_max_deg, explained):
+    """A wall 25 m high at x = 150, the plane level at 10 m without avoidance: seen from 60 m ahead at a
+    true relative pitch of atan(15 / ~55) ~ 15 deg and at ~26 deg above the level horizon (row 20).
+    theta_max 3 deg: flagged and explained both ways; 60 deg: neither."""
+    import yaml
+
+    import ssa_sim.render as render_pkg
+    import ssa_sim.vehicles as vehicles_pkg
+    from ssa_sim.sim.experiment import experiment_from_dict
+    from ssa_sim.sim.loop import Simulation
+    from ssa_sim.sim.results import build_summary
+
+    plane = _StandInPlane(math.radians(theta_max_deg))
+    monkeypatch.setattr(vehicles_pkg, "make_vehicle", lambda kind, params=None, seed=0: plane, raising=False)
+    monkeypatch.setattr(render_pkg, "get_renderer", _StandInRenderer, raising=False)
+    world = tmp_path / "wall.yaml"
+    world.write_text(yaml.safe_dump({"name": "wall", "boxes": [
+        {"name": "wall", "x": 150, "y": 0, "w": 10, "d": 60, "height": 25}]}))  # fmt: skip
+    cfg = experiment_from_dict({
+        "name": "t", "world": str(world), "vehicle": "fixed_wing", "condition": "no_state",
+        "segmenter": "ground_truth", "duration_s": 20, "avoidance": False, "cruise_speed_mps": 12.0,
+        "output": {"plots": False}, "crash": {"stop_on_crash": True},
+        "mission": {"waypoints": [{"x_m": 0, "y_m": 0, "height_m": 10}, {"x_m": 300, "y_m": 0}]},
+    }, "test")  # fmt: skip
+    res = Simulation(cfg).run()
+    rec = res.recorder
+    (crash,) = rec.events_of("crash")
+    assert crash[5].startswith(f"wall (theta_r>theta_max {'yes' if explained else 'no'}")
+    assert "first trigger" in crash[5] and "true theta_r" in crash[5]
+    assert rec.count("crash_explained") == int(explained)
+    assert rec.count("crash_explained_geometric") == int(explained)
+    summary = build_summary(cfg, rec, sim_time_s=res.sim_time_s, wall_time_s=res.wall_time_s,
+                            waypoints_reached=res.waypoints_reached, waypoints_total=res.waypoints_total,
+                            completed=res.completed, stop_reason=res.stop_reason,
+                            camera_frames=res.camera_frames)  # fmt: skip
+    assert summary["crashes_explained_by_theta_r"] == int(explained)
+    assert summary["crashes_explained_geometric"] == int(explained)
+
+
+def test_raise_min_lead_makes_each_detection_a_climb():
+    cfg = FixedWingConfig(threshold_counts=100, raise_mode="to_aircraft_height", raise_min_lead_m=10.0,
+                          raise_lead_max_m=20.0)  # fmt: skip
+    pol = FixedWingPolicy(cfg)
+    assert pol.update(300, 0, 0.0, 0.0, 0.0, 20.0) == (30.0, True)  # one frame: 10 m above the aircraft
+    z = 30.0
+    for _ in range(40):  # a long detection accumulates 0.5 m per frame up to the cap
+        z, _ = pol.update(300, 0, 0.0, 0.0, z, 20.0)
+    assert z == pytest.approx(40.0)
+    assert pol.update(0, 0, 0.0, 0.0, 12.0, 20.0) == (12.0, False)  # nothing seen: unchanged
+    with pytest.raises(ValueError, match="raise_min_lead_m"):
+        FixedWingConfig(raise_min_lead_m=30.0, raise_lead_max_m=20.0)
