@@ -2,10 +2,16 @@
 
 The generated file defines
 
+    size_t ssa_workspace_bytes(int w, int h);
+    int ssa_segment_ws(const uint8_t *rgb, int w, int h, uint8_t *sky_out, float *uncert_out,
+                       void *ws, size_t ws_bytes);
     int ssa_segment(const uint8_t *rgb, int w, int h, uint8_t *sky_out, float *uncert_out);
 
 `rgb` is row-major interleaved RGB (h * w * 3 bytes); `sky_out` receives 1 (sky) / 0, `uncert_out`
-(may be NULL) the leaf's minority-class proportion. Returns 0, or -1 if memory could not be allocated.
+(may be NULL) the leaf's minority-class proportion. `ssa_segment_ws` works in caller-owned memory `ws`
+(at least ssa_workspace_bytes(w, h) bytes, one per thread) and allocates nothing: the call for a stream of
+frames. `ssa_segment` mallocs and frees that workspace itself. Both return 0, or -2 for an image below
+3x3; -3: workspace too small, -1: malloc failed.
 
 Bit-exact agreement with the Python segmenter: the feature code in `cfeatures.py` mirrors the float32
 operation order of ssa_sim/vision/features.py, thresholds and uncertainties are written as C99 hex float
@@ -21,6 +27,7 @@ import os
 import shutil
 import subprocess
 import tempfile
+import threading
 from pathlib import Path
 
 import numpy as np
@@ -41,8 +48,11 @@ def c_float(x: float) -> str:
     return f"{v.hex()}f"
 
 
-def tree_c_body(tree: J48Tree, cond, thresholds: np.ndarray | None = None, indent: str = "        ") -> str:
-    """Nested if/else evaluating the tree for pixel `i`; `cond(paper_id, threshold)` is the C test."""
+def tree_c_body(
+    tree: J48Tree, cond, thresholds: np.ndarray | None = None, indent: str = "            ", pre=None, start: int = 0
+) -> str:
+    """Nested if/else evaluating the (sub)tree below node `start` for one pixel; `cond(paper_id,
+    threshold)` is the C test and `pre(paper_id)` (optional) a C statement to run before it, or None."""
     t = tree.tree_
     thr = t.threshold if thresholds is None else np.asarray(thresholds, np.float32)
     cls, unc = t.leaf_values()
@@ -53,13 +63,16 @@ def tree_c_body(tree: J48Tree, cond, thresholds: np.ndarray | None = None, inden
             out.append(f"{ind}sky = {int(cls[k])}; unc = {c_float(unc[k])}; /* leaf {k}: {t.counts[k][0]:.0f}/{t.counts[k][1]:.0f} */")
             return
         fid = tree.feature_ids_[t.feature[k]]
+        stmt = pre(fid) if pre is not None else None
+        if stmt:
+            out.append(f"{ind}{stmt}")
         out.append(f"{ind}if ({cond(fid, float(thr[k]))}) {{ /* f{fid} <= {float(thr[k]):.7g} */")
         visit(int(t.left[k]), ind + "    ")
         out.append(f"{ind}}} else {{")
         visit(int(t.right[k]), ind + "    ")
         out.append(f"{ind}}}")
 
-    visit(0, indent)
+    visit(start, indent)
     return "\n".join(out)
 
 
@@ -68,12 +81,38 @@ def generate_c(tree: J48Tree, name: str = "tree", m: float = 0.0, debug_planes: 
     from ssa_sim.vision import cfeatures
     from ssa_sim.vision.tree import shifted_thresholds
 
-    used = sorted(set(int(tree.feature_ids_[f]) for f in tree.tree_.feature if f >= 0))
+    t = tree.tree_
+    used = sorted(set(int(tree.feature_ids_[f]) for f in t.feature if f >= 0))
     plan = cfeatures.plan(used, debug_planes=debug_planes)
-    thr = None if m == 0.0 else shifted_thresholds(tree.tree_, tree.feature_sigma_, m)
-    body = tree_c_body(tree, lambda fid, t: cfeatures.condition(plan, fid, t), thr)
+    thr = t.threshold if m == 0.0 else np.asarray(shifted_thresholds(t, tree.feature_sigma_, m), np.float32)
+
+    def cond(fid, th):
+        return cfeatures.condition(plan, fid, th)
+
+    def pre(fid):
+        return cfeatures.prepare(plan, fid)
+
+    walk = cfeatures.Walk(body=tree_c_body(tree, cond, thr, pre=pre))
+    root_fid = int(tree.feature_ids_[t.feature[0]]) if t.feature[0] >= 0 else None
+    if root_fid is not None and root_fid not in cfeatures.LAZY:
+        # Peel the root when one child is a leaf: each row gets that leaf's output and the root test as a
+        # vectorised mask, and only the pixels the mask sends on walk the other subtree (no mispredicted
+        # branch per pixel on the test where most pixels end).
+        cls, unc = t.leaf_values()
+        left, right = int(t.left[0]), int(t.right[0])
+        leaf = left if t.feature[left] < 0 else (right if t.feature[right] < 0 else None)
+        if leaf is not None:
+            other = right if leaf == left else left
+            c = cond(root_fid, float(thr[0]))
+            walk.peel = cfeatures.Peel(
+                sky=int(cls[leaf]),
+                unc=c_float(unc[leaf]),
+                enter=f"!({c})" if leaf == left else f"({c})",
+                body=tree_c_body(tree, cond, thr, pre=pre, start=other),
+                comment=f"root: f{root_fid} <= {float(thr[0]):.7g}, leaf {leaf} on the {'left' if leaf == left else 'right'}",
+            )
     return cfeatures.render(
-        plan, body, comment=f"ssa_sim sky segmenter '{name}' (m = {m}), features {used}", debug_planes=debug_planes
+        plan, walk, comment=f"ssa_sim sky segmenter '{name}' (m = {m}), features {used}", debug_planes=debug_planes
     )
 
 
@@ -92,14 +131,18 @@ def find_compiler() -> str:
     return cc
 
 
-def compile_shared(source: str, out_dir: str | Path | None = None, native: bool = False) -> Path:
+def compile_shared(
+    source: str, out_dir: str | Path | None = None, native: bool = False, extra_flags: tuple[str, ...] = ()
+) -> Path:
     """Compile C source to a shared library (cached by content hash and flags); returns its path.
 
+    The default flags are portable (no -march: on x86-64 the generated code uses only the SSE2 baseline).
     native=True adds `-march=native` (vector units of this CPU; the float results are unchanged because
-    contraction stays off) and falls back to the portable flags if the compiler refuses it.
+    contraction stays off) and falls back to the portable flags if the compiler refuses it. extra_flags
+    are appended (e.g. "-DSSA_NO_SIMD" for the plain C path only).
     """
     cc = find_compiler()
-    flags = [*CFLAGS, "-march=native"] if native else list(CFLAGS)
+    flags = [*CFLAGS, *(["-march=native"] if native else []), *extra_flags]
     key = hashlib.sha256((source + " ".join(flags) + cc).encode()).hexdigest()[:16]
     out_dir = Path(out_dir) if out_dir is not None else cache_dir()
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -114,43 +157,91 @@ def compile_shared(source: str, out_dir: str | Path | None = None, native: bool 
         if proc.returncode != 0:
             if native:
                 log.info("-march=native refused by %s; compiling with portable flags", cc)
-                return compile_shared(source, out_dir, native=False)
+                return compile_shared(source, out_dir, native=False, extra_flags=extra_flags)
             raise RuntimeError(f"C compilation failed ({cc}):\n{proc.stderr[-4000:]}")
         os.replace(tmp_lib, lib)
     return lib
 
 
 class CSegmenter:
-    """ctypes wrapper of a compiled `ssa_segment`; same call as Segmenter.segment."""
+    """ctypes wrapper of a compiled segmenter; `segment` is the same call as Segmenter.segment.
+
+    Calls `ssa_segment_ws` with a workspace kept per thread and per image size (so a call allocates
+    nothing in C; `segment_into` allocates nothing at all).
+    """
 
     def __init__(self, lib_path: str | Path):
         import ctypes
 
         self._lib = ctypes.CDLL(str(lib_path))
-        fn = self._lib.ssa_segment
+        fn = self._lib.ssa_segment_ws
         fn.restype = ctypes.c_int
-        fn.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p]
+        fn.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_size_t]
         self._fn = fn
+        nbytes = self._lib.ssa_workspace_bytes
+        nbytes.restype = ctypes.c_size_t
+        nbytes.argtypes = [ctypes.c_int, ctypes.c_int]
+        self._ws_bytes = nbytes
+        self._tls = threading.local()
         self.lib_path = Path(lib_path)
 
     @classmethod
     def build(
-        cls, tree: J48Tree, name: str = "tree", m: float = 0.0, out_dir: str | Path | None = None, native: bool = False
+        cls, tree: J48Tree, name: str = "tree", m: float = 0.0, out_dir: str | Path | None = None, native: bool = False,
+        extra_flags: tuple[str, ...] = (),
     ) -> CSegmenter:
-        return cls(compile_shared(generate_c(tree, name, m), out_dir, native=native))
+        return cls(compile_shared(generate_c(tree, name, m), out_dir, native=native, extra_flags=extra_flags))
 
-    def segment_into(self, rgb: np.ndarray, sky: np.ndarray, unc: np.ndarray) -> None:
+    def _workspace(self, w: int, h: int) -> tuple[int, int]:
+        tls = self._tls
+        if getattr(tls, "size", None) != (w, h):
+            nbytes = int(self._ws_bytes(w, h))
+            tls.ws = np.empty(max(nbytes, 1), np.uint8)  # the C code aligns inside it
+            tls.ptr, tls.nbytes, tls.size = _address(tls.ws), nbytes, (w, h)
+        return tls.ptr, tls.nbytes
+
+    def segment_into(self, rgb: np.ndarray, sky: np.ndarray, unc: np.ndarray | None = None) -> None:
+        """Segment `rgb` (H, W, 3) uint8 into caller-owned C-contiguous `sky` (H, W) uint8 (1 = sky) and
+        `unc` (H, W) float32 (or None). No allocation once the thread's workspace for this size exists."""
+        if not (
+            isinstance(rgb, np.ndarray) and rgb.dtype == _U8 and rgb.ndim == 3 and rgb.shape[2] == 3 and rgb.flags.c_contiguous
+        ):
+            raise InputError("image", None, f"expected a C-contiguous uint8 (H, W, 3) RGB array, got {getattr(rgb, 'dtype', type(rgb))} {getattr(rgb, 'shape', '')}")
         h, w = rgb.shape[:2]
-        rc = self._fn(rgb.ctypes.data, w, h, sky.ctypes.data, unc.ctypes.data)
+        if not (isinstance(sky, np.ndarray) and sky.dtype == _U8 and sky.shape == (h, w) and sky.flags.c_contiguous):
+            raise ValueError(f"sky must be a C-contiguous ({h}, {w}) uint8 array")
+        if unc is not None and not (isinstance(unc, np.ndarray) and unc.dtype == _F32 and unc.shape == (h, w) and unc.flags.c_contiguous):
+            raise ValueError(f"unc must be a C-contiguous ({h}, {w}) float32 array or None")
+        if not (sky.flags.writeable and (unc is None or unc.flags.writeable)):
+            raise ValueError("sky and unc must be writeable")
+        ws, nbytes = self._workspace(w, h)
+        rc = self._fn(_address(rgb), w, h, _address(sky), None if unc is None else _address(unc), ws, nbytes)
+        if rc == -2:
+            raise InputError("image", None, f"image {w}x{h} is too small (min 3x3)")
         if rc != 0:
-            raise MemoryError("ssa_segment could not allocate its buffers")
+            raise RuntimeError(f"ssa_segment_ws returned {rc}")
 
     def segment(self, rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        if rgb.dtype != np.uint8 or rgb.ndim != 3 or rgb.shape[2] != 3:
-            raise InputError("image", None, f"expected a uint8 (H, W, 3) RGB array, got {rgb.dtype} {rgb.shape}")
+        """rgb uint8 (H, W, 3) -> (sky mask bool (H, W), uncertainty float32 (H, W)), as Segmenter.segment."""
+        if not isinstance(rgb, np.ndarray) or rgb.dtype != np.uint8 or rgb.ndim != 3 or rgb.shape[2] != 3:
+            raise InputError("image", None, f"expected a uint8 (H, W, 3) RGB array, got {getattr(rgb, 'dtype', type(rgb))} {getattr(rgb, 'shape', '')}")
         rgb = np.ascontiguousarray(rgb)
         h, w = rgb.shape[:2]
         sky = np.empty((h, w), np.uint8)
         unc = np.empty((h, w), np.float32)
         self.segment_into(rgb, sky, unc)
-        return sky.astype(bool), unc
+        return sky.view(bool), unc
+
+
+_U8, _F32 = np.dtype(np.uint8), np.dtype(np.float32)
+
+
+def _address(a: np.ndarray) -> int:
+    """Data address of a C-contiguous array. ctypes' from_buffer (a quarter of a microsecond) where the
+    buffer is writeable, else numpy's ctypes interface (about a microsecond)."""
+    import ctypes
+
+    try:
+        return ctypes.addressof(ctypes.c_char.from_buffer(a))
+    except (TypeError, ValueError, BufferError):
+        return a.ctypes.data

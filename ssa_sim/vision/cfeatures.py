@@ -25,9 +25,9 @@ _NEEDS: dict[int, tuple[str, ...]] = {
     11: ("ycc", "pad2", "s1", "s2", "q"),
     12: ("ycc", "pad2", "s1", "s2", "q"),
     13: ("ycc", "pad2", "s1", "s2", "s3"),
-    14: ("ycc", "pad2", "bins", "u"),
-    15: ("ycc", "pad2", "bins"),
-    16: ("ycc", "pad2", "tsum"),
+    14: ("ycc", "pad2", "rbins", "ru"),
+    15: ("ycc", "pad2", "rbins", "re"),
+    16: ("ycc", "pad2", "rtex"),
     17: (),
     **{i: ("ycc", "dxy") for i in (18, 19, 20, 21)},
     **{i: ("hsv", "blue") for i in (22, 23, 24)},
@@ -39,17 +39,18 @@ _NEEDS: dict[int, tuple[str, ...]] = {
     31: ("hsv",),
     32: ("hsv",),
 }
-_ORDER = ("ycc", "hsv", "pad2", "s1", "s2", "s3", "q", "bins", "u", "tsum", "dxy", "blue", "pct", "struct")
+_ORDER = ("ycc", "hsv", "pad2", "s1", "s2", "s3", "q", "rbins", "ru", "re", "rtex", "dxy", "blue", "pct", "struct")
 
 # Features that are a monotone non-decreasing function f(k) of an exact integer k computed in C: the tree
 # compares k <= bound(t) instead of f(k) <= t (same decision, bit-exact, no float division or sqrt per
-# pixel). feature: (C integer plane, largest k, f replicating features.py's float arithmetic).
+# pixel). feature: (C integer key at pixel i = y * w + x, largest k, f replicating features.py's float
+# arithmetic). 14 and 16 are row-lazy (LAZY below): their keys live in one-row buffers indexed by x.
 INT_KEYS = {
-    10: ("S1", 25 * 255, lambda k: np.float32(k / 6375.0)),
-    11: ("Q", 25 * 25 * 255 * 255, lambda k: np.float32(math.sqrt(k / 40640625.0))),
-    12: ("Q", 25 * 25 * 255 * 255, lambda k: np.float32(1.0 - 1.0 / (1.0 + k / 40640625.0))),
-    14: ("U", 625, lambda k: np.float32(k / 625.0)),
-    16: ("T", 24 * 255, lambda k: np.float32(k / 6120.0)),
+    10: ("S1[i]", 25 * 255, lambda k: np.float32(k / 6375.0)),
+    11: ("Q[i]", 25 * 25 * 255 * 255, lambda k: np.float32(math.sqrt(k / 40640625.0))),
+    12: ("Q[i]", 25 * 25 * 255 * 255, lambda k: np.float32(1.0 - 1.0 / (1.0 + k / 40640625.0))),
+    14: ("uniformity_at(COLr, x)", 625, lambda k: np.float32(k / 625.0)),
+    16: ("Tr[x]", 24 * 255, lambda k: np.float32(k / 6120.0)),
 }
 
 
@@ -74,7 +75,9 @@ def int_bound(fid: int, threshold: float) -> int:
 def condition(p: Plan, fid: int, threshold: float) -> str:
     """C expression of the test `feature fid <= threshold` for pixel i."""
     if fid in INT_KEYS:
-        return f"{INT_KEYS[fid][0]}[i] <= {int_bound(fid, threshold)}"
+        return f"{INT_KEYS[fid][0]} <= {int_bound(fid, threshold)}"
+    if fid in LAZY:
+        return f"{LAZY[fid][1]} <= {_cf(threshold)}"
     return f"{p.plane_of[fid]}[i] <= {_cf(threshold)}"
 
 
@@ -92,7 +95,7 @@ def plan(ids: list[int], debug_planes: bool = False) -> Plan:
         if i not in _NEEDS:
             raise KeyError(f"no C code for feature {i}")
         needs.update(_NEEDS[i])
-    floats = [i for i in ids if debug_planes or i not in INT_KEYS]
+    floats = [i for i in ids if i not in LAZY and (debug_planes or i not in INT_KEYS)]
     return Plan(ids=list(ids), needs=[n for n in _ORDER if n in needs], plane_of={i: f"F{i}" for i in ids}, float_planes=floats)
 
 
@@ -106,39 +109,82 @@ def _cd(x: float) -> str:
 
 
 PRELUDE = r"""
+#include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <math.h>
+#if defined(__SSE2__) && !defined(SSA_NO_SIMD)
+#include <emmintrin.h>
+#define SSA_SSE2 1
+#else
+#define SSA_SSE2 0
+#endif
 
 static inline int refl(int i, int n) { return i < 0 ? -i : (i >= n ? 2 * n - 2 - i : i); }
-/* TAB[k] = (float)k / 255.0f, the exact float32 division of features.py, tabulated once per call. */
-static float TAB[256];
-static void init_tab(void) { for (int k = 0; k < 256; ++k) TAB[k] = (float)k / 255.0f; }
-#define tab(k) TAB[(k)]
+@TABDEF@/* Workspace buffers start on 64-byte boundaries. */
+#define SSA_A(x) (((size_t)(x) + (size_t)63) & ~(size_t)63)
 
 /*@ycc*/
-/* OpenCV / JPEG integer RGB -> YCbCr (features.py recipe 7-9). The (256 << 14) offset makes the
-   shifted value non-negative, so `>> 14` is a floor division in portable C; branch-free, vectorisable. */
+/* OpenCV / JPEG integer RGB -> YCbCr (features.py recipe 7-9), in 16-bit lanes. With 4899 = 64*76 + 35,
+   9617 = 64*150 + 17, 1868 = 64*29 + 12 the sum s = 4899 r + 9617 g + 1868 b + 8192 is 64 hi + lo with
+   hi = 76 r + 150 g + 29 b <= 65025 and lo = 35 r + 17 g + 12 b + 8192 < 2^15, so
+   y = s >> 14 = (hi + (lo >> 6)) >> 8 (< 2^16 throughout). Likewise, for d = r - y (or b - y) in
+   [-255, 255], (d * 11682 + 8192) >> 14 = (91 d + ((34 d + 8192) >> 7)) >> 7 (11682 = 128*91 + 34) and
+   (d * 9241 + 8192) >> 14 = (72 d + ((25 d + 8192) >> 7)) >> 7 (9241 = 128*72 + 25), all in int16 with
+   arithmetic (floor) shifts: every value is the exact integer of the 32-bit recipe (the tests compare
+   all 2^24 colours). cr = clamp(128 + that, 0, 255), cb likewise. */
+static void ycc_block(const uint8_t *restrict R, const uint8_t *restrict G, const uint8_t *restrict B, int m,
+                      uint8_t *restrict y8, uint8_t *restrict cb8, uint8_t *restrict cr8) {
+    for (int j = 0; j < m; ++j) {
+        uint16_t r = R[j], g = G[j], b = B[j];
+        uint16_t hi = (uint16_t)(76 * r + 150 * g + 29 * b);
+        uint16_t lo = (uint16_t)(35 * r + 17 * g + 12 * b + 8192);
+        uint16_t y = (uint16_t)((uint16_t)(hi + (lo >> 6)) >> 8);
+        int16_t dr = (int16_t)((int16_t)r - (int16_t)y), db = (int16_t)((int16_t)b - (int16_t)y);
+        int16_t cr = (int16_t)(128 + (int16_t)((int16_t)(91 * dr + ((int16_t)(34 * dr + 8192) >> 7)) >> 7));
+        int16_t cb = (int16_t)(128 + (int16_t)((int16_t)(72 * db + ((int16_t)(25 * db + 8192) >> 7)) >> 7));
+        cr = cr < 0 ? 0 : (cr > 255 ? 255 : cr);
+        cb = cb < 0 ? 0 : (cb > 255 ? 255 : cb);
+        y8[j] = (uint8_t)y;
+        cr8[j] = (uint8_t)cr;
+        cb8[j] = (uint8_t)cb;
+    }
+}
+/* RGB de-interleaving, in blocks. Plain C, and on x86-64 (whose baseline includes SSE2; no -march
+   flag needed) the SSE2 byte-unpack sequence OpenCV uses (v_load_deinterleave), which compilers do not
+   find by themselves. Define SSA_NO_SIMD to build the plain C path only (tested bit-exact too). */
+static void deinterleave(const uint8_t *restrict p, int m, uint8_t *restrict R, uint8_t *restrict G, uint8_t *restrict B) {
+    int j = 0;
+#if SSA_SSE2
+    for (; j + 16 <= m; j += 16) {
+        const uint8_t *q = p + 3 * j;
+        __m128i t00 = _mm_loadu_si128((const __m128i *)q);
+        __m128i t01 = _mm_loadu_si128((const __m128i *)(q + 16));
+        __m128i t02 = _mm_loadu_si128((const __m128i *)(q + 32));
+        __m128i t10 = _mm_unpacklo_epi8(t00, _mm_unpackhi_epi64(t01, t01));
+        __m128i t11 = _mm_unpacklo_epi8(_mm_unpackhi_epi64(t00, t00), t02);
+        __m128i t12 = _mm_unpacklo_epi8(t01, _mm_unpackhi_epi64(t02, t02));
+        __m128i t20 = _mm_unpacklo_epi8(t10, _mm_unpackhi_epi64(t11, t11));
+        __m128i t21 = _mm_unpacklo_epi8(_mm_unpackhi_epi64(t10, t10), t12);
+        __m128i t22 = _mm_unpacklo_epi8(t11, _mm_unpackhi_epi64(t12, t12));
+        __m128i t30 = _mm_unpacklo_epi8(t20, _mm_unpackhi_epi64(t21, t21));
+        __m128i t31 = _mm_unpacklo_epi8(_mm_unpackhi_epi64(t20, t20), t22);
+        __m128i t32 = _mm_unpacklo_epi8(t21, _mm_unpackhi_epi64(t22, t22));
+        _mm_storeu_si128((__m128i *)(R + j), _mm_unpacklo_epi8(t30, _mm_unpackhi_epi64(t31, t31)));
+        _mm_storeu_si128((__m128i *)(G + j), _mm_unpacklo_epi8(_mm_unpackhi_epi64(t30, t30), t32));
+        _mm_storeu_si128((__m128i *)(B + j), _mm_unpacklo_epi8(t31, _mm_unpackhi_epi64(t32, t32)));
+    }
+#endif
+    for (; j < m; ++j) { R[j] = p[3 * j]; G[j] = p[3 * j + 1]; B[j] = p[3 * j + 2]; }
+}
 static void ycc_planes(const uint8_t *restrict rgb, int n, uint8_t *restrict y8, uint8_t *restrict cb8, uint8_t *restrict cr8) {
-    /* In blocks: de-interleave, then the integer arithmetic on planes (vectorises). */
     enum { BLK = 256 };
     uint8_t R[BLK], G[BLK], B[BLK];
     for (int i0 = 0; i0 < n; i0 += BLK) {
         int m = n - i0 < BLK ? n - i0 : BLK;
-        const uint8_t *restrict p = rgb + 3 * i0;
-        for (int j = 0; j < m; ++j) { R[j] = p[3 * j]; G[j] = p[3 * j + 1]; B[j] = p[3 * j + 2]; }
-        for (int j = 0; j < m; ++j) {
-            int r = R[j], g = G[j], b = B[j];
-            int y = (4899 * r + 9617 * g + 1868 * b + 8192) >> 14;
-            int cr = (((r - y) * 11682 + (128 << 14) + 8192 + (256 << 14)) >> 14) - 256;
-            int cb = (((b - y) * 9241 + (128 << 14) + 8192 + (256 << 14)) >> 14) - 256;
-            cr = cr < 0 ? 0 : (cr > 255 ? 255 : cr);
-            cb = cb < 0 ? 0 : (cb > 255 ? 255 : cb);
-            y8[i0 + j] = (uint8_t)y;
-            cr8[i0 + j] = (uint8_t)cr;
-            cb8[i0 + j] = (uint8_t)cb;
-        }
+        deinterleave(rgb + 3 * (size_t)i0, m, R, G, B);
+        ycc_block(R, G, B, m, y8 + i0, cb8 + i0, cr8 + i0);
     }
 }
 
@@ -176,13 +222,12 @@ static void pad_u8(const uint8_t *src, int w, int h, int p, uint8_t *dst) {
 
 /*@s1*/
 /* 5x5 window sums of the padded grey image raised to `power` (exact integers): running column sums
-   down the rows, then 5-wide horizontal sums (both loops vectorise). */
-static void window_sums(const uint8_t *restrict P, int w, int h, int power, int32_t *restrict out) {
+   down the rows, then 5-wide horizontal sums (both loops vectorise). `col` is pw = w + 4 int32. */
+static void window_sums(const uint8_t *restrict P, int w, int h, int power, int32_t *restrict out, int32_t *restrict col) {
     int pw = w + 4;
-    int32_t *restrict col = (int32_t *)calloc((size_t)pw, sizeof(int32_t));
-    int32_t *restrict pv = (int32_t *)malloc(sizeof(int32_t) * 256);
-    if (!col || !pv) { free(col); free(pv); return; }
+    int32_t pv[256];
     for (int v = 0; v < 256; ++v) pv[v] = power == 1 ? v : (power == 2 ? v * v : v * v * v);
+    for (int x = 0; x < pw; ++x) col[x] = 0;
     for (int k = 0; k < 4; ++k)
         for (int x = 0; x < pw; ++x) col[x] += pv[P[k * pw + x]];
     for (int y = 0; y < h; ++y) {
@@ -193,9 +238,99 @@ static void window_sums(const uint8_t *restrict P, int w, int h, int power, int3
         const uint8_t *sub = P + y * pw;
         for (int x = 0; x < pw; ++x) col[x] -= pv[sub[x]];
     }
-    free(col); free(pv);
+}
+
+/*@rtex*/
+/* Feature 16 for the pixels x0 .. x0 + 15 (clipped to w) of row y: T = sum over the 24 neighbours of
+   |y8 - y8_centre| on the padded grey image. Absolute differences in uint8, sums in uint16 (max
+   24 * 255 = 6120): 8-16 lanes a vector. */
+static void block_texture(const uint8_t *restrict P, int w, int y, int x0, uint16_t *restrict T) {
+    const int pw = w + 4, m = w - x0 < 16 ? w - x0 : 16;
+    const uint8_t *restrict c0 = P + (size_t)(y + 2) * (size_t)pw + 2 + x0;
+    uint16_t *restrict acc = T + x0;
+    for (int x = 0; x < m; ++x) acc[x] = 0;
+    for (int dy = -2; dy <= 2; ++dy)
+        for (int dx = -2; dx <= 2; ++dx) {
+            if (dy == 0 && dx == 0) continue;
+            const uint8_t *restrict q = c0 + dy * pw + dx;
+            for (int x = 0; x < m; ++x) {
+                uint8_t a = q[x], b = c0[x];
+                acc[x] = (uint16_t)(acc[x] + (uint8_t)(a > b ? a - b : b - a));
+            }
+        }
+}
+
+/*@rbins*/
+/* Packed 10-bin histograms of 5x5 windows. OH[v] = 1 << (5 b(v)), b(v) = min((10 v) / 255, 9), so a
+   window's sum of OH holds every bin count c_b (<= 25 < 32) in its own 5-bit field (... >> (5 b) & 31).
+   block_cols: the 5-row column sums of row y for the windows of pixels x0 .. x0 + 15 (padded columns
+   x0 .. x0 + 19, clipped); window_bins: the window of pixel x (5 column sums). */
+static const uint64_t OH[256] = {@OH@};
+static void block_cols(const uint8_t *restrict P, int w, int y, int x0, uint64_t *restrict col) {
+    const int pw = w + 4, e = (w - x0 < 16 ? w : x0 + 16) + 4;
+    const uint8_t *restrict r0 = P + (size_t)y * (size_t)pw;
+    for (int x = x0; x < e; ++x)
+        col[x] = OH[r0[x]] + OH[r0[x + pw]] + OH[r0[x + 2 * pw]] + OH[r0[x + 3 * pw]] + OH[r0[x + 4 * pw]];
+}
+static inline uint64_t window_bins(const uint64_t *col, int x) { return col[x] + col[x + 1] + col[x + 2] + col[x + 3] + col[x + 4]; }
+
+/*@ru*/
+/* Feature 14's integer key at one pixel: U = sum_b c_b^2 (<= 625); SQ2[v] = (v & 31)^2 + (v >> 5)^2
+   squares two 5-bit counts at once. */
+static const uint16_t SQ2[1024] = {@SQ2@};
+static inline int uniformity_at(const uint64_t *col, int x) {
+    uint64_t k = window_bins(col, x);
+    return SQ2[k & 1023u] + SQ2[(k >> 10) & 1023u] + SQ2[(k >> 20) & 1023u] + SQ2[(k >> 30) & 1023u] + SQ2[(k >> 40) & 1023u];
+}
+
+/*@re*/
+/* Feature 15 at one pixel: f32 of the double sum over bins 0..9 in order of h[c_b] (features.py). */
+static const double ENT[26] = {@ENT@};
+static inline float entropy_at(const uint64_t *col, int x) {
+    uint64_t k = window_bins(col, x);
+    double acc = 0.0;
+    for (int b = 0; b < 10; ++b) acc += ENT[(k >> (5 * b)) & 31u];
+    return (float)acc;
 }
 """
+
+# Lazy features: computed only where some pixel's tree walk reaches a test on them (on the bench's CamVid
+# frames 84 % of the pixels leave the BF tree at its root, before its texture and uniformity tests), in
+# blocks of 16 pixels of one row so that the window loops still vectorise. TBLK / BBLK flag, per block
+# of the current row, whether its texture / column sums are computed. feature: (statement making the
+# value of pixel (x, y) available, C expression of the feature value as features.py's float32).
+_BINS_READY = "if (!BBLK[x >> 4]) { block_cols(P2, w, y, x & ~15, COLr); BBLK[x >> 4] = 1; }"
+LAZY: dict[int, tuple[str, str]] = {
+    14: (_BINS_READY, "(float)((double)uniformity_at(COLr, x) / 625.0)"),
+    15: (_BINS_READY, "entropy_at(COLr, x)"),
+    16: ("if (!TBLK[x >> 4]) { block_texture(P2, w, y, x & ~15, Tr); TBLK[x >> 4] = 1; }", "(float)((double)Tr[x] / 6120.0)"),
+}
+_LAZY_FLAGS = {14: "BBLK", 15: "BBLK", 16: "TBLK"}
+
+
+@dataclass
+class Peel:
+    """The root test peeled off the per-pixel walk: every pixel of a row first gets leaf (sky, unc); the
+    pixels where `enter` (a C expression at pixel i, x) holds then walk `body`."""
+
+    sky: int
+    unc: str
+    enter: str
+    body: str
+    comment: str = ""
+
+
+@dataclass
+class Walk:
+    """The per-pixel tree: `body` (nested ifs setting sky, unc), optionally with its root peeled off."""
+
+    body: str
+    peel: Peel | None = None
+
+
+def prepare(p: Plan, fid: int) -> str | None:
+    """C statement to run before testing feature `fid` at pixel (x, y) (row-lazy features), else None."""
+    return LAZY[fid][0] if fid in LAZY else None
 
 
 def _prelude(need: set[str]) -> str:
@@ -206,7 +341,12 @@ def _prelude(need: set[str]) -> str:
         tag, body = part.split("*/", 1)
         if tag in need or (tag == "s1" and need & {"s1", "s2", "s3"}):
             out.append(body)
-    return "".join(out)
+    text = "".join(out)
+    oh = [1 << (5 * min((10 * v) // 255, 9)) for v in range(256)]
+    text = text.replace("@OH@", ", ".join(f"0x{v:x}ull" for v in oh))
+    sq2 = [(v & 31) ** 2 + (v >> 5) ** 2 for v in range(1024)]
+    text = text.replace("@SQ2@", ", ".join(str(v) for v in sq2))
+    return text.replace("@ENT@", ", ".join(_cd(v) for v in _entropy_table()))
 
 
 def _entropy_table() -> list[float]:
@@ -216,38 +356,29 @@ def _entropy_table() -> list[float]:
     return [float(v) for v in t]
 
 
-def _alloc(lines: list[str], frees: list[str], ctype: str, name: str, count: str) -> None:
-    lines.append(f"    {ctype} *{name} = ({ctype} *)malloc(sizeof({ctype}) * (size_t)({count}));")
-    lines.append(f"    if (!{name}) goto fail;")
-    frees.append(name)
-
-
-def render(p: Plan, tree_body: str, comment: str = "", debug_planes: bool = False) -> str:
-    """The C file. With `debug_planes`, a global `float *ssa_debug_planes` (k * n floats), when set,
-    receives every feature plane in `p.ids` order (used by the tests to compare features bit for bit)."""
-    L: list[str] = []
-    frees: list[str] = []
+def _buffers(p: Plan, walk: Walk) -> list[tuple[str, str, str]]:
+    """(C type, name, element count) of every workspace buffer the plan needs."""
     need = set(p.needs)
-    decl = []
-    # Every buffer pointer is declared NULL up front so that `goto fail` can free them all.
-    names = []
+    names: list[tuple[str, str, str]] = []
     if "ycc" in need:
         names += [("uint8_t", "y8", "n"), ("uint8_t", "cb8", "n"), ("uint8_t", "cr8", "n")]
     if "hsv" in need:
         names += [("float", "Hh", "n"), ("float", "Ss", "n"), ("float", "Vv", "n")]
     if "pad2" in need:
         names += [("uint8_t", "P2", "(w + 4) * (h + 4)")]
+    if need & {"s1", "s2", "s3"}:
+        names += [("int32_t", "COL32", "w + 4")]
     for s in ("s1", "s2", "s3"):
         if s in need:
             names += [("int32_t", s.upper(), "n")]
     if "q" in need:
         names += [("int32_t", "Q", "n")]
-    if "bins" in need:
-        names += [("uint64_t", "CNT", "n")]
-    if "u" in need:
-        names += [("int32_t", "U", "n")]
-    if "tsum" in need:
-        names += [("int32_t", "T", "n")]
+    if "rbins" in need:
+        names += [("uint64_t", "COLr", "w + 4"), ("uint8_t", "BBLK", "(w + 15) / 16")]
+    if "rtex" in need:
+        names += [("uint16_t", "Tr", "w"), ("uint8_t", "TBLK", "(w + 15) / 16")]
+    if walk.peel is not None:
+        names += [("uint8_t", "MASK", "w + 8")]
     if "dxy" in need:
         names += [("uint8_t", "DX8", "n"), ("uint8_t", "DY8", "n")]
     if "blue" in need:
@@ -256,12 +387,18 @@ def render(p: Plan, tree_body: str, comment: str = "", debug_planes: bool = Fals
         names += [("int32_t", "PXX", "n"), ("int32_t", "PXY", "n"), ("int32_t", "PYY", "n")]
     for i in p.float_planes:
         names += [("float", p.plane_of[i], "n")]
-    for ctype, name, _ in names:
-        decl.append(f"    {ctype} *{name} = NULL;")
-    for ctype, name, count in names:
-        L.append(f"    {name} = ({ctype} *)malloc(sizeof({ctype}) * (size_t)({count}));")
-        L.append(f"    if (!{name}) goto fail;")
-        frees.append(name)
+    return names
+
+
+def render(p: Plan, walk: Walk | str, comment: str = "", debug_planes: bool = False) -> str:
+    """The C file for the tree `walk` (a Walk, or the nested-if body alone). With `debug_planes`, a global
+    `float *ssa_debug_planes` (k * n floats), when set, receives every feature plane in `p.ids` order
+    (the tests compare them with features.py bit for bit)."""
+    if isinstance(walk, str):
+        walk = Walk(body=walk)
+    L: list[str] = []
+    need = set(p.needs)
+    bufs = _buffers(p, walk)
 
     if "ycc" in need:
         L.append("    ycc_planes(rgb, n, y8, cb8, cr8);")
@@ -271,56 +408,9 @@ def render(p: Plan, tree_body: str, comment: str = "", debug_planes: bool = Fals
         L.append("    pad_u8(y8, w, h, 2, P2);")
     for k, s in enumerate(("s1", "s2", "s3"), start=1):
         if s in need:
-            L.append(f"    window_sums(P2, w, h, {k}, {s.upper()});")
+            L.append(f"    window_sums(P2, w, h, {k}, {s.upper()}, COL32);")
     if "q" in need:  # 25 S2 - S1^2 = L^2 * 255^2 * variance, exact (< 2^31)
         L.append("    for (int i = 0; i < n; ++i) Q[i] = 25 * S2[i] - S1[i] * S1[i];")
-    if "bins" in need:
-        L.append(
-            """    {   /* Packed bin counts: the 5x5 window sum of onehot[y8] = 1 << (5 b), b = min((10 y8) / 255, 9),
-           holds all ten counts c_b (<= 25 < 32) in 5-bit fields of one uint64: CNT[i] >> (5 b) & 31. */
-        int pw = w + 4;
-        uint64_t onehot[256];
-        for (int v = 0; v < 256; ++v) { int b = (10 * v) / 255; onehot[v] = (uint64_t)1 << (5 * (b > 9 ? 9 : b)); }
-        uint64_t *restrict col = (uint64_t *)calloc((size_t)pw, sizeof(uint64_t));
-        if (!col) goto fail;
-        for (int k = 0; k < 4; ++k)
-            for (int x = 0; x < pw; ++x) col[x] += onehot[P2[k * pw + x]];
-        for (int y = 0; y < h; ++y) {
-            const uint8_t *add = P2 + (y + 4) * pw, *sub = P2 + y * pw;
-            for (int x = 0; x < pw; ++x) col[x] += onehot[add[x]];
-            uint64_t *restrict o = CNT + (size_t)y * w;
-            for (int x = 0; x < w; ++x) o[x] = col[x] + col[x + 1] + col[x + 2] + col[x + 3] + col[x + 4];
-            for (int x = 0; x < pw; ++x) col[x] -= onehot[sub[x]];
-        }
-        free(col);
-    }"""
-        )
-    if "u" in need:  # sum of squared bin counts (exact integers)
-        L.append(
-            """    for (int i = 0; i < n; ++i) {
-        uint64_t k = CNT[i];
-        int32_t acc = 0;
-        for (int b = 0; b < 10; ++b) { int32_t c = (int32_t)((k >> (5 * b)) & 31u); acc += c * c; }
-        U[i] = acc;
-    }"""
-        )
-    if "tsum" in need:
-        L.append(
-            """    {   /* T = sum over the 24 neighbours of |y8_i - y8_centre| (reflect-101 padding) */
-        int pw = w + 4;
-        for (int y = 0; y < h; ++y) {
-            const uint8_t *c0 = P2 + (y + 2) * pw + 2;
-            int32_t *restrict Trow = T + y * w;
-            for (int x = 0; x < w; ++x) Trow[x] = 0;
-            for (int dy = -2; dy <= 2; ++dy)
-                for (int dx = -2; dx <= 2; ++dx) {
-                    if (dy == 0 && dx == 0) continue;
-                    const uint8_t *q = c0 + dy * pw + dx;
-                    for (int x = 0; x < w; ++x) { int d = (int)q[x] - (int)c0[x]; Trow[x] += d < 0 ? -d : d; }
-                }
-        }
-    }"""
-        )
     if "dxy" in need:
         L.append(
             """    for (int y = 0; y < h; ++y)
@@ -363,41 +453,124 @@ def render(p: Plan, tree_body: str, comment: str = "", debug_planes: bool = Fals
         }"""
         )
 
-    # Feature planes.
+    # Whole-image feature planes.
     for i in p.float_planes:
         L.append(f"    /* feature {i}: {F.FEATURE_NAMES[i]} */")
         L.append(_plane_code(i, p.plane_of[i]))
 
+    flags = sorted({_LAZY_FLAGS[i] for i in p.ids if i in LAZY})
+    clear = "".join(f" memset({f}, 0, (size_t)((w + 15) / 16));" for f in flags)
     if debug_planes:
         for k, i in enumerate(p.ids):
-            L.append(f"    if (ssa_debug_planes) memcpy(ssa_debug_planes + (size_t){k} * n, {p.plane_of[i]}, sizeof(float) * (size_t)n);")
+            dst = f"ssa_debug_planes + (size_t){k} * (size_t)n"
+            if i in LAZY:  # every pixel through the same lazy code the tree walk uses
+                L.append(
+                    f"    if (ssa_debug_planes) for (int y = 0; y < h; ++y) {{\n       {clear}\n"
+                    f"        for (int x = 0; x < w; ++x) {{\n            {LAZY[i][0]}\n"
+                    f"            ({dst})[y * w + x] = {LAZY[i][1]};\n        }}\n    }}"
+                )
+            else:
+                L.append(f"    if (ssa_debug_planes) memcpy({dst}, {p.plane_of[i]}, sizeof(float) * (size_t)n);")
+
+    row_start = [f"       {clear}  /* no lazy block of this row computed yet */"] if flags else []
+    store = ["            sky_out[i] = (uint8_t)sky;", "            if (uncert_out) uncert_out[i] = unc;"]
+    if walk.peel is None:
+        lines = [
+            "    for (int y = 0; y < h; ++y) {",
+            *row_start,
+            "        for (int x = 0; x < w; ++x) {",
+            "            const int i = y * w + x;",
+            "            int sky; float unc;",
+            "            (void)i;",
+            walk.body,
+            *store,
+            "        }",
+            "    }",
+        ]
+    else:
+        pe = walk.peel
+        lines = [
+            f"    /* {pe.comment} */",
+            "    for (int y = 0; y < h; ++y) {",
+            "        uint8_t *restrict so = sky_out + (size_t)y * (size_t)w;",
+            f"        for (int x = 0; x < w; ++x) so[x] = {pe.sky};",
+            "        if (uncert_out) {",
+            "            float *restrict uo = uncert_out + (size_t)y * (size_t)w;",
+            f"            for (int x = 0; x < w; ++x) uo[x] = {pe.unc};",
+            "        }",
+            "        for (int x = 0; x < w; ++x) {  /* 1: the pixel walks on past the root (vectorised) */",
+            "            const int i = y * w + x;",
+            "            (void)i;",
+            f"            MASK[x] = (uint8_t)({pe.enter});",
+            "        }",
+            "        memset(MASK + w, 0, 8);",
+            *row_start,
+            "        for (int x0 = 0; x0 < w; x0 += 8) {",
+            "            uint64_t any;",
+            "            memcpy(&any, MASK + x0, 8);  /* eight pixels at once: skip blocks that all stop at the root */",
+            "            if (!any) continue;",
+            "            const int xe = x0 + 8 < w ? x0 + 8 : w;",
+            "            for (int x = x0; x < xe; ++x) {",
+            "                if (!MASK[x]) continue;",
+            "                const int i = y * w + x;",
+            "                int sky; float unc;",
+            "                (void)i;",
+            "\n".join("    " + ln for ln in pe.body.split("\n")),
+            *("    " + ln for ln in store),
+            "            }",
+            "        }",
+            "    }",
+        ]
+    sizes = "\n".join(f"    t += SSA_A(sizeof({c}) * (size_t)({cnt}));" for c, _, cnt in bufs)
+    carve = "\n".join(f"    {c} *{name} = ({c} *)at; at += SSA_A(sizeof({c}) * (size_t)({cnt}));" for c, name, cnt in bufs)
     body = [
         f"/* {comment} */" if comment else "",
-        "/* Generated by ssa_sim.vision.cexport; compile with -std=c99 -O2 -ffp-contract=off. */",
+        "/* Generated by ssa_sim.vision.cexport; compile with -std=c99 -O3 -ffp-contract=off (no fast-math). */",
         _prelude(need),
     ]
     if debug_planes:
         body.append("float *ssa_debug_planes = NULL;")
-    if any(i in (15,) for i in p.ids):
-        ent = ", ".join(_cd(v) for v in _entropy_table())
-        body.append(f"static const double ENT[26] = {{{ent}}};")
     body.append(
-        "int ssa_segment(const uint8_t *rgb, int w, int h, uint8_t *sky_out, float *uncert_out) {\n"
-        "    const int n = w * h;\n"
-        "    int rc = -1;\n"
+        "/* Bytes of working memory ssa_segment_ws needs for a w x h image (0 if the size is invalid). */\n"
+        "size_t ssa_workspace_bytes(int w, int h) {\n"
+        "    if (w < 3 || h < 3) return 0;\n"
+        "    const size_t n = (size_t)w * (size_t)h;\n"
+        "    size_t t = 64;  /* room to align the start */\n"
+        "    (void)n;\n"
+        f"{sizes}\n"
+        "    return t;\n"
+        "}\n\n"
+        "/* Segment with caller-owned working memory `ws` (ws_bytes >= ssa_workspace_bytes(w, h); any\n"
+        "   alignment; one workspace per thread). No allocation. Returns 0, -2 (image below 3x3) or -3\n"
+        "   (workspace too small). */\n"
+        "int ssa_segment_ws(const uint8_t *rgb, int w, int h, uint8_t *sky_out, float *uncert_out, void *ws, size_t ws_bytes) {\n"
         "    if (w < 3 || h < 3) return -2;\n"
-        "    init_tab();\n"
-        + "\n".join(decl)
-        + "\n"
+        "    if (!ws || ws_bytes < ssa_workspace_bytes(w, h)) return -3;\n"
+        "    const int n = w * h;\n"
+        "    unsigned char *at = (unsigned char *)ws + ((64 - (size_t)((uintptr_t)ws & 63u)) & 63u);\n"
+        "    (void)n; (void)at;\n"
+        f"{carve}\n"
         + "\n".join(L)
-        + "\n    for (int i = 0; i < n; ++i) {\n        int sky; float unc;\n"
-        + tree_body
-        + "\n        sky_out[i] = (uint8_t)sky;\n        if (uncert_out) uncert_out[i] = unc;\n    }\n"
-        "    rc = 0;\nfail:\n"
-        + "\n".join(f"    free({f});" for f in frees)
-        + "\n    return rc;\n}\n"
+        + "\n"
+        + "\n".join(lines)
+        + "\n    return 0;\n}\n\n"
+        "/* Segment with working memory from malloc (one block per call). Returns 0, -1 if it could not be\n"
+        "   allocated, -2 if the image is below 3x3. */\n"
+        "int ssa_segment(const uint8_t *rgb, int w, int h, uint8_t *sky_out, float *uncert_out) {\n"
+        "    size_t bytes = ssa_workspace_bytes(w, h);\n"
+        "    if (bytes == 0) return -2;\n"
+        "    void *ws = malloc(bytes);\n"
+        "    if (!ws) return -1;\n"
+        "    int rc = ssa_segment_ws(rgb, w, h, sky_out, uncert_out, ws, bytes);\n"
+        "    free(ws);\n"
+        "    return rc;\n"
+        "}\n"
     )
-    return "\n".join(body)
+    text = "\n".join(body)
+    tabdef = ""
+    if "tab(" in text:  # TAB[k] = (float)k / 255.0f, features.py's float32 division (a constant: thread-safe)
+        tabdef = "static const float TAB[256] = {" + ", ".join(_cf(v) for v in F.TAB) + "};\n#define tab(k) TAB[(k)]\n"
+    return text.replace("@TABDEF@", tabdef)
 
 
 def _fisher_code(name: str, out: str) -> str:
@@ -441,16 +614,6 @@ def _plane_code(i: int, out: str) -> str:
             f"        double num = 625.0 * s3 - 75.0 * s1 * s2 + 2.0 * (s1 * s1 * s1);\n"
             f"        {out}[i] = (float)(num / 259083984375.0);\n    }}"
         )
-    if i == 14:
-        return f"{loop}{out}[i] = (float)((double)U[i] / 625.0);"
-    if i == 15:  # double sum in bin order 0..9, as features.py
-        return (
-            f"{loop}{{\n        double acc = 0.0;\n"
-            f"        for (int b = 0; b < 10; ++b) acc += ENT[(CNT[i] >> (5 * b)) & 31u];\n"
-            f"        {out}[i] = (float)acc;\n    }}"
-        )
-    if i == 16:
-        return f"{loop}{out}[i] = (float)((double)T[i] / 6120.0);"
     if i == 17:
         return f"    for (int y = 0; y < h; ++y) for (int x = 0; x < w; ++x) {out}[y * w + x] = (float)y / (float)h;"
     if i == 18:
