@@ -127,17 +127,27 @@ def _bench_frames(data: str | None, n: int):
 
 
 def _bench_segment(args: argparse.Namespace) -> int:
+    """Frames/s of whole-frame segmentation, features included, on distinct 160x120 frames.
+
+    numpy: `Segmenter.segment(frame)` (new output arrays each call). c: `CSegmenter.segment_into(frame,
+    sky, unc)` through ctypes into reused outputs, i.e. the per-frame call of a camera loop; the C side
+    allocates nothing (a per-thread workspace); the time includes the Python loop, argument checks and
+    the ctypes call (about 2 us of the frame).
+    """
     import statistics
     import time
 
     frames = _bench_frames(args.data, args.frames)
     seg = _segmenter(args.tree)
+    build = ""
     if args.backend == "c":
         import numpy as np
 
-        from ssa_sim.vision.cexport import CSegmenter
+        from ssa_sim.vision.cexport import CFLAGS, CSegmenter
 
-        cseg = CSegmenter.build(seg.tree, seg.name, m=seg.m, native=not args.portable)
+        native = not args.portable
+        cseg = CSegmenter.build(seg.tree, seg.name, m=seg.m, native=native)
+        build = f", C build {'native (-march=native)' if native else 'portable (no -march)'}: {' '.join(CFLAGS)}"
         sky = np.empty((120, 160), np.uint8)
         unc = np.empty((120, 160), np.float32)
 
@@ -154,7 +164,11 @@ def _bench_segment(args: argparse.Namespace) -> int:
             run(frames[k % len(frames)])
         rates.append(args.frames / (time.perf_counter() - t0))
         cpu_rates.append(args.frames / max(time.thread_time() - c0, 1e-9))
-    print(f"tree {seg.name} (m = {seg.m}), backend {args.backend}, features {seg.used_ids}, {len(frames)} distinct 160x120 frames", file=sys.stderr)
+    print(
+        f"tree {seg.name} (m = {seg.m}), backend {args.backend}, features {seg.used_ids}, "
+        f"{len(frames)} distinct 160x120 frames{build}",
+        file=sys.stderr,
+    )
     print("fps per repeat: " + ", ".join(f"{r:.0f}" for r in rates))
     # Frames per second of this thread's CPU time: less sensitive to other processes on a loaded machine.
     print(f"segment_fps_cpu_time {statistics.median(cpu_rates):.0f}")
