@@ -242,22 +242,24 @@ static void window_sums(const uint8_t *restrict P, int w, int h, int power, int3
 
 /*@rtex*/
 /* Feature 16 for the pixels x0 .. x0 + 15 (clipped to w) of row y: T = sum over the 24 neighbours of
-   |y8 - y8_centre| on the padded grey image. Absolute differences in uint8, sums in uint16 (max
-   24 * 255 = 6120): 8-16 lanes a vector. */
+   |y8 - y8_centre| on the padded grey image (the centre term is |c - c| = 0). The sum of one pixel stays
+   in a register (max 24 * 255 = 6120) and the x loop vectorises over contiguous loads of the 5 rows. */
 static void block_texture(const uint8_t *restrict P, int w, int y, int x0, uint16_t *restrict T) {
     const int pw = w + 4, m = w - x0 < 16 ? w - x0 : 16;
     const uint8_t *restrict c0 = P + (size_t)(y + 2) * (size_t)pw + 2 + x0;
+    const uint8_t *restrict r[5] = {c0 - 2 * pw, c0 - pw, c0, c0 + pw, c0 + 2 * pw};
     uint16_t *restrict acc = T + x0;
-    for (int x = 0; x < m; ++x) acc[x] = 0;
-    for (int dy = -2; dy <= 2; ++dy)
-        for (int dx = -2; dx <= 2; ++dx) {
-            if (dy == 0 && dx == 0) continue;
-            const uint8_t *restrict q = c0 + dy * pw + dx;
-            for (int x = 0; x < m; ++x) {
-                uint8_t a = q[x], b = c0[x];
-                acc[x] = (uint16_t)(acc[x] + (uint8_t)(a > b ? a - b : b - a));
-            }
+    for (int x = 0; x < m; ++x) {
+        const int c = c0[x];
+        unsigned s = 0;
+        for (int k = 0; k < 5; ++k) {
+            const uint8_t *restrict q = r[k] + x;
+            int d0 = q[-2] - c, d1 = q[-1] - c, d2 = q[0] - c, d3 = q[1] - c, d4 = q[2] - c;
+            s += (unsigned)(d0 < 0 ? -d0 : d0) + (unsigned)(d1 < 0 ? -d1 : d1) + (unsigned)(d2 < 0 ? -d2 : d2)
+               + (unsigned)(d3 < 0 ? -d3 : d3) + (unsigned)(d4 < 0 ? -d4 : d4);
         }
+        acc[x] = (uint16_t)s;
+    }
 }
 
 /*@rbins*/
