@@ -132,7 +132,7 @@ def _bench_segment(args: argparse.Namespace) -> int:
     numpy: `Segmenter.segment(frame)` (new output arrays each call). c: `CSegmenter.segment_into(frame,
     sky, unc)` through ctypes into reused outputs, i.e. the per-frame call of a camera loop; the C side
     allocates nothing (a per-thread workspace); the time includes the Python loop, argument checks and
-    the ctypes call (about 2 us of the frame).
+    the ctypes call (3-4 us of the frame).
     """
     import statistics
     import time
