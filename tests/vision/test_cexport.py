@@ -98,14 +98,16 @@ def test_chain_tree_segmentation_agrees(chain_lib):
     assert n_sky > 0  # the test exercises both classes
 
 
-@pytest.mark.parametrize("name", ["bf_tree", "full_tree"])
-def test_shipped_tree_agrees(name, tmp_path):
+@pytest.mark.parametrize(
+    ("name", "native"), [("bf_tree", False), ("bf_tree", True), ("full_tree", True), ("hsv_tree", False), ("tree_without_y", False)]
+)
+def test_shipped_tree_agrees(name, native, tmp_path):
     from ssa_sim.vision.segmenter import load_segmenter
 
-    seg = load_segmenter(name)  # both models ship: a missing one must fail, not skip
-    for m in (0.0, 0.5):
+    seg = load_segmenter(name)  # the models ship: a missing one must fail, not skip
+    for m in sorted({0.0, 0.5, seg.m}):  # seg.m: the shipped operating point (what the bench runs)
         s = seg.with_shift(m)
-        cseg = CSegmenter.build(s.tree, name, m=m, out_dir=tmp_path, native=True)
+        cseg = CSegmenter.build(s.tree, name, m=m, out_dir=tmp_path, native=native)
         for img in IMAGES:
             ps, pu = s.segment(img)
             cs, cu = cseg.segment(img)
