@@ -1,10 +1,12 @@
 """C99 code of the 34 features, following the exact recipes in ssa_sim/vision/features.py.
 
 `plan(ids)` works out which intermediates the requested features need (YCbCr, HSV, padded grey, window
-sums, ...); `render(plan, tree_body)` writes the complete C file: a prelude of helpers, the
-intermediates, one float plane per used feature, and the per-pixel tree. The float32 operation order of
-every feature matches the numpy code (features.py docstring is the contract), so results agree bit for
-bit when compiled without FP contraction.
+sums, ...); `render(plan, walk)` writes the complete C file: a prelude of helpers, the intermediates, one
+float plane per used whole-image feature, and the per-pixel tree. The window features 14-16 are lazy
+(`LAZY`): computed in 16-pixel blocks of a row only where the walk reaches a test on them. All buffers
+live in one caller-owned workspace (no allocation per frame). The float32 operation order of every
+feature matches the numpy code (features.py docstring is the contract), so results agree bit for bit
+when compiled without FP contraction.
 """
 
 from __future__ import annotations
@@ -44,7 +46,7 @@ _ORDER = ("ycc", "hsv", "pad2", "s1", "s2", "s3", "q", "rbins", "ru", "re", "rte
 # Features that are a monotone non-decreasing function f(k) of an exact integer k computed in C: the tree
 # compares k <= bound(t) instead of f(k) <= t (same decision, bit-exact, no float division or sqrt per
 # pixel). feature: (C integer key at pixel i = y * w + x, largest k, f replicating features.py's float
-# arithmetic). 14 and 16 are row-lazy (LAZY below): their keys live in one-row buffers indexed by x.
+# arithmetic). 14 and 16 are lazy (LAZY below): their keys are computed at pixel x of the current row.
 INT_KEYS = {
     10: ("S1[i]", 25 * 255, lambda k: np.float32(k / 6375.0)),
     11: ("Q[i]", 25 * 25 * 255 * 255, lambda k: np.float32(math.sqrt(k / 40640625.0))),
@@ -331,7 +333,7 @@ class Walk:
 
 
 def prepare(p: Plan, fid: int) -> str | None:
-    """C statement to run before testing feature `fid` at pixel (x, y) (row-lazy features), else None."""
+    """C statement to run before testing feature `fid` at pixel (x, y) (lazy features), else None."""
     return LAZY[fid][0] if fid in LAZY else None
 
 
