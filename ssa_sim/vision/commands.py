@@ -97,7 +97,7 @@ def _export_c(args: argparse.Namespace) -> int:
 
     seg = _segmenter(args.tree, args.m)
     write_text(args.out, generate_c(seg.tree, seg.name, m=seg.m))
-    print(f"wrote {args.out} (features {seg.used_ids}); compile with: cc -std=c99 -O2 -ffp-contract=off -c {args.out}")
+    print(f"wrote {args.out} (features {seg.used_ids}); compile with: cc -std=c99 -O3 -ffp-contract=off -c {args.out}")
     return 0
 
 
