@@ -41,6 +41,10 @@ class FixedWingConfig(StrictModel):
     # open over the whole climb (it climbs at 5-10 deg; the paper's symmetric +-5 deg refused raising
     # exactly while climbing). None = attitude_window_deg, the paper's symmetric [-5, 5] deg (section 5.1).
     pitch_up_window_deg: float | None = Field(20.0, gt=0.0, le=90.0)
+    # After the attitude leaves the window (a bank, a nose-down), raise only once it has been back inside
+    # for this long: the camera's bin sums are low-passed (filter_tau_s), so the first frames after a
+    # turn's roll-out still count the ground seen banked. 0 = off (the paper).
+    attitude_settle_s: float = Field(0.0, ge=0.0)
     raise_step_m: float = Field(0.5, gt=0.0)  # per camera frame
     # increment: waypoint += step (the paper's experiment); to_aircraft_height: the waypoint first jumps
     # to the aircraft's (estimated) height, then keeps rising by the step (the paper's suggestion, 5.2).

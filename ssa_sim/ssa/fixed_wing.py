@@ -104,6 +104,7 @@ class FixedWingPolicy:
         self.theta_r_flags = 0
         self._flagging = False
         self._alpha_f: float | None = None
+        self._settled_s = math.inf  # time the attitude has been inside the window (starts settled)
 
     def filter_alpha(self, alpha_rad: float, dt_s: float) -> float:
         """First-order low-pass of the angle of attack (time constant cfg.alpha_filter_tau_s, exact
@@ -145,10 +146,20 @@ class FixedWingPolicy:
         est_pitch_rad: float,
         waypoint_z_m: float,
         aircraft_z_m: float,
+        dt_s: float | None = None,
     ) -> tuple[float, bool]:
-        """One camera frame: (new waypoint height, whether it was raised)."""
+        """One camera frame: (new waypoint height, whether it was raised).
+
+        dt_s: the frame interval; with it, raising also waits until the attitude has been inside the
+        window for cfg.attitude_settle_s (without it the settle time is not applied)."""
         cfg = self.cfg
-        if not (self.triggered(adc_max_sb, adc_s_all) and self.attitude_ok(est_roll_rad, est_pitch_rad)):
+        ok = self.attitude_ok(est_roll_rad, est_pitch_rad)
+        if dt_s is not None:
+            self._settled_s = self._settled_s + float(dt_s) if ok else 0.0
+            # the camera's low-passed bin sums still hold the frames taken outside the window (ground
+            # seen banked or nose down): not a detection yet
+            ok = ok and self._settled_s >= cfg.attitude_settle_s - 1e-9
+        if not (self.triggered(adc_max_sb, adc_s_all) and ok):
             return float(waypoint_z_m), False
         base = waypoint_z_m if cfg.raise_mode == "increment" else max(waypoint_z_m, aircraft_z_m)
         new = base + cfg.raise_step_m

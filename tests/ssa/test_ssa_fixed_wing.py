@@ -282,3 +282,16 @@ def test_raise_min_lead_makes_each_detection_a_climb():
     assert pol.update(0, 0, 0.0, 0.0, 12.0, 20.0) == (12.0, False)  # nothing seen: unchanged
     with pytest.raises(ValueError, match="raise_min_lead_m"):
         FixedWingConfig(raise_min_lead_m=30.0, raise_lead_max_m=20.0)
+
+
+def test_attitude_settle_after_a_bank():
+    """The first frames after a roll-out still carry the ground seen banked: wait attitude_settle_s."""
+    pol = FixedWingPolicy(FixedWingConfig(threshold_counts=100, attitude_settle_s=1.0))
+    dt = 1 / 30
+    assert pol.update(300, 0, 0.0, 0.0, 0.0, 10.0, dt)[1]  # starts settled
+    assert not pol.update(300, 0, 25 * DEG, 0.0, 0.0, 10.0, dt)[1]  # banked
+    raised = [pol.update(300, 0, 0.0, 0.0, 0.0, 10.0, dt)[1] for _ in range(31)]
+    assert raised == [False] * 29 + [True, True]  # level again: raising after 30 frames = 1 s
+    assert FixedWingPolicy(FixedWingConfig(threshold_counts=100, attitude_settle_s=1.0)).update(
+        300, 0, 0.0, 0.0, 0.0, 10.0
+    )[1]  # without dt_s no settle time is applied
