@@ -75,8 +75,11 @@ class FixedWingConfig(StrictModel):
     # alpha low-passed with this time constant (s); 0 = unfiltered.
     alpha_filter_tau_s: float = Field(2.0, ge=0.0)
     # A crash counts as explained by theta_r > theta_max when the flag was raised at some camera frame in
-    # the last explain_window_s before it (and after the previous respawn): see ssa_sim/sim/loop.py.
+    # the last explain_window_s before it (and after the previous respawn): see ssa_sim/sim/loop.py...
     explain_window_s: float = Field(10.0, gt=0.0)
+    # ... but not in the last explain_min_lead_s: at the impact (6 m at 12 m/s) any wall ahead fills the
+    # view and looks too steep; a flag raised only then explains nothing about the approach.
+    explain_min_lead_s: float = Field(0.5, ge=0.0)
 
     @model_validator(mode="after")
     def _check_leads(self) -> FixedWingConfig:

@@ -230,11 +230,15 @@ class _StandInRenderer:
         return SimpleNamespace(rgb=np.zeros((h, w, 3), np.uint8), sky_mask=sky)
 
 
-@pytest.mark.parametrize("theta_max_deg, explained", [(3.0, True), (60.0, False)])
-def test_crash_explained_by_theta_r(tmp_path, monkeypatch, theta_max_deg, explained):
+@pytest.mark.parametrize(
+    "theta_max_deg, min_lead_s, explained, geometric", [(3.0, 0.5, True, True), (60.0, 0.5, False, False),
+                                                        (3.0, 9.0, False, True)]
+)  # fmt: skip
+def test_crash_explained_by_theta_r(tmp_path, monkeypatch, theta_max_deg, min_lead_s, explained, geometric):
     """A wall 25 m high at x = 150, the plane level at 10 m without avoidance: seen from 60 m ahead at a
     true relative pitch of atan(15 / ~55) ~ 15 deg and at ~26 deg above the level horizon (row 20).
-    theta_max 3 deg: flagged and explained both ways; 60 deg: neither."""
+    theta_max 3 deg: flagged and explained both ways; 60 deg: neither. A flag raised only in the last
+    explain_min_lead_s (here 9 s: the wall is in view ~5 s before the impact) does not explain it."""
     import yaml
 
     import ssa_sim.render as render_pkg
@@ -253,6 +257,7 @@ def test_crash_explained_by_theta_r(tmp_path, monkeypatch, theta_max_deg, explai
         "name": "t", "world": str(world), "vehicle": "fixed_wing", "condition": "no_state",
         "segmenter": "ground_truth", "duration_s": 20, "avoidance": False, "cruise_speed_mps": 12.0,
         "output": {"plots": False}, "crash": {"stop_on_crash": True},
+        "ssa": {"fixed_wing": {"explain_min_lead_s": min_lead_s}},
         "mission": {"waypoints": [{"x_m": 0, "y_m": 0, "height_m": 10}, {"x_m": 300, "y_m": 0}]},
     }, "test")  # fmt: skip
     res = Simulation(cfg).run()
@@ -261,13 +266,13 @@ def test_crash_explained_by_theta_r(tmp_path, monkeypatch, theta_max_deg, explai
     assert crash[5].startswith(f"wall (theta_r>theta_max {'yes' if explained else 'no'}")
     assert "first trigger" in crash[5] and "true theta_r" in crash[5]
     assert rec.count("crash_explained") == int(explained)
-    assert rec.count("crash_explained_geometric") == int(explained)
+    assert rec.count("crash_explained_geometric") == int(geometric)
     summary = build_summary(cfg, rec, sim_time_s=res.sim_time_s, wall_time_s=res.wall_time_s,
                             waypoints_reached=res.waypoints_reached, waypoints_total=res.waypoints_total,
                             completed=res.completed, stop_reason=res.stop_reason,
                             camera_frames=res.camera_frames)  # fmt: skip
     assert summary["crashes_explained_by_theta_r"] == int(explained)
-    assert summary["crashes_explained_geometric"] == int(explained)
+    assert summary["crashes_explained_geometric"] == int(geometric)
 
 
 def test_raise_min_lead_makes_each_detection_a_climb():
