@@ -25,7 +25,9 @@ log = logging.getLogger(__name__)
 TREE_METHODS = ("hsv_tree", "full_tree", "tree_without_y", "bf_tree")
 BASELINE_METHODS = ("hsv_hand", "otsu_blue", "otsu_gray", "fisher_rgb")
 DEFAULT_METHODS = TREE_METHODS + BASELINE_METHODS
-M_VALUES = np.round(np.linspace(-1.0, 1.0, 11), 3)
+# Curve shifts m = -1, -0.9, ..., 1 (step 0.1, 21 points; m = 0 and the earlier step-0.2 points are
+# exactly members: np.round to 3 decimals gives the same float64 for both grids).
+M_VALUES = np.round(np.linspace(-1.0, 1.0, 21), 3)
 SKY_SUBSET = 0.25  # Figure 5: images with more than 25 % sky
 
 

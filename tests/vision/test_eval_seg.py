@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from ssa_sim.cli import main
-from ssa_sim.vision.evaluate import confusion, scores
+from ssa_sim.vision.evaluate import M_VALUES, confusion, scores
 
 
 def _tree_json(path):
@@ -57,6 +57,16 @@ def test_confusion_by_hand():
     assert scores([0, 0, 0, 5])["precision"] is None
 
 
+def test_curve_grid_step_and_members():
+    # step 0.1 over [-1, 1]: 21 shifts, m = 0 (the learned tree) exactly, and the earlier step-0.2 grid's
+    # points bit for bit (so old and new curves.json agree where they overlap)
+    assert len(M_VALUES) == 21
+    assert np.allclose(np.diff(M_VALUES), 0.1, atol=1e-12)
+    assert M_VALUES[10] == 0.0 and not np.signbit(M_VALUES[10])
+    assert M_VALUES[::2].tobytes() == np.round(np.linspace(-1.0, 1.0, 11), 3).tobytes()
+    assert M_VALUES.tolist()[:3] == [-1.0, -0.9, -0.8] and M_VALUES[-1] == 1.0
+
+
 def test_eval_seg_on_tiny_folder(folder):
     d, trees, out = folder
     rc = main(["eval-seg", "--data", str(d), "--methods", "bf_tree", "hsv_hand", "--trees", str(trees), "--out", str(out), "--size", "0"])
@@ -74,7 +84,8 @@ def test_eval_seg_on_tiny_folder(folder):
     sub = json.loads((out / "metrics_sky25.json").read_text())
     assert sub["bf_tree"]["tp"] == 48  # both images have > 25 % sky (3/7 and 1/2)
     curves = json.loads((out / "curves.json").read_text())
-    assert len(curves["all"]["bf_tree"]["param"]) == 11
+    assert curves["all"]["bf_tree"]["param"] == M_VALUES.tolist()
+    assert len(curves["all"]["bf_tree"]["points"]) == len(M_VALUES)
     for f in ("pr_all.png", "pr_sky25.png", "sky_hist.png", "per_image.csv"):
         assert (out / f).is_file()
 
