@@ -109,6 +109,10 @@ class SsaConfig(StrictModel):
     # only climbs while the autopilot's |pitch|, |roll| are below no_state_gate_deg.
     use_state: bool = True
     filter_tau_s: float = Field(0.3, ge=0.0)  # first-order low-pass time constant of the bin sums; 0 = off
+    # Time constant while a bin's count RISES (None = filter_tau_s, the paper's symmetric filter). A short
+    # rise with the slower fall keeps the climb's overshoot (the margin for the body) without the
+    # detection delay the paper notes ("detecting an obstacle slightly later").
+    filter_rise_tau_s: float | None = Field(None, ge=0.0)
     tau_all_px: float = Field(300.0, gt=0.0)  # threshold on the (filtered) S_all
     tau_b_px: float = Field(30.0, gt=0.0)  # threshold on each (filtered) centre bin S_b
     centre_bins: tuple[int, ...] | None = None  # None: default_centre_bins(n_bins)
@@ -117,6 +121,9 @@ class SsaConfig(StrictModel):
     # mass (summed leaf uncertainty / obstacle pixel count) exceeds this; None = never refuse. With the
     # segmenter's leaf uncertainty (minority-class proportion, <= 0.5) a limit >= 0.5 never refuses.
     uncertainty_limit: float | None = Field(0.4, gt=0.0, le=1.0)
+    # True: the limit only refuses to START a climb; a climb begun on a confident detection goes on while
+    # the detection stays above the thresholds, however uncertain (safety first). False: it also ends climbs.
+    uncertainty_starts_only: bool = True
     climb_rate_mps: float = Field(1.0, gt=0.0)
     slow_speed_mps: float = Field(0.2, ge=0.0)  # rotorcraft horizontal speed while ascending
     # Rotorcraft: after a climb the held height is the height the climb reached PLUS this margin, and the
@@ -125,6 +132,11 @@ class SsaConfig(StrictModel):
     # (radius ~0.45 m) and the GPS height error (~1 m) leave it touching roofs and chimney tops.
     clearance_m: float = Field(0.0, ge=0.0)
     clearance_tolerance_m: float = Field(0.3, gt=0.0)
+    # Rotorcraft hysteresis: once climbing, keep climbing while a centre S_b > f tau_b (f =
+    # climb_stop_fraction; the S_all rule has none). 1 = the paper's rule (stop below the thresholds). A
+    # far, narrow obstacle falls below tau_b while its top is still metres above the camera (a 3.5 m chimney
+    # at 100 m: tau_b = 15 px is ~4 m above); f < 1 climbs on until the top is close to the horizon.
+    climb_stop_fraction: float = Field(1.0, gt=0.0, le=1.0)
     fixed_wing: FixedWingConfig = FixedWingConfig()
 
     @model_validator(mode="after")

@@ -74,11 +74,11 @@ class Detector:
         self._bins = np.zeros(n)
         self._obs_unc = np.zeros(n)
 
-    def gain(self, dt_s: float) -> float:
-        """Filter gain k for a frame interval dt_s (1 = no filtering)."""
+    def gain(self, dt_s: float, tau_s: float | None = None) -> float:
+        """Filter gain k for a frame interval dt_s (1 = no filtering); tau_s defaults to cfg.filter_tau_s."""
         if dt_s < 0 or not math.isfinite(dt_s):
             raise ValueError(f"dt_s must be a finite, non-negative time step, got {dt_s}")
-        tau = self.cfg.filter_tau_s
+        tau = self.cfg.filter_tau_s if tau_s is None else tau_s
         return 1.0 if tau <= 0.0 else -math.expm1(-dt_s / tau)
 
     def update(self, meas: BinMeasurement, dt_s: float) -> Detection:
@@ -91,6 +91,8 @@ class Detector:
                 f"binner centre bins {meas.centre_bins} differ from the detector's {self.centre_tuple}"
             )
         k = self.gain(dt_s)
+        if cfg.filter_rise_tau_s is not None:  # per bin: the rise constant where the count goes up
+            k = np.where(meas.counts > self._bins, self.gain(dt_s, cfg.filter_rise_tau_s), k)
         self._bins += k * (meas.counts - self._bins)
         self._obs_unc += k * (meas.obstacle_uncertainty - self._obs_unc)
         bins = self._bins.copy()

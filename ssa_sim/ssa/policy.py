@@ -1,8 +1,11 @@
 """The rotorcraft's ascend-only SSA policy (paper section 4.1 and the no-state variant of 4.2.1).
 
 Rule: ascend while the filtered S_all > tau_all or any centre bin S_b > tau_b; while ascending, slow to
-0.2 m/s (not to 0: the GPS track is needed for heading control). The climb lasts exactly as long as the
-detection is above the thresholds; the low-pass filter's lag gives the margin for the body.
+0.2 m/s (not to 0: the GPS track is needed for heading control). With the defaults the climb lasts exactly
+as long as the detection is above the thresholds and the low-pass filter's lag gives the margin for the
+body (the paper's rule); two options add margin: cfg.climb_stop_fraction < 1 keeps a climb going until the
+detection falls below that fraction of the thresholds (hysteresis), and cfg.clearance_m is added to the
+held height after the climb (see nav_command).
 
 No-state condition (cfg.use_state = False): the horizon was projected at (0, 0), so a detection is only
 trusted, and a climb only commanded, while the autopilot's |pitch| and |roll| estimates are within
@@ -10,7 +13,10 @@ cfg.no_state_gate_deg; otherwise the autopilot keeps flying its mission.
 
 Uncertainty: a detection whose expected fraction of misclassified obstacle pixels exceeds
 cfg.uncertainty_limit does not trigger a climb (e.g. clouds mistaken for obstacles, which would make the
-vehicle climb to its ceiling); the refusal is flagged in the Decision and logged when it starts.
+vehicle climb to its ceiling); the refusal is flagged in the Decision and logged when it starts. With
+cfg.uncertainty_starts_only it only refuses to START a climb: a climb begun on a confident detection is not
+ended because the view became uncertain (thin obstacles such as the chimneys have leaf uncertainties near
+0.4 close up, and ending the climb there flew the helicopter into them).
 """
 
 from __future__ import annotations
@@ -74,16 +80,25 @@ class RotorcraftPolicy:
         info = dict(
             uncertain_fraction=detection.uncertain_fraction, uncertainty_sum=detection.uncertainty_sum
         )
-        if not detection.above_threshold:
+        above, above_all = detection.above_threshold, detection.above_all
+        f = cfg.climb_stop_fraction
+        climbing = self._last_reason in (S_ALL, CENTRE_BIN)
+        if not above and f < 1.0 and climbing:  # hysteresis while climbing
+            above = detection.s_b_max > f * cfg.tau_b_px  # the centre rule only: S_all is "much in view"
+        if not above:
             decision = Decision(False, False, CLEAR, **info)
         elif not cfg.use_state and (
             abs(est_roll_rad) > cfg.no_state_gate_rad or abs(est_pitch_rad) > cfg.no_state_gate_rad
         ):
             decision = Decision(False, False, ATTITUDE_GATE, gated=True, **info)
-        elif cfg.uncertainty_limit is not None and detection.uncertain_fraction > cfg.uncertainty_limit:
+        elif (
+            cfg.uncertainty_limit is not None
+            and detection.uncertain_fraction > cfg.uncertainty_limit
+            and not (climbing and cfg.uncertainty_starts_only)
+        ):
             decision = Decision(False, False, UNCERTAIN, refused_uncertain=True, **info)
         else:
-            reason = S_ALL if detection.above_all else CENTRE_BIN
+            reason = S_ALL if above_all else CENTRE_BIN
             decision = Decision(True, True, reason, **info)
         if decision.reason != self._last_reason:
             if decision.refused_uncertain:

@@ -38,6 +38,21 @@ def test_low_pass_step_response():
     assert det.update(BINNER.measure(mask_with_columns([])), dt).s_all == 0
 
 
+def test_rise_time_constant_is_used_only_while_a_bin_rises():
+    """filter_rise_tau_s: the step up follows the rise constant, the step down the (slower) fall one."""
+    cfg = SsaConfig(filter_tau_s=1.0, filter_rise_tau_s=0.1, tau_all_px=1e6, tau_b_px=1e6)
+    det, dt = Detector(cfg), 1.0 / 30.0
+    on, off = BINNER.measure(mask_with_columns([70])), BINNER.measure(mask_with_columns([]))
+    up = [det.update(on, dt).bins[4] for _ in range(30)]
+    t = dt * np.arange(1, 31)
+    np.testing.assert_allclose(up, 60.0 * (1.0 - np.exp(-t / 0.1)), rtol=1e-12)
+    start = up[-1]
+    down = [det.update(off, dt).bins[4] for _ in range(30)]
+    np.testing.assert_allclose(down, start * np.exp(-t / 1.0), rtol=1e-12)
+    sym = Detector(SsaConfig(filter_tau_s=1.0, tau_all_px=1e6, tau_b_px=1e6))
+    assert sym.update(on, dt).bins[4] == pytest.approx(60.0 * (1 - math.exp(-dt / 1.0)))
+
+
 def test_zero_time_constant_means_no_filtering():
     det = Detector(SsaConfig(filter_tau_s=0.0))
     d = det.update(BINNER.measure(mask_with_columns([70])), 1 / 30)

@@ -137,3 +137,34 @@ def test_clearance_margin_is_climbed_slowly_before_cruising():
     plain.nav_command(up, wp, est_height_m=30.0, cruise_speed_mps=10.0)
     cmd = plain.nav_command(clear, wp, est_height_m=30.0, cruise_speed_mps=10.0)
     assert cmd.target_enu_m[2] == 30.0 and cmd.speed_mps == 10.0
+
+
+def test_climb_stop_fraction_keeps_a_climb_going_below_tau_b():
+    """Hysteresis: a climb started above tau_b goes on while a centre S_b stays above f tau_b; a detection
+    of the same size does not START a climb, and f = 1 is the paper's rule."""
+    cfg = CFG.model_copy(update={"climb_stop_fraction": 0.3})
+    pol = RotorcraftPolicy(cfg)
+    big, small = detection(cfg, [70, 71]), detection(cfg, [70])  # 120 px, 60 px in centre bin 4
+    assert big.s_b_max > cfg.tau_b_px > small.s_b_max > 0.3 * cfg.tau_b_px
+    assert not pol.decide(small, 0.0, 0.0).ascend  # below tau_b: no climb starts
+    assert pol.decide(big, 0.0, 0.0).ascend
+    assert pol.decide(small, 0.0, 0.0).ascend  # still above 0.3 tau_b: the climb goes on
+    assert not pol.decide(detection(cfg, []), 0.0, 0.0).ascend
+    assert not pol.decide(small, 0.0, 0.0).ascend  # ended: the small one does not restart it
+    paper = RotorcraftPolicy(CFG)
+    assert paper.decide(big, 0.0, 0.0).ascend and not paper.decide(small, 0.0, 0.0).ascend
+
+
+def test_uncertainty_starts_only_does_not_end_a_climb():
+    """With uncertainty_starts_only (the default) an uncertain detection cannot start a climb but does not
+    end one that a confident detection started; without it, it ends the climb."""
+    sure, unsure = detection(CFG, [70, 71], unc_value=0.1), detection(CFG, [70, 71], unc_value=0.45)
+    cfg = CFG.model_copy(update={"uncertainty_starts_only": True})
+    pol = RotorcraftPolicy(cfg)
+    assert pol.decide(unsure, 0.0, 0.0).refused_uncertain  # cannot start
+    assert pol.decide(sure, 0.0, 0.0).ascend
+    d = pol.decide(unsure, 0.0, 0.0)
+    assert d.ascend and not d.refused_uncertain  # goes on
+    old = RotorcraftPolicy(CFG.model_copy(update={"uncertainty_starts_only": False}))
+    assert old.decide(sure, 0.0, 0.0).ascend
+    assert old.decide(unsure, 0.0, 0.0).refused_uncertain
