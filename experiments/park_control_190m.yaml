@@ -32,5 +32,8 @@ ssa:
     # The paper's suggestion (5.2): set the waypoint at once to the aircraft's height on a detection,
     # then raise it by 0.5 m per frame.
     raise_mode: to_aircraft_height
+    # Section 5.1's window as flown: |roll|, |pitch| <= 5 deg (the package default opens the nose-up side
+    # to 20 deg for the campus climbs; the park approach is a descent, where the nose-down side matters).
+    pitch_up_window_deg: 5.0
 output:
   signal_plot: park_signal.png

@@ -1,6 +1,7 @@
 # Paper section 4.3 (Figure 12 left, red crosses): the EasyStar-class fixed wing WITHOUT state on the
 # camera side (one-way ADC link), simple path. No slow-down; detections raise the next waypoint by
-# 0.5 m per frame while |roll|, |pitch| <= 5 deg (paper: 2 crashes, each with theta_r > theta_max).
+# 0.5 m per frame from the aircraft's height while |roll| <= 5 deg,
+# -5 <= pitch <= 20 deg (see ssa.fixed_wing below) (paper: 2 crashes, each with theta_r > theta_max).
 name: simple_path_fixed_wing
 description: Fixed wing, no state on the camera side, simple path (Fig. 12 left).
 seed: 0
@@ -17,3 +18,28 @@ mission:
 duration_s: 1200
 rates:
   camera_hz: 30
+ssa:
+  fixed_wing:
+    # Section 4.3.1: the fixed-wing strategy is "identical to that of the rotary wing" without the
+    # slow-down, i.e. climb from where it is while an obstacle is seen. So a detection sets the waypoint
+    # to the aircraft's height and raises it by 0.5 m per frame from there (the paper's own suggestion in
+    # 5.2), and every raising frame puts it at least 10 m above the aircraft: the camera is blind below
+    # its own pitch, so the climb (8-14 deg nose up) hides the obstacle after 2-8 frames, which at 0.5 m
+    # per frame gave 1-4 m steps and top clips (aerospace / architecture towers at their roof height,
+    # seeds 0, 1). 10 m = the autopilot's full climb (2.5 m/s, saturated at 6.25 m of height error) for ~4 s.
+    # At most 20 m above the aircraft: uncapped, 15 m/s of waypoint ran ~100 m above it on the chimneys
+    # (simple, seed 0: a climb to 186 m). The paper's section 5.1 Paparazzi module (raise_mode: increment,
+    # no cap) stays available; with it a detection during the descent after a star only starts to matter
+    # once (height - 10 m) / 0.5 m frames have passed (seed 0: the architecture tower hit at 20 m).
+    raise_mode: to_aircraft_height
+    raise_min_lead_m: 10.0
+    raise_lead_max_m: 20.0
+    # Pitch window [-5, +20] deg (FixedWingConfig default; roll +-5 deg): nose-down shows ground above the
+    # assumed level horizon, nose-up only hides obstacles. With the paper's symmetric +-5 deg
+    # (pitch_up_window_deg: 5) the raising stopped whenever the EasyStar climbed (5-8 deg nose up):
+    # 34-60 attitude refusals and 3.6 / 2.6 crashes per run (simple / complex, seeds 0-4).
+    pitch_up_window_deg: 20.0
+    # Raise only after the attitude has been back inside the window for 1 s (> 3 x the 0.3 s bin filter):
+    # otherwise the roll-out of every turn (ground seen at 25 deg of bank, still in the filtered sums)
+    # raised the waypoint by raise_min_lead_m (control seeds 0, 1: +10 m at B, mean 253.5 / 255.7 m).
+    attitude_settle_s: 1.0
