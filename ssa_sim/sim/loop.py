@@ -11,7 +11,20 @@ Time is `tick / physics_hz`: an integer counter, so no float drift.
 
 Helicopter: RotorcraftPolicy decides ascend (+ slow to 0.2 m/s) and holds the height reached.
 Fixed wing: the camera side only sends (max S_b, S_all) over the AdcLink; FixedWingPolicy raises the
-next waypoint's height (the mission's height reference). theta_r > theta_max(alpha) is logged.
+next waypoint's height (the mission's height reference). theta_r > theta_max(alpha) is logged
+(`theta_r_exceeds_max`), theta_r being the highest obstacle pixel of the centre bins above the world
+horizontal (level-horizon elevation + estimated pitch + any mount tilt the SSA side does not know) and
+alpha low-passed (ssa.fixed_wing.alpha_filter_tau_s).
+Fixed-wing crash explanation: a crash is "explained by theta_r > theta_max" (crash detail
+`theta_r>theta_max yes`, a `crash_explained` event, summary `crashes_explained_by_theta_r`) when the flag
+was raised at ANY camera frame in the last ssa.fixed_wing.explain_window_s (10 s, ~120 m) before the
+crash, after the previous crash/respawn and at least explain_min_lead_s (0.5 s, 6 m) before the impact -
+i.e. on the approach (not in the impact frames, where any wall looks steep) the camera saw an obstacle
+top steeper than the aircraft can climb. The detail also gives the geometric check: the TRUE relative pitch from the
+aircraft to the crashed-into obstacle's top at the first SSA trigger in that window with that top above
+the aircraft (its first detection; "flown down onto it" when it was below the aircraft) against theta_max
+then (`crash_explained_geometric` event when it exceeded it: the obstacle was already too steep when the
+SSA first reacted, so no climb policy could have cleared it).
 
 Crash: world.collide_segment(previous position, position, body radius) on every tick. By default the
 crash is recorded, the vehicle is put `respawn_margin_m` above the obstacle and the run goes on, so
@@ -20,6 +33,7 @@ that the crashes along a path can be counted as in the paper; `crash.stop_on_cra
 
 from __future__ import annotations
 
+import collections
 import functools
 import logging
 import math
@@ -145,6 +159,13 @@ class Simulation:
             self.link = AdcLink.for_binner(cfg.ssa.fixed_wing, self.perception.binner)
             self.fw_policy = FixedWingPolicy(cfg.ssa, getattr(self.vehicle, "theta_max_rad", None))
             self.rc_policy = None
+            # The part of the camera's mount tilt the SSA side does not know (ssa_assumes_untilted): its
+            # elevations are relative to the mount it assumes, theta_r must be relative to the real one.
+            self._fw_tilt_unknown_rad = cfg.camera.model().tilt_rad - cfg.camera.ssa_model().tilt_rad
+            # Camera frames of the last explain_window_s (since the last crash): (t, position, triggered,
+            # flag, theta_max) for the crash explanation (see _fw_crash_detail).
+            n_hist = int(math.ceil(cfg.ssa.fixed_wing.explain_window_s / self.camera_dt_s)) + 1
+            self._fw_hist: collections.deque = collections.deque(maxlen=n_hist)
         else:
             self.link = None
             self.fw_policy = None
@@ -217,8 +238,9 @@ class Simulation:
                 )
                 p = state.position_enu_m
                 if new_flag and not theta_r_flag:
+                    th_max = self.fw_policy.theta_max_rad(self.fw_policy.alpha_filtered_rad)  # filtered alpha
                     rec.event(t, "theta_r_exceeds_max", p, f"theta_r {math.degrees(theta_r):.1f} deg > theta_max "
-                              f"{math.degrees(self.fw_policy.theta_max_rad(state.alpha_rad)):.1f} deg")  # fmt: skip
+                              f"{math.degrees(th_max):.1f} deg")  # fmt: skip
                 theta_r_flag = new_flag
                 if new_ascend != ascend:
                     rec.event(t, "climb_start" if new_ascend else "climb_stop", p, f"{state.height_m:.1f}")
@@ -252,7 +274,7 @@ class Simulation:
                 where = np.asarray(hit.point, dtype=float)
                 detail = str(hit.obstacle)
                 if self.is_fixed_wing:
-                    detail += f" (theta_r>theta_max {'yes' if theta_r_flag else 'no'})"
+                    detail += self._fw_crash_detail(rec, t + dt, hit.obstacle)
                 rec.event(t + dt, "crash", where, detail)
                 log.info("crash into %s at (%.0f, %.0f, %.1f) m, t = %.1f s", hit.obstacle, *where, t + dt)
                 if cfg.crash.stop_on_crash:
@@ -260,6 +282,7 @@ class Simulation:
                     tick += 1
                     break
                 state = self._respawn(state, rec, t + dt)
+                sensors.relocate(state)  # the GPS's latency buffer must not report the pre-crash place
                 estimator.reset(state, keep_calibration=True)  # same airframe: keep learnt biases
                 cmd = None
             est = estimator.step(sensors.step(tick + 1, state))
@@ -304,16 +327,27 @@ class Simulation:
         theta_r = det.theta_r_centre_rad if det.theta_r_centre_rad is not None else NAN
         if self.is_fixed_wing:
             adc = self.link.encode(det)
-            if self.fw_policy.theta_max is not None and det.theta_r_centre_rad is not None:
-                # theta_r from the level-horizon detection, corrected by the estimated pitch: the
-                # elevation of the obstacle top above the world horizontal as the autopilot knows it.
-                theta_r = det.theta_r_centre_rad + (0.0 if cfg.ssa.use_state else est.pitch_rad)
-                flag = self.fw_policy.theta_r_exceeded(theta_r, state.alpha_rad)
+            # theta_max(alpha) is steep in alpha: the flag uses the low-passed angle of attack.
+            alpha_f = self.fw_policy.filter_alpha(state.alpha_rad, self.camera_dt_s)
+            theta_max = NAN
+            if self.fw_policy.theta_max is not None:
+                theta_max = self.fw_policy.theta_max_rad(alpha_f)
+                if det.theta_r_centre_rad is not None:
+                    # theta_r from the level-horizon detection, corrected by the estimated pitch and the
+                    # mount tilt the SSA side does not know: the elevation of the obstacle top above the
+                    # world horizontal as the autopilot knows it.
+                    theta_r = (det.theta_r_centre_rad + self._fw_tilt_unknown_rad
+                               + (0.0 if cfg.ssa.use_state else est.pitch_rad))  # fmt: skip
+                    flag = self.fw_policy.theta_r_exceeded(theta_r, alpha_f)
+            self._fw_hist.append(
+                (t, state.position_enu_m.copy(), self.fw_policy.triggered(*adc), flag, theta_max, state.airspeed_mps)
+            )
             if cfg.avoidance and t >= cfg.avoidance_after_s:
                 z_ref = self.mission.height_ref_m
                 new_z, raised = self.fw_policy.update(
-                    adc[0], adc[1], est.roll_rad, est.pitch_rad, z_ref, float(est.position_enu_m[2])
-                )
+                    adc[0], adc[1], est.roll_rad, est.pitch_rad, z_ref, float(est.position_enu_m[2]),
+                    self.camera_dt_s,
+                )  # fmt: skip
                 if raised:
                     self.mission.set_height_ref(new_z)
                 ascend = raised
@@ -325,6 +359,59 @@ class Simulation:
             self.camera_sink(CameraTick(t, frame.rgb, sky, det, ascend, adc))
         return det, adc, theta_r, ascend, refused, gated, flag
 
+    def _fw_crash_detail(self, rec: Recorder, t: float, obstacle: str) -> str:
+        """Fixed wing: is the crash explained by theta_r > theta_max? (the module docstring's definition).
+
+        Looks at the camera frames of the last explain_window_s before the crash, after the previous
+        crash (the history is cleared here, so a flag raised before a respawn explains nothing). Records a
+        `crash_explained` event when a frame in that window, at least explain_min_lead_s before the
+        crash, had the flag raised, and appends to the crash
+        detail the flag answer plus the geometric check: the TRUE relative pitch from the aircraft to the
+        crashed-into obstacle's top, atan2(top - z, horizontal distance to its footprint), at the first
+        frame of the window where the SSA triggered while that top was above the aircraft (the first
+        detection of this obstacle), against theta_max(filtered alpha) at that frame
+        (`crash_explained_geometric`); the autopilot's steepest flight path then (asin(climb_max / V)) is
+        appended for the reader.
+        """
+        hist = list(self._fw_hist)
+        self._fw_hist.clear()
+        fw = self.cfg.ssa.fixed_wing
+        flagged = [h for h in hist if h[3] and h[0] <= t - fw.explain_min_lead_s + 1e-9]
+        text = f" (theta_r>theta_max {'yes' if flagged else 'no'}"
+        if flagged:  # the earliest flagged frame of the window
+            text += f", flagged from {t - flagged[0][0]:.1f} s before"
+            rec.event(t, "crash_explained", flagged[0][1], f"{obstacle} flagged from {t - flagged[0][0]:.1f} s before")
+        if obstacle == "ground":
+            return text + ")"
+        ob = self.world.obstacle(obstacle)
+
+        def true_theta_r(h) -> float:  # elevation of the obstacle's top seen from the frame's position
+            x, y, z = (float(v) for v in h[1])
+            return math.atan2(ob.top_m - z, max(ob.primitive.footprint_distance(x, y), 1e-6))
+
+        # first detection of THIS obstacle: a frame that triggered while its top stood above the aircraft
+        # (an SSA camera only sees tops above its horizon; triggers before that were something else)
+        first = next((h for h in hist if h[2] and true_theta_r(h) > 0.0), None)
+        win = fw.explain_window_s
+        if first is None:
+            above = any(true_theta_r(h) > 0.0 for h in hist)
+            text += f"; no trigger with its top above the aircraft in the last {win:g} s" + (
+                "" if above or not hist else " (it was below the aircraft: flown down onto it)"
+            )
+        elif math.isfinite(first[4]):
+            geo = true_theta_r(first)
+            text += (f"; first trigger {t - first[0]:.1f} s before: true theta_r {math.degrees(geo):.1f} deg vs "
+                     f"theta_max {math.degrees(first[4]):.1f} deg")  # fmt: skip
+            # for the reader: the steepest flight path the autopilot flies (its climb-rate clip at that
+            # airspeed); to clear a top the flight path, not the pitch, must exceed theta_r
+            alt = getattr(getattr(getattr(self.vehicle, "params", None), "autopilot", None), "altitude", None)
+            if alt is not None and first[5] > 0.0:
+                gam = math.asin(min(1.0, alt.climb_max_mps / first[5]))
+                text += f", autopilot climb angle {math.degrees(gam):.1f} deg"
+            if geo > first[4]:
+                rec.event(t, "crash_explained_geometric", first[1], obstacle)
+        return text + ")"
+
     def _command(self, ascend: bool, est, cruise: float) -> NavCommand:
         target = self.mission.target_enu()
         if self.rc_policy is None:
@@ -335,9 +422,11 @@ class Simulation:
         return self.rc_policy.nav_command(decision, target, float(est.position_enu_m[2]), cruise)
 
     def _respawn(self, state: VehicleState, rec: Recorder, t: float) -> VehicleState:
-        """Put the vehicle `respawn_margin_m` above whatever is under it, and make the height stick."""
+        """Put the vehicle `respawn_margin_m` above the highest obstacle within `respawn_clear_radius_m`
+        (at least its body radius), and make the height stick."""
         x, y = float(state.position_enu_m[0]), float(state.position_enu_m[1])
-        top = float(self.world.top_height_m(x, y, self.radius_m))
+        clear_r = max(self.radius_m, self.cfg.crash.respawn_clear_radius_m)
+        top = float(self.world.top_height_m(x, y, clear_r))
         z = max(top, 0.0) + self.cfg.crash.respawn_margin_m + self.radius_m
         self.vehicle.teleport(np.array([x, y, z]))
         new = self.vehicle.state

@@ -83,6 +83,13 @@ def build_summary(
         "uncertainty_refusals": rec.count("uncertainty_refusal"),
         "attitude_refusals": rec.count("attitude_refusal"),
         "theta_r_exceeds_max": rec.count("theta_r_exceeds_max"),
+        # fixed wing (definition in ssa_sim/sim/loop.py): crashes with the theta_r flag raised in the last
+        # ssa.fixed_wing.explain_window_s, and those whose obstacle top was truly steeper than theta_max
+        # already at the first SSA trigger in that window; None for the helicopter
+        "crashes_explained_by_theta_r": rec.count("crash_explained") if cfg.vehicle.kind == "fixed_wing" else None,
+        "crashes_explained_geometric": (
+            rec.count("crash_explained_geometric") if cfg.vehicle.kind == "fixed_wing" else None
+        ),
         "trajectory_rows": len(t),
     }
 

@@ -128,3 +128,20 @@ def test_climb_over_wall(make_cfg):
     # logged at 10 Hz on the integer tick counter
     np.testing.assert_allclose(np.diff(traj["time_s"][:-1]), 0.1, atol=1e-9)
     assert res.camera_frames == pytest.approx(res.sim_time_s * 30, abs=1)
+
+
+def test_respawn_clears_a_taller_neighbour(make_cfg, tmp_path):
+    """A crash into a low wall with a taller tower 15 m behind it: the respawn height clears the tower
+    (crash.respawn_clear_radius_m, default 30 m), so the crash is counted once; with radius 0 the vehicle
+    is put just above the wall and flies into the tower."""
+    world = tmp_path / "wall_and_tower.yaml"
+    world.write_text(yaml.safe_dump({"name": "wall_and_tower", "boxes": [
+        {"name": "wall", "x": 150, "y": 0, "w": 10, "d": 60, "height": 25},
+        {"name": "tower", "x": 170, "y": 0, "w": 10, "d": 10, "height": 40}]}))
+    res = Simulation(make_cfg("avoidance=false", world=str(world))).run()
+    respawns = res.recorder.events_of("respawn")
+    assert res.recorder.count("crash") == 1 and len(respawns) == 1
+    assert respawns[0][4] >= 40 + 5  # z of the respawn: above the tower, margin 5 m
+    res = Simulation(make_cfg("avoidance=false", "crash.respawn_clear_radius_m=0", world=str(world))).run()
+    crashes = res.recorder.events_of("crash")
+    assert [c[5] for c in crashes] == ["wall", "tower"]
