@@ -6,7 +6,14 @@ name: complex_path_fixed_wing
 description: Fixed wing, no state on the camera side, complex path (Fig. 12 right).
 seed: 0
 world: worlds/tudelft_campus.yaml
-vehicle: fixed_wing
+vehicle:
+  kind: fixed_wing
+  params:
+    # A gentle descent (0.5 m/s, nose near trim), as in the park experiments. This autopilot descends by
+    # pitching down (about -9.5 deg at the default 2.5 m/s); the no-state camera is then outside its -5 deg
+    # window and blind, and after the 10 m stars the aircraft flew down onto roofs it never saw (4 of the
+    # 6 crashes of complex seeds 0-4, none explained by theta_r). Paparazzi descends mainly by throttle.
+    autopilot: {altitude: {descent_max_mps: 0.5}}
 condition: no_state
 cruise_speed_mps: 12.0   # the EasyStar trim airspeed
 segmenter: bf_tree
@@ -46,3 +53,8 @@ ssa:
     # Known limit (seeds 0-4): the descents to 10 m after a star are flown at ~-9.5 deg pitch, outside the
     # window, i.e. blind; the 14.5 m block campus_b7_3_1_0 before P4 is met at roof height at the end of
     # the descent (not explained by theta_r > theta_max: its top was at the aircraft's height when seen).
+sensors:
+  # GPS white noise only, as the paper's simulator (see simple_path.yaml).
+  gps:
+    bias_std_horizontal_m: 0
+    bias_std_vertical_m: 0

@@ -4,7 +4,14 @@ name: control_250m_fixed_wing
 description: Fixed wing, no state, simple path with all waypoints at 250 m (control).
 seed: 0
 world: worlds/tudelft_campus.yaml
-vehicle: fixed_wing
+vehicle:
+  kind: fixed_wing
+  params:
+    # A gentle descent (0.5 m/s, nose near trim), as in the park experiments. This autopilot descends by
+    # pitching down (about -9.5 deg at the default 2.5 m/s); the no-state camera is then outside its -5 deg
+    # window and blind, and after the 10 m stars the aircraft flew down onto roofs it never saw (4 of the
+    # 6 crashes of complex seeds 0-4, none explained by theta_r). Paparazzi descends mainly by throttle.
+    autopilot: {altitude: {descent_max_mps: 0.5}}
 condition: no_state
 cruise_speed_mps: 12.0   # the EasyStar trim airspeed
 segmenter: bf_tree
@@ -42,3 +49,8 @@ ssa:
     # otherwise the roll-out of every turn (ground seen at 25 deg of bank, still in the filtered sums)
     # raised the waypoint by raise_min_lead_m (control seeds 0, 1: +10 m at B, mean 253.5 / 255.7 m).
     attitude_settle_s: 1.0
+sensors:
+  # GPS white noise only, as the paper's simulator (see simple_path.yaml).
+  gps:
+    bias_std_horizontal_m: 0
+    bias_std_vertical_m: 0
