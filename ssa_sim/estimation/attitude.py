@@ -23,7 +23,7 @@ import numpy as np
 from filterpy.kalman import ExtendedKalmanFilter
 
 from ssa_sim.estimation.config import EstimatorConfig
-from ssa_sim.estimation.kinematics import ATTITUDE_JAC_ENTRIES, angle_residual, euler_predict, wrap
+from ssa_sim.estimation.kinematics import ATTITUDE_JAC_ENTRIES, course_update, euler_predict
 from ssa_sim.frames import G0
 
 ROLL, PITCH, YAW, BP, BQ, BR, CONTRAST = range(7)
@@ -159,23 +159,6 @@ class AttitudeFilter:
 
     def update_course(self, course: float, std: float, yaw_then: float) -> bool:
         """Yaw update from a GPS course valid when the yaw estimate was `yaw_then`; returns whether used."""
-        x = self.ekf.x
-        # the course is old: move it forward by the yaw change since it was valid
-        z = wrap(course + (x[YAW] - yaw_then))
-        if not self.yaw_initialised:
-            x[YAW] = z
-            self.ekf.P[YAW, :] = 0.0
-            self.ekf.P[:, YAW] = 0.0
-            self.ekf.P[YAW, YAW] = std * std
-            self.yaw_initialised = True
-            return True
-        # Mahalanobis gate: flying backwards or sideways (course far from heading) is not a yaw fix; a
-        # yaw that drifted in a long hover has a large P and passes the gate again.
-        innov = wrap(z - x[YAW])
-        if innov * innov > 9.0 * (self.ekf.P[YAW, YAW] + std * std):
-            return False
-        self.ekf.update(np.array([z]), lambda _x: self._h_yaw, lambda _x: _x[YAW:YAW + 1],
-                        R=np.array([[std * std]]), residual=angle_residual)
-        x = self.ekf.x
-        x[YAW] = wrap(x[YAW])
-        return True
+        used = course_update(self.ekf, self._h_yaw, course, std, yaw_then, self.yaw_initialised)
+        self.yaw_initialised = self.yaw_initialised or used
+        return used

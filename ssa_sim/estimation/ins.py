@@ -29,7 +29,7 @@ import numpy as np
 from filterpy.kalman import ExtendedKalmanFilter
 
 from ssa_sim.estimation.config import EstimatorConfig
-from ssa_sim.estimation.kinematics import ATTITUDE_JAC_ENTRIES, angle_residual, euler_predict, wrap
+from ssa_sim.estimation.kinematics import ATTITUDE_JAC_ENTRIES, course_update, euler_predict
 from ssa_sim.frames import G0, rot_ned_from_body
 
 ROLL, PITCH, YAW, BP, BQ, BR, CONTRAST, OFF_R, OFF_P = range(9)
@@ -220,24 +220,11 @@ class InsFilter:
 
     def update_course(self, course: float, std: float) -> bool:
         """Yaw update from the course of a fix valid `latency_ticks` ago; returns whether it was used."""
-        x = self.ekf.x
-        yaw_then = self._ago(self.latency_ticks)[6] if self.latency_ticks > 0 else x[YAW]
-        # the course is old: move it forward by the yaw change since it was valid
-        z = wrap(course + (x[YAW] - yaw_then))
-        if not self.yaw_initialised:
-            x[YAW] = z
-            self.ekf.P[YAW, :] = 0.0
-            self.ekf.P[:, YAW] = 0.0
-            self.ekf.P[YAW, YAW] = std * std
+        yaw_then = self._ago(self.latency_ticks)[6] if self.latency_ticks > 0 else self.ekf.x[YAW]
+        was_initialised = self.yaw_initialised
+        used = course_update(self.ekf, self._h_yaw, course, std, yaw_then, was_initialised)
+        if used:
             self.yaw_initialised = True
-            return True
-        # Mahalanobis gate: flying backwards or sideways (course far from heading) is not a yaw fix; a
-        # yaw that drifted in a long hover has a large P and passes the gate again.
-        innov = wrap(z - x[YAW])
-        if innov * innov > 9.0 * (self.ekf.P[YAW, YAW] + std * std):
-            return False
-        self.ekf.update(np.array([z]), lambda _x: self._h_yaw, lambda _x: _x[YAW:YAW + 1],
-                        R=np.array([[std * std]]), residual=angle_residual)
-        self.ekf.x[YAW] = wrap(self.ekf.x[YAW])
-        self._hist[self._tick % self._hist.shape[0], 6] = self.ekf.x[YAW]
-        return True
+            if was_initialised:  # an update (not the first setting): the history holds the corrected yaw
+                self._hist[self._tick % self._hist.shape[0], 6] = self.ekf.x[YAW]
+        return used

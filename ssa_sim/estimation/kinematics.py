@@ -1,4 +1,5 @@
-"""Euler-angle kinematics shared by both attitude filters (the 15-state INS EKF and the decoupled one).
+"""Euler-angle kinematics and the GPS-course yaw update shared by both attitude filters (the 15-state INS
+EKF and the decoupled one).
 
 Both keep [roll, pitch, yaw, gyro bias p, q, r] as their first six states.
 """
@@ -64,3 +65,30 @@ def euler_predict(x: np.ndarray, gyro: np.ndarray, dt: float, decay: float, rate
         br * decay,
     )
     return (phi, theta, psi), sth, jac
+
+
+def course_update(
+    ekf, h_yaw: np.ndarray, course: float, std: float, yaw_then: float, initialised: bool
+) -> bool:
+    """Yaw update of `ekf` (yaw at state YAW, measured by the row `h_yaw`) from a GPS course valid when the
+    yaw estimate was `yaw_then`; returns whether it was used. Not `initialised`: the yaw is set to it.
+
+    A course far from the heading (flying backwards or sideways) fails a 3-sigma Mahalanobis gate and is
+    not used; a yaw that drifted in a long hover has a large P and passes the gate again.
+    """
+    x = ekf.x
+    # the course is old: move it forward by the yaw change since it was valid
+    z = wrap(course + (x[YAW] - yaw_then))
+    if not initialised:
+        x[YAW] = z
+        ekf.P[YAW, :] = 0.0
+        ekf.P[:, YAW] = 0.0
+        ekf.P[YAW, YAW] = std * std
+        return True
+    innov = wrap(z - x[YAW])
+    if innov * innov > 9.0 * (ekf.P[YAW, YAW] + std * std):
+        return False
+    ekf.update(np.array([z]), lambda _x: h_yaw, lambda _x: _x[YAW:YAW + 1],
+               R=np.array([[std * std]]), residual=angle_residual)  # fmt: skip
+    ekf.x[YAW] = wrap(ekf.x[YAW])
+    return True
