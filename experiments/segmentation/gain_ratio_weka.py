@@ -22,10 +22,8 @@ sys.path.insert(0, str(ROOT))
 
 import numpy as np  # noqa: E402
 
-from ssa_sim.vision.evaluate import confusion, scores  # noqa: E402
-from ssa_sim.vision.features import FEATURE_NAMES, compute_features  # noqa: E402
-from ssa_sim.vision.segmenter import Segmenter  # noqa: E402
-from ssa_sim.vision.train import _fit, _prepare, feature_set, load_config, load_sources  # noqa: E402
+from ssa_sim.vision.features import FEATURE_NAMES  # noqa: E402
+from ssa_sim.vision.train import _fit, _prepare, feature_set, load_config, load_sources, source_ious  # noqa: E402
 from ssa_sim.vision.tree import tree_from_dict, write_arff  # noqa: E402
 
 WEKA_JAR = "/usr/share/java/weka.jar"
@@ -75,19 +73,8 @@ def parse_weka(text: str, names: list[str], ids: list[int]) -> list[dict]:
 
 
 def val_ious(tree, val: dict, grid: list[float]) -> np.ndarray:
-    """(len(grid),) mean over validation sources of the IoU at each m."""
-    segs = [Segmenter(tree, m=m) for m in grid]
-    ids = segs[0].used_ids
-    per = []
-    for imgs in val.values():
-        c = np.zeros((len(grid), 4), np.int64)
-        for s in imgs:
-            h, w = s.mask.shape
-            f = compute_features(s.rgb, ids).reshape(h * w, len(ids))
-            for j, sg in enumerate(segs):
-                c[j] += confusion(sg.classify_features(f).reshape(h, w), s.mask)
-        per.append([scores(x)["iou"] or 0.0 for x in c])
-    return np.array(per)
+    """(n sources, len(grid)): per validation source, the IoU at each m."""
+    return np.array(list(source_ious(tree, val, grid).values()))
 
 
 def main() -> int:

@@ -214,12 +214,29 @@ def _fit(cfg: TrainConfig, X: np.ndarray, y: np.ndarray, progress: bool, label: 
     return out
 
 
-def calibrate(cfg: TrainConfig, droot: Path, config_path: Path, progress: bool) -> dict:
-    """{tree name: {"operating_m": m, "table": [[m, mean IoU, {fold/source: IoU}], ...]}} (CalibrationConfig)."""
+def source_ious(tree, sources: dict, m_grid) -> dict[str, list[float]]:
+    """{source: [sky IoU over that source's images of the tree with its thresholds shifted by m, for each m
+    of m_grid]} (pixels marked 128 excluded; an empty union counts 0)."""
     from ssa_sim.vision.evaluate import confusion, scores
     from ssa_sim.vision.features import compute_features
     from ssa_sim.vision.segmenter import Segmenter
 
+    segs = [Segmenter(tree, m=m) for m in m_grid]
+    ids = segs[0].used_ids
+    out = {}
+    for src, imgs in sources.items():
+        counts = np.zeros((len(segs), 4), np.int64)
+        for s in imgs:
+            h, w = s.mask.shape
+            feats = compute_features(s.rgb, ids).reshape(h * w, len(ids))
+            for j, seg in enumerate(segs):
+                counts[j] += confusion(seg.classify_features(feats).reshape(h, w), s.mask)
+        out[src] = [scores(c)["iou"] or 0.0 for c in counts]
+    return out
+
+
+def calibrate(cfg: TrainConfig, droot: Path, config_path: Path, progress: bool) -> dict:
+    """{tree name: {"operating_m": m, "table": [[m, mean IoU, {fold/source: IoU}], ...]}} (CalibrationConfig)."""
     cal = cfg.calibration
     folds = [(cal.train_sources, cal.val_sources, "calibration")]
     folds += [(f.train_sources, f.val_sources, f"calibration.extra_folds.{k}") for k, f in enumerate(cal.extra_folds)]
@@ -229,17 +246,8 @@ def calibrate(cfg: TrainConfig, droot: Path, config_path: Path, progress: bool) 
         fitted = _fit(cfg, X, y, progress, f"calibrate fold {k}")
         val = load_sources(cfg, droot, config_path, val_sources, f"{where}.val_sources")
         for name, (tree, _, _) in fitted.items():
-            segs = [Segmenter(tree, m=m) for m in cal.m_grid]
-            ids = segs[0].used_ids
-            for src, imgs in val.items():
-                counts = np.zeros((len(segs), 4), np.int64)
-                for s in imgs:
-                    h, w = s.mask.shape
-                    feats = compute_features(s.rgb, ids).reshape(h * w, len(ids))
-                    for j, seg in enumerate(segs):
-                        counts[j] += confusion(seg.classify_features(feats).reshape(h, w), s.mask)
-                key = src if k == 0 else f"fold{k}.{src}"
-                per_src[name][key] = [scores(c)["iou"] or 0.0 for c in counts]
+            for src, ious in source_ious(tree, val, cal.m_grid).items():
+                per_src[name][src if k == 0 else f"fold{k}.{src}"] = ious
     out = {}
     for name, table in per_src.items():
         mean = np.mean([table[k] for k in table], axis=0)
