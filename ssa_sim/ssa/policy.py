@@ -80,7 +80,7 @@ class RotorcraftPolicy:
         info = dict(
             uncertain_fraction=detection.uncertain_fraction, uncertainty_sum=detection.uncertainty_sum
         )
-        above, above_all = detection.above_threshold, detection.above_all
+        above = detection.above_threshold
         f = cfg.climb_stop_fraction
         climbing = self._last_reason in (S_ALL, CENTRE_BIN)
         if not above and f < 1.0 and climbing:  # hysteresis while climbing
@@ -98,7 +98,7 @@ class RotorcraftPolicy:
         ):
             decision = Decision(False, False, UNCERTAIN, refused_uncertain=True, **info)
         else:
-            reason = S_ALL if above_all else CENTRE_BIN
+            reason = S_ALL if detection.above_all else CENTRE_BIN
             decision = Decision(True, True, reason, **info)
         if decision.reason != self._last_reason:
             if decision.refused_uncertain:
