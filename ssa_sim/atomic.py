@@ -1,13 +1,63 @@
-"""Atomic writing of result files and folders: readers never see a half-written result."""
+"""Atomic writing of result files and folders: readers never see a half-written result.
+
+Signals: `install_signal_handlers` (called by the CLI) turns SIGINT and SIGTERM into `Interrupted`, an
+exception, so the temporary file or folder being written is removed on the way out. A signal that
+arrives while a result is being renamed into place waits until the rename is done, so a result is
+either complete or absent. Later signals during the unwinding are ignored (the first one already ends
+the process).
+"""
 
 from __future__ import annotations
 
 import contextlib
 import os
 import shutil
+import signal
 import tempfile
+import threading
 from collections.abc import Iterator
 from pathlib import Path
+
+from ssa_sim.errors import Interrupted
+
+_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+_state = {"depth": 0, "pending": None, "raised": False}
+
+
+def _on_signal(signum: int, frame) -> None:
+    if _state["raised"]:
+        return  # already unwinding from the first signal
+    if _state["depth"] > 0:
+        _state["pending"] = signum  # mid-rename: raise when the rename is done
+        return
+    _state["raised"] = True
+    raise Interrupted(signum)
+
+
+def install_signal_handlers() -> None:
+    """SIGINT / SIGTERM raise Interrupted in the main thread (no-op when called from another thread)."""
+    if threading.current_thread() is not threading.main_thread():
+        return
+    _state.update(depth=0, pending=None, raised=False)
+    for s in _SIGNALS:
+        signal.signal(s, _on_signal)
+
+
+@contextlib.contextmanager
+def _no_interrupt() -> Iterator[None]:
+    """Defer SIGINT / SIGTERM (as handled above) until the block is done; main thread only."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    _state["depth"] += 1
+    try:
+        yield
+    finally:
+        _state["depth"] -= 1
+    if _state["depth"] == 0 and _state["pending"] is not None:
+        signum, _state["pending"] = _state["pending"], None
+        _state["raised"] = True
+        raise Interrupted(signum)
 
 
 def _umask() -> int:
@@ -33,14 +83,18 @@ def _mkdtemp(path: Path, suffix: str) -> Path:
 def write_bytes(path: str | Path, data: bytes) -> None:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = _mkstemp(path, ".tmp")
+    tmp = None
     try:
+        with _no_interrupt():  # created and named, or not created
+            fd, tmp = _mkstemp(path, ".tmp")
         with os.fdopen(fd, "wb") as f:
             f.write(data)
-        os.replace(tmp, path)
+        with _no_interrupt():
+            os.replace(tmp, path)
     except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
+        if tmp is not None:
+            with contextlib.suppress(FileNotFoundError):
+                os.unlink(tmp)
         raise
 
 
@@ -53,14 +107,18 @@ def atomic_file(path: str | Path, suffix: str = "") -> Iterator[Path]:
     """Yield a temporary path beside `path` (same suffix, so writers pick the format); rename on success."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = _mkstemp(path, suffix or path.suffix)
-    os.close(fd)
+    tmp = None
     try:
+        with _no_interrupt():
+            fd, tmp = _mkstemp(path, suffix or path.suffix)
+            os.close(fd)
         yield Path(tmp)
-        os.replace(tmp, path)
+        with _no_interrupt():
+            os.replace(tmp, path)
     except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
+        if tmp is not None:
+            with contextlib.suppress(FileNotFoundError):
+                os.unlink(tmp)
         raise
 
 
@@ -72,18 +130,22 @@ def atomic_dir(path: str | Path, overwrite: bool = True) -> Iterator[Path]:
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = _mkdtemp(path, ".tmp")
+    tmp = None
     try:
+        with _no_interrupt():
+            tmp = _mkdtemp(path, ".tmp")
         yield tmp
-        if path.exists():
-            if not overwrite:
-                raise FileExistsError(path)
-            old = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".old", dir=path.parent))
-            os.replace(path, old / "x")
-            os.replace(tmp, path)
-            shutil.rmtree(old, ignore_errors=True)
-        else:
-            os.replace(tmp, path)
+        with _no_interrupt():  # the old result is swapped for the new one, never neither
+            if path.exists():
+                if not overwrite:
+                    raise FileExistsError(path)
+                old = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".old", dir=path.parent))
+                os.replace(path, old / "x")
+                os.replace(tmp, path)
+                shutil.rmtree(old, ignore_errors=True)
+            else:
+                os.replace(tmp, path)
     except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
+        if tmp is not None:
+            shutil.rmtree(tmp, ignore_errors=True)
         raise

@@ -45,3 +45,21 @@ class SimulationError(SsaError):
 
 class DivergedError(SimulationError):
     """The vehicle state became non-finite or left the physical envelope."""
+
+
+class Interrupted(KeyboardInterrupt):
+    """SIGINT or SIGTERM arrived (ssa_sim.atomic.install_signal_handlers): unwinds like Ctrl-C, so atomic
+    folders are removed on the way out; the CLI exits with 128 + `signum` (130 / 143)."""
+
+    def __init__(self, signum: int):
+        self.signum = int(signum)
+        super().__init__(self.signal_name(self.signum))
+
+    @staticmethod
+    def signal_name(signum: int) -> str:
+        import signal
+
+        try:
+            return signal.Signals(signum).name
+        except ValueError:
+            return f"signal {signum}"
