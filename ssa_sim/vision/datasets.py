@@ -269,6 +269,16 @@ def sequence_prefix(name: str) -> str:
     return name.split("_", 1)[0]
 
 
+def name_group(name: str) -> str:
+    """The recording group of an image name, for leakage-free splits: a Horizon-UAV clip (the part before
+    '-converted'), a LabelMe folder (before '__'), else the CamVid sequence (sequence_prefix)."""
+    if "-converted" in name:
+        return name.split("-converted", 1)[0]
+    if "__" in name:
+        return name.split("__", 1)[0]
+    return sequence_prefix(name)
+
+
 def split_by_prefix(
     names: Sequence[str], assignment: Mapping[str, Sequence[str]] = CAMVID_PREFIX_SPLIT
 ) -> dict[str, list[str]]:

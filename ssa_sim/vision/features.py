@@ -108,6 +108,11 @@ FEATURE_NAMES: dict[int, str] = {
     33: "fd_ycbcr",
     34: "fd_cbcr",
 }
+# Features 35-59 (issue #11, not the paper's): frame-adaptive and wider context, see flight_features.py.
+from ssa_sim.vision.flight_features import FLIGHT_IDS, FLIGHT_NAMES, RGB_BASED  # noqa: E402
+
+PAPER_NAMES: dict[int, str] = dict(FEATURE_NAMES)
+FEATURE_NAMES.update(FLIGHT_NAMES)
 _INDEX = {name: i for i, name in FEATURE_NAMES.items()}
 
 ALL_FEATURES: tuple[int, ...] = tuple(range(1, 35))
@@ -115,6 +120,9 @@ HSV_FEATURES: tuple[int, ...] = (4, 5, 6)
 NO_Y_FEATURES: tuple[int, ...] = tuple(i for i in ALL_FEATURES if i != 17)
 # Features the paper's BlackFin tree may use (YCbCr-derived): 7-16, 18-21, 25-29, 33-34.
 BF_FEATURES: tuple[int, ...] = (*range(7, 17), *range(18, 22), *range(25, 30), 33, 34)
+# The flight trees' candidates: all 59, and the DSP subset (the BF set plus the YCbCr-only new ones).
+FLIGHT_FEATURES: tuple[int, ...] = (*ALL_FEATURES, *FLIGHT_IDS)
+FLIGHT_BF_FEATURES: tuple[int, ...] = (*BF_FEATURES, *(i for i in FLIGHT_IDS if i not in RGB_BASED))
 
 # Fisher-discriminant weights of the paper: (channel names, weights, bias). The paper prints "FD_SV" for
 # feature 32, but its formula uses H and S.
@@ -171,7 +179,7 @@ def _scratch(tag: str, shape: tuple[int, ...], dtype=np.float64) -> np.ndarray:
 
 
 def feature_index(name: str) -> int:
-    """The paper's number (1..34) of the feature called `name` (see FEATURE_NAMES)."""
+    """The number (1..34: the paper's; 35..59: flight_features.py) of the feature called `name`."""
     try:
         return _INDEX[name]
     except KeyError:
@@ -445,7 +453,15 @@ class _Frame:
         return ah.astype(np.float32)
 
     # --- dispatch -------------------------------------------------------------------------------------
+    @cached_property
+    def flight(self):
+        from ssa_sim.vision.flight_features import FlightFrame
+
+        return FlightFrame(self)
+
     def feature(self, fid: int) -> np.ndarray:
+        if fid > 34:
+            return self.flight.feature(fid)
         name = FEATURE_NAMES[fid]
         if fid <= 9:
             return self.channel(name)
@@ -503,7 +519,7 @@ def _check_ids(ids: Sequence[int]) -> list[int]:
     out = []
     for i in ids:
         if int(i) != i or int(i) not in FEATURE_NAMES:
-            raise KeyError(f"unknown feature id {i!r}; valid ids are 1..34")
+            raise KeyError(f"unknown feature id {i!r}; valid ids are 1..{max(FEATURE_NAMES)}")
         out.append(int(i))
     return out
 

@@ -32,6 +32,9 @@ class SourceConfig(StrictModel):
 
     path: str
     prefixes: list[str] | None = None
+    # Keep only names of these groups (datasets.name_group: a Horizon-UAV clip, a LabelMe folder, a CamVid
+    # sequence): validation folds that never split a clip.
+    groups: list[str] | None = None
     share: float | None = Field(default=None, gt=0, le=1)
     stride: int = Field(default=1, ge=1)  # keep every stride-th image (sorted by name) ...
     offset: int = Field(default=0, ge=0)  # ... starting at this one (validation splits of the training data)
@@ -56,7 +59,8 @@ class AugmentConfig(StrictModel):
 
 
 class TreeSpec(StrictModel):
-    features: Literal["all", "hsv", "no_y", "bf"] | list[int]
+    features: Literal["all", "hsv", "no_y", "bf", "flight", "flight_bf"] | list[int]
+    min_leaf: int | None = Field(default=None, ge=1)  # None: the config's min_leaf
 
 
 class FoldConfig(StrictModel):
@@ -93,14 +97,28 @@ class TrainConfig(StrictModel):
     augment: AugmentConfig = AugmentConfig()
     trees: dict[str, TreeSpec]
     calibration: CalibrationConfig | None = None
+    summary_name: str = Field(default="training_summary.json", pattern=r"^[A-Za-z0-9_.-]+\.json$")
 
 
 def feature_set(spec: TreeSpec) -> list[int]:
     from ssa_sim.vision import features as F
 
     if isinstance(spec.features, list):
+        bad = [i for i in spec.features if i not in F.FEATURE_NAMES]
+        if bad:
+            raise ConfigError("train config", "trees.features", f"unknown feature number(s) {bad}")
         return sorted(set(int(i) for i in spec.features))
-    return list({"all": F.ALL_FEATURES, "hsv": F.HSV_FEATURES, "no_y": F.NO_Y_FEATURES, "bf": F.BF_FEATURES}[spec.features])
+    sets = {"all": F.ALL_FEATURES, "hsv": F.HSV_FEATURES, "no_y": F.NO_Y_FEATURES, "bf": F.BF_FEATURES,
+            "flight": F.FLIGHT_FEATURES, "flight_bf": F.FLIGHT_BF_FEATURES}
+    return list(sets[spec.features])
+
+
+def sample_ids(cfg: TrainConfig) -> list[int]:
+    """Feature columns sampled: the paper's 34 (their columns and draws as before) plus any the trees add."""
+    from ssa_sim.vision.features import ALL_FEATURES
+
+    extra = sorted({i for spec in cfg.trees.values() for i in feature_set(spec)} - set(ALL_FEATURES))
+    return [*ALL_FEATURES, *extra]
 
 
 def project_root(start: Path) -> Path:
@@ -112,7 +130,7 @@ def project_root(start: Path) -> Path:
 
 def load_sources(cfg: TrainConfig, root: Path, source: str | Path, sources: dict | None = None, where: str = "sources") -> dict[str, list]:
     """{source name: [LabelledImage]} pre-processed to cfg.size."""
-    from ssa_sim.vision.datasets import read_mask_folder, sequence_prefix
+    from ssa_sim.vision.datasets import name_group, read_mask_folder, sequence_prefix
 
     out = {}
     for name, sc in (cfg.sources if sources is None else sources).items():
@@ -124,6 +142,8 @@ def load_sources(cfg: TrainConfig, root: Path, source: str | Path, sources: dict
         imgs = read_mask_folder(folder, size=cfg.size)
         if sc.prefixes is not None:
             imgs = [s for s in imgs if sequence_prefix(s.name) in set(sc.prefixes)]
+        if sc.groups is not None:
+            imgs = [s for s in imgs if name_group(s.name) in set(sc.groups)]
         imgs = imgs[sc.offset :: sc.stride]
         if sc.sky_images_only:
             imgs = [s for s in imgs if np.any(s.mask == 255)]
@@ -152,11 +172,10 @@ def augment_images(images: list, cfg: AugmentConfig, rng: np.random.Generator) -
 
 
 def sample_training_pixels(cfg: TrainConfig, data: dict[str, list], sources: dict | None = None) -> tuple[np.ndarray, np.ndarray, dict]:
-    """All-34-feature pixel samples over the sources (shares honoured), plus a description."""
+    """Pixel samples of `sample_ids(cfg)` over the sources (shares honoured), plus a description."""
     from ssa_sim.vision.datasets import IGNORE, sample_pixels
-    from ssa_sim.vision.features import ALL_FEATURES
 
-    ids = list(ALL_FEATURES)
+    ids = sample_ids(cfg)
     n_lab = {k: sum(int(np.count_nonzero(s.mask != IGNORE)) for s in v) for k, v in data.items()}
     srcs = sources if sources is not None else cfg.sources
     fixed = {k: srcs[k].share for k in data if srcs[k].share is not None}
@@ -204,10 +223,12 @@ def _fit(cfg: TrainConfig, X: np.ndarray, y: np.ndarray, progress: bool, label: 
     n_hold = int(round(cfg.holdout_fraction * len(y)))
     Xtr, ytr, Xte, yte = X[n_hold:], y[n_hold:], X[:n_hold], y[:n_hold]
     out = {}
+    col_of = {fid: k for k, fid in enumerate(sample_ids(cfg))}
     for name, spec in tqdm(cfg.trees.items(), desc=label, unit="tree", disable=not progress):
         ids = feature_set(spec)
-        cols = [i - 1 for i in ids]
-        tree = J48Tree(confidence=cfg.confidence, min_leaf=cfg.min_leaf, feature_ids=ids, random_state=cfg.seed)
+        cols = [col_of[i] for i in ids]
+        min_leaf = cfg.min_leaf if spec.min_leaf is None else spec.min_leaf
+        tree = J48Tree(confidence=cfg.confidence, min_leaf=min_leaf, feature_ids=ids, random_state=cfg.seed)
         tree.fit(Xtr[:, cols], ytr)
         acc = float(np.mean(tree.predict(Xte[:, cols]) == yte)) if n_hold else None
         out[name] = (tree, ids, acc)
@@ -306,7 +327,7 @@ def train_trees(cfg: TrainConfig, config_path: str | Path, out_dir: str | Path, 
         }
         log.info("%s: %d leaves (grown %d), features %s, holdout accuracy %s", name, tree.n_leaves_, tree.n_leaves_grown_, tree.used_feature_ids(), acc)
     summary["seconds"] = round(time.time() - t0, 1)
-    write_text(Path(out_dir) / "training_summary.json", json.dumps(summary, indent=1) + "\n")
+    write_text(Path(out_dir) / cfg.summary_name, json.dumps(summary, indent=1) + "\n")
     return summary
 
 

@@ -37,6 +37,7 @@ import numpy as np
 from scipy.stats import norm
 
 from ssa_sim.errors import ModelFileError
+from ssa_sim.vision.features import FEATURE_NAMES
 
 log = logging.getLogger(__name__)
 
@@ -349,7 +350,7 @@ class J48Tree:
     """C4.5/J48-style tree: sklearn entropy growing + J48 collapse and pessimistic pruning.
 
     Parameters are stored unchanged (sklearn convention); learned attributes end in `_`.
-    `feature_ids` are the paper's feature numbers (1..34) of the columns of X.
+    `feature_ids` are the feature numbers (1..34 the paper's, 35..59 flight_features.py) of the columns of X.
     """
 
     def __init__(
@@ -531,7 +532,7 @@ def tree_from_dict(data: Any, source: str | Path = "<model>") -> J48Tree:
     feats = data["features"]
     _need(isinstance(feats, list) and len(feats) > 0, source, "features", "expected a non-empty list")
     for i, f in enumerate(feats):
-        _need(_is_int(f) and 1 <= f <= 34, source, f"features[{i}]", f"expected a feature number 1..34, got {f!r}")
+        _need(_is_int(f) and f in FEATURE_NAMES, source, f"features[{i}]", f"unknown feature {f!r} (known: 1..{max(FEATURE_NAMES)})")
     _need(len(set(feats)) == len(feats), source, "features", "duplicate feature numbers")
     sig = data["feature_sigma"]
     _need(isinstance(sig, list) and len(sig) == len(feats), source, "feature_sigma", "expected one number per feature")
@@ -539,6 +540,9 @@ def tree_from_dict(data: Any, source: str | Path = "<model>") -> J48Tree:
         _need(_is_num(s) and s >= 0, source, f"feature_sigma[{i}]", f"expected a finite number >= 0, got {s!r}")
     names = data.get("feature_names", [str(f) for f in feats])
     _need(isinstance(names, list) and len(names) == len(feats), source, "feature_names", "expected one name per feature")
+    for i, (f, nm) in enumerate(zip(feats, names, strict=True)):
+        # A name that is neither the number nor that feature's name: the file was written for other features.
+        _need(nm in (str(f), FEATURE_NAMES[f]), source, f"feature_names[{i}]", f"{nm!r} is not feature {f} ({FEATURE_NAMES[f]!r})")
     nodes = data["nodes"]
     _need(isinstance(nodes, list) and len(nodes) > 0, source, "nodes", "expected a non-empty list")
     n = len(nodes)
