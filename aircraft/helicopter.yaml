@@ -3,7 +3,6 @@
 vehicle: helicopter
 physics_hz: 120
 body_radius_m: 0.45
-mass_kg: 1.5
 attitude_tau_s: 0.15              # closed-loop roll/pitch response
 tilt_max_rad: 0.35                # 20 deg: limits acceleration to g tan(20 deg) = 3.6 m/s^2
 tilt_rate_max_radps: 1.5

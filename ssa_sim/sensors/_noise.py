@@ -12,7 +12,9 @@ import math
 import numpy as np
 from scipy.signal import lfilter
 
-from ssa_sim.errors import ConfigError
+from ssa_sim.rates import delay_ticks, ticks_per
+
+__all__ = ["delay_ticks", "ticks_per_sample"]
 
 BLOCK_ROWS = 2048
 
@@ -84,24 +86,5 @@ class GaussMarkovBlock:
 
 
 def ticks_per_sample(rate_hz: float, physics_hz: float, field: str, source: str = "sensors") -> int:
-    """Physics ticks between two samples of a sensor; the rate must divide the physics rate."""
-    if rate_hz <= 0 or physics_hz <= 0:
-        raise ConfigError(source, field, f"rate must be positive (got {rate_hz} Hz at physics {physics_hz} Hz)")
-    ratio = physics_hz / rate_hz
-    n = round(ratio)
-    if n < 1 or abs(ratio - n) > 1e-9 * max(1.0, ratio):
-        raise ConfigError(
-            source, field, f"rate {rate_hz:g} Hz does not divide the physics rate {physics_hz:g} Hz"
-        )
-    return int(n)
-
-
-def delay_ticks(delay_s: float, physics_hz: float, field: str, source: str = "sensors") -> int:
-    """A latency as a whole number of physics ticks (it must be one)."""
-    ticks = delay_s * physics_hz
-    n = round(ticks)
-    if delay_s < 0 or abs(ticks - n) > 1e-6:
-        raise ConfigError(
-            source, field, f"latency {delay_s:g} s is not a whole number of ticks at {physics_hz:g} Hz"
-        )
-    return int(n)
+    """Physics ticks between two samples of a sensor (ssa_sim.rates.ticks_per)."""
+    return ticks_per(rate_hz, physics_hz, field, source)

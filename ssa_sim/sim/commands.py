@@ -64,33 +64,40 @@ def _run(args) -> int:
 def _bench(args) -> int:
     import statistics
 
+    from ssa_sim.sim.core import Simulation
     from ssa_sim.sim.experiment import load_experiment
-    from ssa_sim.sim.loop import Simulation
+    from ssa_sim.sim.observers import StageTimer
 
     ov = _overrides(args)
     if args.duration is None:
         ov.append("duration_s=60")
     ov.append("stop.on_complete=false")
     cfg = load_experiment(args.experiment, ov)
-    rtfs = []
+    rtfs, splits = [], []
     for i in range(max(1, args.repeats) + (1 if args.profile else 0)):
-        sim = Simulation(cfg)  # renderer and segmenter are cached: construction is cheap after the first
         if args.profile and i == 0:
             import cProfile
             import pstats
 
             prof = cProfile.Profile()
             prof.enable()
-            res = sim.run(progress=False)
+            res = Simulation(cfg).run()
             prof.disable()
             pstats.Stats(prof).sort_stats("tottime").print_stats(25)
             print(f"profiled run: {res.sim_time_s:.1f} s simulated in {res.wall_time_s:.2f} s wall (not counted)")
             continue
-        else:
-            res = sim.run(progress=False)
+        timer = StageTimer()
+        res = Simulation(cfg, timer=timer).run()  # renderer and segmenter are cached after the first
         rtf = res.sim_time_s / res.wall_time_s
         rtfs.append(rtf)
-        print(f"run {i + 1}: {res.sim_time_s:.1f} s simulated in {res.wall_time_s:.2f} s wall, rtf {rtf:.2f}, "
-              f"{res.camera_frames} camera frames")
+        splits.append(timer.seconds)
+        per_frame = {k: 1e3 * v / max(1, res.camera_frames) for k, v in timer.seconds.items()}
+        print(f"run {len(rtfs)}: {res.sim_time_s:.1f} s simulated in {res.wall_time_s:.2f} s wall, rtf {rtf:.2f}, "
+              f"{res.camera_frames} camera frames; ms per frame: "
+              + ", ".join(f"{k} {v:.3f}" for k, v in per_frame.items()))  # fmt: skip
+    k = rtfs.index(statistics.median(rtfs)) if len(rtfs) % 2 else 0
+    total = sum(splits[k].values())
+    print("split of the median run (share of the timed loop): "
+          + ", ".join(f"{name} {100 * sec / total:.1f} %" for name, sec in splits[k].items()))  # fmt: skip
     print(f"rtf {statistics.median(rtfs):.2f}")
     return 0

@@ -26,6 +26,7 @@ from ssa_sim.sensors import SensorsConfig
 from ssa_sim.sensors.infrared import SkyPreset
 from ssa_sim.sim.mission import MissionConfig, resolve_mission_data
 from ssa_sim.ssa.config import SsaConfig
+from ssa_sim.vision.registry import SegmenterConfig, check_segmenter
 
 PROJECT_ROOT = Path(__file__).resolve().parents[2]
 
@@ -75,10 +76,19 @@ class StartConfig(StrictModel):
 
 
 class VehicleConfig(StrictModel):
-    """Which vehicle (ssa_sim.vehicles.make_vehicle) and its parameter overrides."""
+    """Which vehicle (a kind of ssa_sim.vehicles.registry.VEHICLES) and its parameter overrides."""
 
-    kind: Literal["helicopter", "fixed_wing"]
+    kind: str
     params: dict[str, Any] | None = None
+
+    @field_validator("kind")
+    @classmethod
+    def _registered(cls, v: str) -> str:
+        from ssa_sim.vehicles.registry import VEHICLES
+
+        if v not in VEHICLES:
+            raise ValueError(f"unknown vehicle {v!r} (known: {', '.join(sorted(VEHICLES))})")
+        return v
 
 
 class StopConfig(StrictModel):
@@ -118,7 +128,8 @@ class ExperimentConfig(StrictModel):
     # SSA armed only after this much simulated time (the state estimate settles in the first seconds;
     # a real MAV would arm its avoidance after take-off). 0 = from the start.
     avoidance_after_s: float = Field(0.0, ge=0.0)
-    segmenter: str = "bf_tree"  # a vision segmenter name, or "ground_truth" (the renderer's sky mask)
+    # a segmenter of ssa_sim.vision.registry: `bf_tree`, `{name: bf_tree, backend: c}`, `ground_truth`
+    segmenter: SegmenterConfig = SegmenterConfig()
     sky: SkyPreset = "clear"  # the renderer's sky and the IR thermopiles' contrast
     # Seed of the sky's clouds; kept apart from `seed` so that runs over seeds share one scene (and one
     # cached renderer per process) while their sensor noise differs.
@@ -194,7 +205,7 @@ def _model_in(annotation: Any) -> type[BaseModel] | None:
 
 
 # Top-level keys that may be written as a plain string: `mission: simple`, `vehicle: helicopter`.
-_SHORTHANDS = {"mission": "preset", "vehicle": "kind"}
+_SHORTHANDS = {"mission": "preset", "vehicle": "kind", "segmenter": "name"}
 
 
 def apply_overrides(data: dict, overrides: Sequence[str]) -> dict:
@@ -229,8 +240,9 @@ def experiment_from_dict(data: dict, source: str | Path, overrides: Sequence[str
     if "mission" not in data:
         raise ConfigError(source, "mission", "required key is missing")
     data["mission"] = resolve_mission_data(data["mission"], source)
-    if isinstance(data.get("vehicle"), str):
-        data["vehicle"] = {"kind": data["vehicle"]}
+    for key, inner in _SHORTHANDS.items():
+        if key != "mission" and isinstance(data.get(key), str):
+            data[key] = {inner: data[key]}
     _sync_condition(data, source)
     _sync_sky(data, source)
     cfg = parse_model(ExperimentConfig, data, source)
@@ -243,16 +255,16 @@ def experiment_from_dict(data: dict, source: str | Path, overrides: Sequence[str
 def _check_parts(cfg: ExperimentConfig, source: str | Path) -> None:
     """Values parsed by other packages, checked at load so that a bad one names the experiment's field and
     a sweep fails before any run starts (not on the workers)."""
-    from ssa_sim.vehicles.params import DEFAULT_FILES, load_vehicle_params
-    from ssa_sim.vision.segmenter import ALIASES, MODEL_NAMES
+    from ssa_sim.ssa.avoidance import policy_class
+    from ssa_sim.vehicles.params import load_vehicle_params
+    from ssa_sim.vehicles.registry import VEHICLES
 
-    known = ("ground_truth", *MODEL_NAMES, *ALIASES)
-    if cfg.segmenter not in known:
-        raise ConfigError(source, "segmenter", f"unknown segmenter {cfg.segmenter!r} (one of {', '.join(known)})")
+    check_segmenter(cfg.segmenter, source)
+    policy_class(cfg.ssa.policy, cfg.vehicle.kind, source)  # fit to the vehicle is checked when it is built
     if cfg.vehicle.params:
         kind = cfg.vehicle.kind
         try:
-            load_vehicle_params(DEFAULT_FILES[kind], overrides=cfg.vehicle.params, kind=kind)
+            load_vehicle_params(VEHICLES[kind].default_file, overrides=cfg.vehicle.params, kind=kind)
         except ConfigError as exc:
             field = f"vehicle.params.{exc.field}" if exc.field else "vehicle.params"
             raise ConfigError(source, field, exc.message) from None

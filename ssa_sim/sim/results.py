@@ -29,19 +29,11 @@ def _f(v: float) -> float | None:
     return None if not math.isfinite(v) else round(v, 6)
 
 
-def build_summary(
-    cfg: ExperimentConfig,
-    rec: Recorder,
-    *,
-    sim_time_s: float,
-    wall_time_s: float,
-    waypoints_reached: int,
-    waypoints_total: int,
-    completed: bool,
-    stop_reason: str,
-    camera_frames: int,
-) -> dict:
-    """The summary of a run (what summary.json holds). Heights are true heights over the whole run."""
+def build_summary(cfg: ExperimentConfig, res) -> dict:
+    """The summary of a run (what summary.json holds) from its RunResult (ssa_sim.sim.core). Heights are
+    true heights over the whole run; the policy adds its own keys (e.g. the fixed wing's crash explanation)."""
+    rec: Recorder = res.recorder
+    sim_time_s, wall_time_s = res.sim_time_s, res.wall_time_s
     traj = rec.trajectory()
     z = traj["z_m"]
     crashes = rec.events_of("crash")
@@ -57,7 +49,8 @@ def build_summary(
         "mission": cfg.mission.preset or "inline",
         "world": cfg.world,
         "sky": cfg.sky,
-        "segmenter": cfg.segmenter,
+        "segmenter": cfg.segmenter.name,
+        "policy": cfg.ssa.policy or "default",
         "avoidance": cfg.avoidance,
         "crashes": len(crashes),
         "crash_obstacles": [e[5] for e in crashes],
@@ -73,23 +66,17 @@ def build_summary(
         "sim_time_s": _f(sim_time_s),
         "wall_time_s": round(float(wall_time_s), 3),
         "rtf": round(sim_time_s / wall_time_s, 3) if wall_time_s > 0 else None,
-        "waypoints_reached": int(waypoints_reached),
-        "waypoints_total": int(waypoints_total),
-        "completed": bool(completed),
-        "stop_reason": stop_reason,
-        "camera_frames": int(camera_frames),
+        "waypoints_reached": int(res.waypoints_reached),
+        "waypoints_total": int(res.waypoints_total),
+        "completed": bool(res.completed),
+        "stop_reason": res.stop_reason,
+        "camera_frames": int(res.camera_frames),
         "climbs": rec.count("climb_start"),
         "climbing_time_s": _f(float(np.nansum(climbing)) * dt_log),
         "uncertainty_refusals": rec.count("uncertainty_refusal"),
         "attitude_refusals": rec.count("attitude_refusal"),
         "theta_r_exceeds_max": rec.count("theta_r_exceeds_max"),
-        # fixed wing (definition in ssa_sim/sim/loop.py): crashes with the theta_r flag raised in the last
-        # ssa.fixed_wing.explain_window_s, and those whose obstacle top was truly steeper than theta_max
-        # already at the first SSA trigger in that window; None for the helicopter
-        "crashes_explained_by_theta_r": rec.count("crash_explained") if cfg.vehicle.kind == "fixed_wing" else None,
-        "crashes_explained_geometric": (
-            rec.count("crash_explained_geometric") if cfg.vehicle.kind == "fixed_wing" else None
-        ),
+        **res.policy_summary,
         "trajectory_rows": len(t),
     }
 

@@ -11,8 +11,9 @@ import logging
 from pathlib import Path
 
 from ssa_sim.atomic import atomic_dir
+from ssa_sim.sim.core import Simulation
 from ssa_sim.sim.experiment import ExperimentConfig
-from ssa_sim.sim.loop import Simulation
+from ssa_sim.sim.observers import ProgressBar, VideoObserver
 from ssa_sim.sim.results import build_summary, write_run_files
 
 log = logging.getLogger(__name__)
@@ -21,32 +22,25 @@ log = logging.getLogger(__name__)
 def run_experiment(cfg: ExperimentConfig, out_dir: Path, *, video: bool = False, progress: bool = True) -> dict:
     """Simulate `cfg`, write `out_dir` (config.yaml, trajectory.csv, events.csv, summary.json, plots,
     onboard.mp4 with video) in one rename, and return the summary."""
-    out_dir = Path(out_dir)
-    with atomic_dir(out_dir) as tmp:
-        sink = None
+    with atomic_dir(Path(out_dir)) as tmp:
+        observers, sink = [], None
+        if progress:
+            observers.append(ProgressBar(cfg.duration_s, cfg.name))
         if video:
             from ssa_sim.sim.video import OnboardVideo
 
             sink = OnboardVideo(tmp / "onboard.mp4", cfg.rates.camera_hz, cfg.ssa.tau_b_px, every=cfg.output.video_every)
-        sim = Simulation(cfg, camera_sink=sink)
+            observers.append(VideoObserver(sink))
+        sim = Simulation(cfg, observers=observers)
         try:
-            res = sim.run(progress=progress)
+            res = sim.run()
         finally:
+            for o in observers:
+                o.close()
             if sink is not None:
                 sink.close()
-        summary = build_summary(
-            cfg,
-            res.recorder,
-            sim_time_s=res.sim_time_s,
-            wall_time_s=res.wall_time_s,
-            waypoints_reached=res.waypoints_reached,
-            waypoints_total=res.waypoints_total,
-            completed=res.completed,
-            stop_reason=res.stop_reason,
-            camera_frames=res.camera_frames,
-        )
-        threshold = cfg.ssa.fixed_wing.threshold_counts if sim.is_fixed_wing else None
+        summary = build_summary(cfg, res)
         write_run_files(tmp, cfg, res.recorder, summary, footprints=sim.world.footprints(),
-                        signal_threshold=threshold)  # fmt: skip
+                        signal_threshold=res.signal_threshold)  # fmt: skip
     log.info("%s: %s", cfg.name, json.dumps({k: summary[k] for k in ("crashes", "height_mean_m", "rtf")}))
     return summary

@@ -11,7 +11,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from ssa_sim.sim.loop import CameraTick
+from ssa_sim.sim.observers import CameraFrame as CameraTick
 
 
 def _bgr(rgb: np.ndarray) -> np.ndarray:

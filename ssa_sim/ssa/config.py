@@ -75,7 +75,7 @@ class FixedWingConfig(StrictModel):
     # alpha low-passed with this time constant (s); 0 = unfiltered.
     alpha_filter_tau_s: float = Field(2.0, ge=0.0)
     # A crash counts as explained by theta_r > theta_max when the flag was raised at some camera frame in
-    # the last explain_window_s before it (and after the previous respawn): see ssa_sim/sim/loop.py...
+    # the last explain_window_s before it (and after the previous respawn): see ssa_sim/ssa/raise_waypoint.py...
     explain_window_s: float = Field(10.0, gt=0.0)
     # ... but not in the last explain_min_lead_s: at the impact (6 m at 12 m/s) any wall ahead fills the
     # view and looks too steep; a flag raised only then explains nothing about the approach.
@@ -99,8 +99,11 @@ class FixedWingConfig(StrictModel):
 
 
 class SsaConfig(StrictModel):
-    """Perception (bins, filter, thresholds) and the rotorcraft / fixed-wing policies."""
+    """Perception (bins, filter, thresholds) and the avoidance policy's settings."""
 
+    # An avoidance policy of ssa_sim.ssa.avoidance.POLICIES (ascend, raise_waypoint, ...); None = the
+    # vehicle's default (its VehicleSpec.default_policy).
+    policy: str | None = None
     n_bins: int = Field(10, ge=1, le=1000)
     # earth: bins orthogonal to the projected horizon (relative yaw in a plane parallel to the ground);
     # body: vertical image columns above the horizon (relative yaw in the body frame).

@@ -42,12 +42,11 @@ UNCERTAIN = "uncertain"  # above threshold, but too uncertain
 
 @dataclass(frozen=True)
 class Decision:
-    """ascend: command a climb. slow_down: fly at the slow speed. reason: one of the constants above.
+    """ascend: command a climb (at the slow speed). reason: one of the constants above.
     refused_uncertain: a detection was dropped for its uncertainty. gated: dropped by the no-state
     attitude gate. uncertain_fraction, uncertainty_sum: copied from the detection, for the log."""
 
     ascend: bool
-    slow_down: bool
     reason: str
     refused_uncertain: bool = False
     gated: bool = False
@@ -86,20 +85,20 @@ class RotorcraftPolicy:
         if not above and f < 1.0 and climbing:  # hysteresis while climbing
             above = detection.s_b_max > f * cfg.tau_b_px  # the centre rule only: S_all is "much in view"
         if not above:
-            decision = Decision(False, False, CLEAR, **info)
+            decision = Decision(False, CLEAR, **info)
         elif not cfg.use_state and (
             abs(est_roll_rad) > cfg.no_state_gate_rad or abs(est_pitch_rad) > cfg.no_state_gate_rad
         ):
-            decision = Decision(False, False, ATTITUDE_GATE, gated=True, **info)
+            decision = Decision(False, ATTITUDE_GATE, gated=True, **info)
         elif (
             cfg.uncertainty_limit is not None
             and detection.uncertain_fraction > cfg.uncertainty_limit
             and not (climbing and cfg.uncertainty_starts_only)
         ):
-            decision = Decision(False, False, UNCERTAIN, refused_uncertain=True, **info)
+            decision = Decision(False, UNCERTAIN, refused_uncertain=True, **info)
         else:
             reason = S_ALL if detection.above_all else CENTRE_BIN
-            decision = Decision(True, True, reason, **info)
+            decision = Decision(True, reason, **info)
         if decision.reason != self._last_reason:
             if decision.refused_uncertain:
                 log.info(

@@ -13,7 +13,8 @@ from pathlib import Path
 import numpy as np
 
 from ssa_sim.frames import forward_enu
-from ssa_sim.vehicles.easystar_model import AircraftModel, load_aircraft_model
+from ssa_sim.rates import steps_in
+from ssa_sim.vehicles.easystar_model import RHO_SEA_LEVEL, AircraftModel, load_aircraft_model
 from ssa_sim.vehicles.fw_autopilot import FixedWingAutopilot
 from ssa_sim.vehicles.jsbsim_fdm import JsbsimFdm
 from ssa_sim.vehicles.params import FixedWingParams, aircraft_xml_path
@@ -26,14 +27,6 @@ log = logging.getLogger(__name__)
 def _lag_coeff(dt: float, tau: float) -> float:
     """Exact discrete first-order lag: y += a (u - y)."""
     return 1.0 if tau <= 0.0 else 1.0 - math.exp(-dt / tau)
-
-
-def ticks_for(dt_s: float, physics_hz: float) -> int:
-    """Number of physics steps in dt_s; ValueError unless dt_s is a whole multiple of 1/physics_hz."""
-    n = round(dt_s * physics_hz)
-    if n < 1 or abs(n - dt_s * physics_hz) > 1e-6:
-        raise ValueError(f"dt {dt_s!r} s is not a whole multiple of the physics step 1/{physics_hz:g} s")
-    return int(n)
 
 
 class FixedWing:
@@ -87,7 +80,7 @@ class FixedWing:
 
     def step(self, cmd: NavCommand, nav, dt_s: float) -> VehicleState:
         """Autopilot on `nav`, then dt_s of physics. Returns (and stores) the new true state."""
-        n = ticks_for(dt_s, self.physics_hz) if dt_s != self.dt_physics_s else 1
+        n = steps_in(dt_s, self.physics_hz) if dt_s != self.dt_physics_s else 1
         pitch_c, yaw_c, motor_c = self.autopilot.compute(cmd, nav, dt_s)
         act = self._act
         a_s, a_m = self._a_servo, self._a_motor
@@ -116,10 +109,22 @@ class FixedWing:
         new.time_s = s.time_s  # time goes on: reset() restarts the tick count from here
         return self.reset(new)
 
+    def initial_state(self, position_enu: np.ndarray, yaw_rad: float, speed_mps: float) -> VehicleState:
+        """Trimmed level flight at `speed_mps` (rather than alpha = 0, which would sink and settle)."""
+        return self.trimmed_state(position_enu, float(yaw_rad), float(speed_mps))
+
+    @property
+    def climb_rate_max_mps(self) -> float:
+        return float(self.params.autopilot.altitude.climb_max_mps)
+
+    @property
+    def min_speed_mps(self) -> float:  # the stall protection's floor
+        return float(self.params.autopilot.stall.v_min_mps)
+
     def theta_max_rad(self, alpha_rad: float) -> float:
         """Pitch the aircraft can hold in a steady full-throttle climb at `alpha_rad`, capped by the
         autopilot's pitch limit (the avoidance logic cannot get more than the autopilot will command)."""
-        rho = 1.225 * math.exp(-self.params.origin.alt_msl_m / 8500.0)
+        rho = RHO_SEA_LEVEL * math.exp(-self.params.origin.alt_msl_m / 8500.0)
         return min(
             self.model.theta_max_rad(float(alpha_rad), rho), self.params.autopilot.altitude.pitch_max_rad
         )
@@ -143,7 +148,7 @@ class FixedWing:
     def _alpha_for(self, v: float) -> float:
         """Angle of attack of level flight at v (lift = weight, thrust's share ignored)."""
         m = self.model
-        cl_needed = 2.0 * m.weight_n / (1.225 * v * v * m.wing_area_m2)
+        cl_needed = 2.0 * m.weight_n / (RHO_SEA_LEVEL * v * v * m.wing_area_m2)
         a = m.cl_alpha.x[: int(np.argmax(m.cl_alpha.y)) + 1]
         c = m.cl_alpha.y[: len(a)]
         return float(np.interp(cl_needed, c, a))

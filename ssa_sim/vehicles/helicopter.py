@@ -23,10 +23,14 @@ import math
 import numpy as np
 
 from ssa_sim.errors import DivergedError
-from ssa_sim.frames import G0, body_rates_from_euler_rates, rot_enu_from_body, wrap_pi
-from ssa_sim.vehicles.fixed_wing import ticks_for
+from ssa_sim.frames import G0, body_rates_from_euler_rates, forward_enu, rot_enu_from_body, wrap_pi
+from ssa_sim.rates import steps_in
 from ssa_sim.vehicles.params import HelicopterParams
 from ssa_sim.vehicles.state import NavCommand, VehicleState
+
+
+_MIN_THRUST_UP = 0.2  # thrust-axis up component floor: no infinite thrust when tilted near 90 deg
+_MAX_THRUST_G = 2.5  # thrust limit per unit mass, in g
 
 
 def _clip(v: float, lo: float, hi: float) -> float:
@@ -47,9 +51,6 @@ class Helicopter:
         self._state: VehicleState | None = None
         self._t0 = 0.0
         self._ticks = 0
-        # Last guidance values, for logs and tests.
-        self.speed_cmd_mps = 0.0
-        self.climb_rate_cmd_mps = 0.0
 
     @property
     def state(self) -> VehicleState:
@@ -78,13 +79,29 @@ class Helicopter:
         self._state = s
         return s
 
+    def initial_state(self, position_enu: np.ndarray, yaw_rad: float, speed_mps: float) -> VehicleState:
+        """Flying level at `speed_mps` along the heading."""
+        return VehicleState(
+            time_s=0.0,
+            position_enu_m=np.asarray(position_enu, dtype=float).copy(),
+            velocity_enu_mps=float(speed_mps) * forward_enu(yaw_rad),
+            yaw_rad=float(yaw_rad),
+            airspeed_mps=float(speed_mps),
+        )
+
+    @property
+    def climb_rate_max_mps(self) -> float:
+        return float(self.params.climb_max_mps)
+
+    min_speed_mps = 0.0  # it hovers
+
     def theta_max_rad(self, alpha_rad: float) -> float:  # noqa: ARG002 - same signature as the fixed wing
         """A rotorcraft can climb vertically: any obstacle can be climbed over."""
         return math.pi / 2
 
     # ---- stepping ------------------------------------------------------------------------------
     def step(self, cmd: NavCommand, nav, dt_s: float) -> VehicleState:
-        n = ticks_for(dt_s, self.physics_hz) if dt_s != self.dt_physics_s else 1
+        n = steps_in(dt_s, self.physics_hz) if dt_s != self.dt_physics_s else 1
         a_c, climb_c, yaw_rate_c = self._guidance(cmd, nav)
         self._state = self.state.copy()  # every step returns a new state object, as the fixed wing does
         nav_yaw = float(nav.yaw_rad)
@@ -108,7 +125,6 @@ class Helicopter:
         yaw_rate_c = _clip(p.k_yaw_per_s * yaw_err, -p.yaw_rate_max_radps, p.yaw_rate_max_radps)
         gate = _clip(1.0 - abs(yaw_err) / p.yaw_gate_rad, 0.0, 1.0)  # yaw first, then advance
         speed = min(float(cmd.speed_mps), p.k_position_per_s * dist) * gate
-        self.speed_cmd_mps = speed
         ux, uy = (dx / dist, dy / dist) if dist > 1e-6 else (0.0, 0.0)
         vx, vy = float(vel[0]), float(vel[1])
         a_lim = G0 * math.tan(p.tilt_max_rad)
@@ -122,7 +138,6 @@ class Helicopter:
         else:
             climb = p.k_height_per_s * (float(tgt[2]) - float(pos[2]))
         climb_c = _clip(climb, -p.descent_max_mps, p.climb_max_mps)
-        self.climb_rate_cmd_mps = climb_c
         az = _clip(
             p.k_climb_per_s * (climb_c - float(vel[2])), -p.vertical_accel_max_mps2, p.vertical_accel_max_mps2
         )
@@ -157,7 +172,7 @@ class Helicopter:
         drag = -p.drag_per_s * v
         # Thrust per unit mass along -body z, so that the vertical acceleration is the commanded one.
         up = -r_wb[2, 2]  # ENU z component of the thrust direction (-body z)
-        thrust = _clip((G0 + az_c - drag[2]) / max(up, 0.2), 0.0, 2.5 * G0)
+        thrust = _clip((G0 + az_c - drag[2]) / max(up, _MIN_THRUST_UP), 0.0, _MAX_THRUST_G * G0)
         acc = -thrust * r_wb[:, 2] + drag
         acc[2] -= G0
         v_new = v + acc * dt

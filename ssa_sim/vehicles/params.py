@@ -19,10 +19,6 @@ from ssa_sim.errors import ConfigError
 
 # Repository root / aircraft: where the shipped parameter files live.
 AIRCRAFT_DIR = Path(__file__).resolve().parents[2] / "aircraft"
-DEFAULT_FILES = {
-    "fixed_wing": AIRCRAFT_DIR / "easystar" / "params.yaml",
-    "helicopter": AIRCRAFT_DIR / "helicopter.yaml",
-}
 
 Pos = Field(gt=0.0)
 NonNeg = Field(ge=0.0)
@@ -147,6 +143,13 @@ class _FixedWingFields(FixedWingParams):
         return self
 
 
+def check_fixed_wing_fields(data: dict, source) -> None:
+    """Cross-field checks before the full parse, so that the error names the field, not "(top level)"."""
+    bad = parse_model(_FixedWingFields, data, source).inconsistency()
+    if bad is not None:
+        raise ConfigError(source, bad[0], bad[1])
+
+
 # ---- helicopter ----------------------------------------------------------------------------------
 class HelicopterParams(StrictModel):
     """Kinematic rotorcraft: first-order attitude, acceleration by tilting the thrust vector."""
@@ -154,7 +157,6 @@ class HelicopterParams(StrictModel):
     vehicle: Literal["helicopter"] = "helicopter"
     physics_hz: float = Field(120.0, gt=0.0, le=2000.0)
     body_radius_m: float = Field(0.45, gt=0.0)
-    mass_kg: float = Field(1.5, gt=0.0)  # only scales forces; the motion is per unit mass
     attitude_tau_s: float = Field(0.15, gt=0.0)  # roll/pitch follow their command with this lag
     tilt_max_rad: float = Field(0.35, gt=0.0, lt=1.4)  # 20 deg
     tilt_rate_max_radps: float = Field(1.5, gt=0.0)
@@ -173,7 +175,6 @@ class HelicopterParams(StrictModel):
 
 
 VehicleParams = FixedWingParams | HelicopterParams
-PARAM_MODELS: dict[str, type[StrictModel]] = {"fixed_wing": FixedWingParams, "helicopter": HelicopterParams}
 
 
 def deep_merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
@@ -185,11 +186,6 @@ def deep_merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
         else:
             out[k] = copy.deepcopy(v)
     return out
-
-
-def unknown_vehicle(kind: object, source: str | Path | None, field: str | None = "vehicle") -> ConfigError:
-    known = ", ".join(sorted(PARAM_MODELS))
-    return ConfigError(source, field, f"unknown vehicle {kind!r} (known: {known})")
 
 
 def load_vehicle_params(
@@ -211,14 +207,12 @@ def load_vehicle_params(
     file_kind = data.get("vehicle", kind)
     if kind is not None and file_kind != kind:
         raise ConfigError(source, "vehicle", f"file describes {file_kind!r}, expected {kind!r}")
-    if file_kind not in PARAM_MODELS:
-        raise unknown_vehicle(file_kind, source)
-    if file_kind == "fixed_wing":
-        # Cross-field checks first, so that the error names the field rather than "(top level)".
-        bad = parse_model(_FixedWingFields, data, source).inconsistency()
-        if bad is not None:
-            raise ConfigError(source, bad[0], bad[1])
-    params = parse_model(PARAM_MODELS[file_kind], data, source)
+    from ssa_sim.vehicles.registry import vehicle_spec  # the registry imports the models above
+
+    spec = vehicle_spec(file_kind, source, "vehicle")
+    if spec.field_check is not None:
+        spec.field_check(data, source)
+    params = parse_model(spec.params_model, data, source)
     return params  # type: ignore[return-value]
 
 

@@ -1,12 +1,21 @@
-"""String-keyed vehicle registry: make_vehicle('fixed_wing' | 'helicopter', params=None, seed=0).
+"""The vehicle registry: kind -> VehicleSpec (factory, params model, default file, default avoidance).
+
+    make_vehicle("helicopter", params=None, seed=0)
+
+`VEHICLES` is the one place a vehicle kind is spelled: the experiment schema, the CLI choices and the
+parameter files are checked against it. A new airframe is one `register_vehicle(VehicleSpec(...))`,
+from a user's script too (tests/vehicles/test_vehicle_contract.py runs the contract over every entry).
 
 Every vehicle has the same life cycle and attributes:
+    initial_state(position_enu, yaw_rad, speed_mps) -> VehicleState   # the start the vehicle flies from
     reset(initial: VehicleState) -> VehicleState
     step(cmd: NavCommand, nav, dt_s) -> VehicleState   # nav: the state the autopilot believes
     state                                               # the true VehicleState
     teleport(position_enu) -> VehicleState              # back in the air after a crash
     theta_max_rad(alpha_rad) -> float                   # pitch the vehicle can hold climbing
-    physics_hz, body_radius_m, kind
+    climb_rate_max_mps                                  # the autopilot's climb-rate limit
+    min_speed_mps                                       # slowest it can fly (0: it hovers)
+    physics_hz, body_radius_m, kind, params
 `nav` is any object with position_enu_m, velocity_enu_mps, roll_rad, pitch_rad, yaw_rad and
 body_rates_radps (the estimator's output, or a VehicleState).
 """
@@ -14,19 +23,15 @@ body_rates_radps (the estimator's output, or a VehicleState).
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Protocol
 
 import numpy as np
 
-from ssa_sim.vehicles.params import (
-    DEFAULT_FILES,
-    PARAM_MODELS,
-    FixedWingParams,
-    HelicopterParams,
-    load_vehicle_params,
-    unknown_vehicle,
-)
+from ssa_sim.config import StrictModel
+from ssa_sim.errors import ConfigError
+from ssa_sim.vehicles.params import AIRCRAFT_DIR, FixedWingParams, HelicopterParams, check_fixed_wing_fields
 from ssa_sim.vehicles.state import NavCommand, VehicleState
 
 
@@ -34,9 +39,18 @@ class Vehicle(Protocol):
     kind: str
     physics_hz: float
     body_radius_m: float
+    params: Any
 
     @property
     def state(self) -> VehicleState: ...
+
+    @property
+    def climb_rate_max_mps(self) -> float: ...
+
+    @property
+    def min_speed_mps(self) -> float: ...
+
+    def initial_state(self, position_enu: np.ndarray, yaw_rad: float, speed_mps: float) -> VehicleState: ...
 
     def reset(self, initial: VehicleState) -> VehicleState: ...
 
@@ -45,6 +59,22 @@ class Vehicle(Protocol):
     def teleport(self, position_enu: np.ndarray) -> VehicleState: ...
 
     def theta_max_rad(self, alpha_rad: float) -> float: ...
+
+
+@dataclass(frozen=True)
+class VehicleSpec:
+    """One registered vehicle kind.
+
+    factory(params, params_file, seed) builds it; params_model parses its parameter file; default_policy
+    is the avoidance policy (ssa_sim.ssa.policies) it flies when the experiment names none; field_check,
+    if given, runs cross-field checks on the raw file data first (so an error names the field)."""
+
+    kind: str
+    factory: Callable[[Any, Path, int], Vehicle]
+    params_model: type[StrictModel]
+    default_file: Path
+    default_policy: str
+    field_check: Callable[[dict, Any], None] | None = None
 
 
 def _fixed_wing(params: FixedWingParams, params_file: Path, seed: int) -> Vehicle:
@@ -59,40 +89,56 @@ def _helicopter(params: HelicopterParams, params_file: Path, seed: int) -> Vehic
     return Helicopter(params, seed)
 
 
-VEHICLES: dict[str, Callable[[Any, Path, int], Vehicle]] = {
-    "fixed_wing": _fixed_wing,
-    "helicopter": _helicopter,
-}
+VEHICLES: dict[str, VehicleSpec] = {}
 
 
-def make_vehicle(
-    kind: str,
-    params: str | Path | dict[str, Any] | FixedWingParams | HelicopterParams | None = None,
-    seed: int = 0,
-) -> Vehicle:
+def register_vehicle(spec: VehicleSpec) -> VehicleSpec:
+    """Add (or replace) a vehicle kind."""
+    VEHICLES[spec.kind] = spec
+    return spec
+
+
+register_vehicle(VehicleSpec("helicopter", _helicopter, HelicopterParams, AIRCRAFT_DIR / "helicopter.yaml", "ascend"))
+register_vehicle(
+    VehicleSpec("fixed_wing", _fixed_wing, FixedWingParams, AIRCRAFT_DIR / "easystar" / "params.yaml",
+                "raise_waypoint", check_fixed_wing_fields)
+)  # fmt: skip
+
+
+def vehicle_spec(kind: object, source: Any = None, field: str | None = "vehicle.kind") -> VehicleSpec:
+    """The spec of `kind`; ConfigError naming the known kinds otherwise."""
+    spec = VEHICLES.get(kind) if isinstance(kind, str) else None
+    if spec is None:
+        raise ConfigError(source, field, f"unknown vehicle {kind!r} (known: {', '.join(sorted(VEHICLES))})")
+    return spec
+
+
+def make_vehicle(kind: str, params: str | Path | dict[str, Any] | StrictModel | None = None, seed: int = 0) -> Vehicle:
     """Build a vehicle.
 
-    params: None (the shipped file aircraft/easystar/params.yaml or aircraft/helicopter.yaml), a path
-    to a parameter file, a dict of overrides merged onto the shipped file, or a parsed params model.
-    Unknown kinds and bad files raise ConfigError naming the file and field.
+    params: None (the kind's shipped file), a path to a parameter file, a dict of overrides merged onto
+    the shipped file, or a parsed params model. Unknown kinds and bad files raise ConfigError naming the
+    file and field.
     """
-    if kind not in VEHICLES:
-        raise unknown_vehicle(kind, None, "vehicle.kind")
-    default = DEFAULT_FILES[kind]
+    from ssa_sim.vehicles.params import load_vehicle_params
+
+    spec = vehicle_spec(kind)
     if params is None or isinstance(params, dict):
-        p_file = default
-        parsed = load_vehicle_params(default, overrides=params or None, kind=kind)
+        p_file = spec.default_file
+        parsed = load_vehicle_params(p_file, overrides=params or None, kind=kind)
     elif isinstance(params, (str, Path)):
         p_file = Path(params)
         parsed = load_vehicle_params(p_file, kind=kind)
-    elif isinstance(params, PARAM_MODELS[kind]):
-        p_file, parsed = default, params
+    elif isinstance(params, spec.params_model):
+        p_file, parsed = spec.default_file, params
     else:
-        raise TypeError(f"params for {kind!r} must be None, a path, a dict or {PARAM_MODELS[kind].__name__}")
-    return VEHICLES[kind](parsed, p_file, int(seed))
+        raise TypeError(f"params for {kind!r} must be None, a path, a dict or {spec.params_model.__name__}")
+    return spec.factory(parsed, p_file, int(seed))
 
 
 def vehicle_from_file(path: str | Path, seed: int = 0) -> Vehicle:
     """Build the vehicle a parameter file describes (its `vehicle:` key)."""
+    from ssa_sim.vehicles.params import load_vehicle_params
+
     parsed = load_vehicle_params(path)
-    return VEHICLES[parsed.vehicle](parsed, Path(path), int(seed))
+    return VEHICLES[parsed.vehicle].factory(parsed, Path(path), int(seed))

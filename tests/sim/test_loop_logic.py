@@ -8,12 +8,11 @@ import numpy as np
 import pytest
 import yaml
 
-import ssa_sim.render as render_pkg
-import ssa_sim.vehicles as vehicles_pkg
 from ssa_sim.errors import ConfigError
 from ssa_sim.frames import forward_enu
+from ssa_sim.rates import ticks_per
 from ssa_sim.sim.experiment import experiment_from_dict
-from ssa_sim.sim.loop import Simulation, ticks_per
+from ssa_sim.sim.parts import cached_world
 from ssa_sim.vehicles.state import VehicleState
 
 
@@ -25,6 +24,13 @@ class StandInVehicle:
 
     def __init__(self, *a, **k):
         self.state = VehicleState()
+
+    climb_rate_max_mps = 2.5
+    min_speed_mps = 0.0
+
+    def initial_state(self, position_enu, yaw_rad, speed_mps):
+        return VehicleState(position_enu_m=np.asarray(position_enu, float).copy(),
+                            velocity_enu_mps=speed_mps * forward_enu(yaw_rad), yaw_rad=yaw_rad, airspeed_mps=speed_mps)
 
     def reset(self, s):
         self.state = s.copy()
@@ -69,11 +75,15 @@ class StandInRenderer:
         return StandInFrame(np.zeros((h, w, 3), np.uint8), sky, np.full((h, w), np.inf))
 
 
+def Simulation(cfg):  # noqa: N802 - the loop with the stand-ins passed in as its parts
+    from ssa_sim.sim.core import Simulation as Core
+
+    return Core(cfg, vehicle=StandInVehicle(),
+                renderer=StandInRenderer(cached_world(cfg.world_path()), cfg.camera.model(), cfg.sky))
+
+
 @pytest.fixture
-def make_cfg(tmp_path, monkeypatch):
-    monkeypatch.setattr(vehicles_pkg, "make_vehicle", lambda kind, params=None, seed=0: StandInVehicle(), raising=False)
-    monkeypatch.setattr(render_pkg, "get_renderer", lambda world, cam, sky, seed=0: StandInRenderer(world, cam, sky),
-                        raising=False)
+def make_cfg(tmp_path):
     world = tmp_path / "wall.yaml"
     world.write_text(yaml.safe_dump({"name": "wall", "boxes": [
         {"name": "wall", "x": 150, "y": 0, "w": 10, "d": 60, "height": 25}]}))

@@ -9,6 +9,7 @@ import yaml
 
 from ssa_sim.sim.experiment import experiment_from_dict, load_experiment
 from ssa_sim.sim.recorder import TRAJECTORY_COLUMNS, Recorder
+from ssa_sim.sim.core import RunResult
 from ssa_sim.sim.results import build_summary, summaries_equal_ignoring_timing, write_run_files
 
 
@@ -40,8 +41,9 @@ def fake_recorder(n=50):
 
 
 def summary_of(cfg, rec, wall=1.0):
-    return build_summary(cfg, rec, sim_time_s=5.0, wall_time_s=wall, waypoints_reached=1, waypoints_total=2,
-                         completed=False, stop_reason="time_limit", camera_frames=150)
+    res = RunResult(rec, sim_time_s=5.0, wall_time_s=wall, waypoints_reached=1, waypoints_total=2, completed=False,
+                    stop_reason="time_limit", camera_frames=150, policy_summary={}, signal_threshold=None)
+    return build_summary(cfg, res)
 
 
 def test_summary_values(cfg):

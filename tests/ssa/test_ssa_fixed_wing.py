@@ -199,6 +199,16 @@ class _StandInPlane:
     def theta_max_rad(self, alpha_rad):
         return self._theta_max
 
+    climb_rate_max_mps = 2.5
+    min_speed_mps = 8.0
+
+    def initial_state(self, position_enu, yaw_rad, speed_mps):
+        from ssa_sim.frames import forward_enu
+        from ssa_sim.vehicles.state import VehicleState
+
+        return VehicleState(position_enu_m=np.asarray(position_enu, float).copy(),
+                            velocity_enu_mps=speed_mps * forward_enu(yaw_rad), yaw_rad=yaw_rad, airspeed_mps=speed_mps)
+
     def reset(self, s):
         self.state = s.copy()
 
@@ -234,22 +244,19 @@ class _StandInRenderer:
     "theta_max_deg, min_lead_s, explained, geometric", [(3.0, 0.5, True, True), (60.0, 0.5, False, False),
                                                         (3.0, 9.0, False, True)]
 )  # fmt: skip
-def test_crash_explained_by_theta_r(tmp_path, monkeypatch, theta_max_deg, min_lead_s, explained, geometric):
+def test_crash_explained_by_theta_r(tmp_path, theta_max_deg, min_lead_s, explained, geometric):
     """A wall 25 m high at x = 150, the plane level at 10 m without avoidance: seen from 60 m ahead at a
     true relative pitch of atan(15 / ~55) ~ 15 deg and at ~26 deg above the level horizon (row 20).
     theta_max 3 deg: flagged and explained both ways; 60 deg: neither. A flag raised only in the last
     explain_min_lead_s (here 9 s: the wall is in view ~5 s before the impact) does not explain it."""
     import yaml
 
-    import ssa_sim.render as render_pkg
-    import ssa_sim.vehicles as vehicles_pkg
+    from ssa_sim.sim.core import Simulation
     from ssa_sim.sim.experiment import experiment_from_dict
-    from ssa_sim.sim.loop import Simulation
+    from ssa_sim.sim.parts import cached_world
     from ssa_sim.sim.results import build_summary
 
     plane = _StandInPlane(math.radians(theta_max_deg))
-    monkeypatch.setattr(vehicles_pkg, "make_vehicle", lambda kind, params=None, seed=0: plane, raising=False)
-    monkeypatch.setattr(render_pkg, "get_renderer", _StandInRenderer, raising=False)
     world = tmp_path / "wall.yaml"
     world.write_text(yaml.safe_dump({"name": "wall", "boxes": [
         {"name": "wall", "x": 150, "y": 0, "w": 10, "d": 60, "height": 25}]}))  # fmt: skip
@@ -260,17 +267,15 @@ def test_crash_explained_by_theta_r(tmp_path, monkeypatch, theta_max_deg, min_le
         "ssa": {"fixed_wing": {"explain_min_lead_s": min_lead_s}},
         "mission": {"waypoints": [{"x_m": 0, "y_m": 0, "height_m": 10}, {"x_m": 300, "y_m": 0}]},
     }, "test")  # fmt: skip
-    res = Simulation(cfg).run()
+    renderer = _StandInRenderer(cached_world(cfg.world_path()), cfg.camera.model(), cfg.sky)
+    res = Simulation(cfg, vehicle=plane, renderer=renderer).run()
     rec = res.recorder
     (crash,) = rec.events_of("crash")
     assert crash[5].startswith(f"wall (theta_r>theta_max {'yes' if explained else 'no'}")
     assert "first trigger" in crash[5] and "true theta_r" in crash[5]
     assert rec.count("crash_explained") == int(explained)
     assert rec.count("crash_explained_geometric") == int(geometric)
-    summary = build_summary(cfg, rec, sim_time_s=res.sim_time_s, wall_time_s=res.wall_time_s,
-                            waypoints_reached=res.waypoints_reached, waypoints_total=res.waypoints_total,
-                            completed=res.completed, stop_reason=res.stop_reason,
-                            camera_frames=res.camera_frames)  # fmt: skip
+    summary = build_summary(cfg, res)
     assert summary["crashes_explained_by_theta_r"] == int(explained)
     assert summary["crashes_explained_geometric"] == int(geometric)
 

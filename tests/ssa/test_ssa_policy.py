@@ -28,13 +28,13 @@ CFG = SsaConfig(filter_tau_s=0.0, tau_all_px=500.0, tau_b_px=100.0, uncertainty_
 
 def test_clear_view_keeps_the_mission():
     d = RotorcraftPolicy(CFG).decide(detection(CFG, []), 0.0, 0.0)
-    assert not d.ascend and not d.slow_down and d.reason == "clear"
+    assert not d.ascend and d.reason == "clear"
 
 
 def test_s_all_rule():
     cols = [0, 1, 16, 17, 32, 33, 112, 113, 128, 129]  # 600 px outside the centre bins
     d = RotorcraftPolicy(CFG).decide(detection(CFG, cols), 0.0, 0.0)
-    assert d.ascend and d.slow_down and d.reason == "s_all"
+    assert d.ascend and d.reason == "s_all"
 
 
 def test_centre_bin_rule_and_side_bins():

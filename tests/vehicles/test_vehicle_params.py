@@ -12,7 +12,10 @@ import yaml
 from ssa_sim.cli import main
 from ssa_sim.errors import ConfigError
 from ssa_sim.vehicles import make_vehicle, vehicle_from_file
-from ssa_sim.vehicles.params import AIRCRAFT_DIR, DEFAULT_FILES, load_vehicle_params
+from ssa_sim.vehicles.params import AIRCRAFT_DIR, load_vehicle_params
+from ssa_sim.vehicles.registry import VEHICLES
+
+DEFAULT_FILES = {kind: spec.default_file for kind, spec in VEHICLES.items()}
 
 
 def write_yaml(path: Path, data) -> Path:
@@ -95,7 +98,7 @@ def test_broken_aircraft_xml(tmp_path):
         ("helicopter", {"climb_max_mps": -1.0}, "climb_max_mps"),
         ("helicopter", {"descent_max_mps": 0.0}, "descent_max_mps"),
         ("helicopter", {"tilt_max_rad": 2.0}, "tilt_max_rad"),
-        ("helicopter", {"mass_kg": 0.0}, "mass_kg"),
+        ("helicopter", {"arrive_radius_m": 0.0}, "arrive_radius_m"),
         ("helicopter", {"physics_hz": -120}, "physics_hz"),
         ("helicopter", {"yaw_rate_max_radps": -0.1}, "yaw_rate_max_radps"),
         ("helicopter", {"rotor_count": 4}, "rotor_count"),

@@ -1,0 +1,64 @@
+"""`ssa.policy: ascend` — the rotorcraft's ascend-only rule (paper 4.1) behind the loop's policy interface.
+
+The rule itself (thresholds, attitude gate, uncertainty, hold height) is RotorcraftPolicy (ssa/policy.py).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ssa_sim.ssa.avoidance import AvoidancePolicy, FrameInput, FrameOutcome, PolicyContext
+from ssa_sim.ssa.policy import CLEAR, Decision, RotorcraftPolicy
+from ssa_sim.vehicles.state import NavCommand
+
+NAN = math.nan
+_NOT_ARMED = Decision(False, CLEAR)
+
+
+class AscendPolicy(AvoidancePolicy):
+    name = "ascend"
+
+    def __init__(self, ctx: PolicyContext):
+        super().__init__(ctx)
+        self.rule = RotorcraftPolicy(ctx.cfg.ssa)
+        self._decision = _NOT_ARMED
+
+    @property
+    def climbing(self) -> bool:
+        return self._decision.ascend
+
+    @classmethod
+    def fits(cls, vehicle, ssa_cfg) -> str | None:
+        if vehicle.min_speed_mps > ssa_cfg.slow_speed_mps:
+            return (f"it cannot fly at ssa.slow_speed_mps {ssa_cfg.slow_speed_mps:g} m/s "
+                    f"(its minimum is {vehicle.min_speed_mps:g} m/s)")  # fmt: skip
+        return None
+
+    @property
+    def command_each_tick(self) -> bool:  # the climb follows the estimated height every tick
+        return self.climbing
+
+    def on_frame(self, frame: FrameInput) -> FrameOutcome:
+        det = frame.detection
+        theta_r = det.theta_r_centre_rad if det.theta_r_centre_rad is not None else NAN
+        if not frame.armed:
+            self._decision = _NOT_ARMED
+            return FrameOutcome(theta_r_rad=theta_r)
+        d = self._decision = self.rule.decide(det, frame.est.roll_rad, frame.est.pitch_rad)
+        return FrameOutcome(d.ascend, d.refused_uncertain, d.gated, None, theta_r)
+
+    def command(self, target_enu_m: np.ndarray, est, cruise_speed_mps: float) -> NavCommand:
+        return self.rule.nav_command(self._decision, target_enu_m, float(est.position_enu_m[2]), cruise_speed_mps)
+
+    def height_ref_m(self, cmd: NavCommand | None) -> float:
+        return math.nan if cmd is None else float(cmd.target_enu_m[2])
+
+    def on_waypoint(self, index: int, forced_height: bool) -> None:
+        if forced_height:
+            self.rule.release_hold()  # a star forces the height back down
+
+    def on_respawn(self, height_m: float) -> None:
+        # keep the new height, or it would fly straight back down into the obstacle
+        self.rule.hold_height_m = max(self.rule.hold_height_m or -math.inf, height_m)

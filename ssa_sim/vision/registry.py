@@ -1,0 +1,112 @@
+"""The segmenter registry: an experiment's `segmenter:` -> an object with `segment_frame(frame)`.
+
+    segmenter: bf_tree                           # numpy backend (the reference)
+    segmenter: {name: bf_tree, backend: c}       # the C99 export of the same tree, bit-exact
+    segmenter: ground_truth                      # the renderer's own sky mask
+
+Every name in `ssa_sim.vision.segmenter.MODEL_NAMES` is registered for both backends; `ground_truth`
+needs no model. `register_segmenter(name, factory)` adds a user's own (examples/custom_segmenter.py).
+A factory takes the backend name and returns a segmenter; built segmenters are cached per process.
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Callable
+from typing import Any, Literal, Protocol
+
+import numpy as np
+from pydantic import Field
+
+from ssa_sim.config import StrictModel
+from ssa_sim.errors import ConfigError
+
+Backend = Literal["numpy", "c"]
+
+
+class FrameSegmenter(Protocol):
+    name: str
+
+    def segment_frame(self, frame: Any) -> tuple[np.ndarray, np.ndarray | None]:
+        """frame (rgb (H, W, 3) uint8, sky_mask) -> (sky bool (H, W), leaf uncertainty float32 or None)."""
+        ...
+
+
+class SegmenterConfig(StrictModel):
+    """Which segmenter the loop runs; `segmenter: NAME` is short for `{name: NAME}`."""
+
+    name: str = "bf_tree"
+    backend: Backend = "numpy"
+    m: float | None = Field(None, ge=-5.0, le=5.0)  # threshold shift; None = the model's operating point
+
+
+class GroundTruth:
+    """The renderer's exact sky mask (no segmentation error): the upper bound of every segmenter."""
+
+    name = "ground_truth"
+
+    def segment_frame(self, frame) -> tuple[np.ndarray, None]:
+        return frame.sky_mask, None
+
+
+class TreeSegmenter:
+    """A shipped tree, walked by numpy/sklearn (`backend="numpy"`) or by its C export (`"c"`)."""
+
+    def __init__(self, name: str, backend: Backend = "numpy", m: float | None = None):
+        from ssa_sim.vision.segmenter import load_segmenter
+
+        ref = load_segmenter(name, m=m)
+        self.name = ref.name
+        self.backend = backend
+        if backend == "c":
+            from ssa_sim.vision.cexport import CSegmenter
+
+            self._impl = CSegmenter.build(ref.tree, ref.name, m=ref.m)
+        else:
+            self._impl = ref
+
+    def segment_frame(self, frame) -> tuple[np.ndarray, np.ndarray]:
+        return self._impl.segment(frame.rgb)
+
+    def segment(self, rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return self._impl.segment(rgb)
+
+
+SEGMENTERS: dict[str, Callable[[SegmenterConfig], FrameSegmenter]] = {}
+
+
+def register_segmenter(name: str, factory: Callable[[SegmenterConfig], FrameSegmenter]) -> None:
+    """Add (or replace) a segmenter; `factory(cfg)` builds it from its experiment config."""
+    SEGMENTERS[name] = factory
+    _cached.cache_clear()
+
+
+def _register_shipped() -> None:
+    from ssa_sim.vision.segmenter import ALIASES, MODEL_NAMES
+
+    register_segmenter("ground_truth", lambda cfg: GroundTruth())
+    for name in (*MODEL_NAMES, *ALIASES):
+        register_segmenter(name, lambda cfg: TreeSegmenter(cfg.name, cfg.backend, cfg.m))
+
+
+
+def check_segmenter(cfg: SegmenterConfig, source: Any = None, field: str = "segmenter") -> None:
+    """ConfigError naming `field` when the segmenter is not registered."""
+    if cfg.name not in SEGMENTERS:
+        raise ConfigError(source, field, f"unknown segmenter {cfg.name!r} (one of {', '.join(SEGMENTERS)})")
+
+
+@functools.lru_cache(maxsize=16)
+def _cached(cfg: SegmenterConfig) -> FrameSegmenter:
+    return SEGMENTERS[cfg.name](cfg)
+
+
+_register_shipped()
+
+
+def make_segmenter(cfg: SegmenterConfig | str) -> FrameSegmenter:
+    """The segmenter `cfg` names, built once per process (the trees are stateless per frame)."""
+    if isinstance(cfg, str):
+        cfg = SegmenterConfig(name=cfg)
+    check_segmenter(cfg)
+    return _cached(cfg)
