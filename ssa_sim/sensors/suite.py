@@ -1,19 +1,21 @@
 """The sensor suite: every sensor of the vehicle behind one `step(tick, true_state)` call.
 
-Rates are declared in `SensorsConfig` and checked at construction: each rate must divide the physics
-rate and the GPS latency must be a whole number of ticks. The GPS keeps a ring buffer of the true
-position and velocity so a fix reports the state of `latency_s` earlier.
+Each sensor declares its rate, latency and noise (`SensorDecl`, as dm_control's observables declare
+update_interval, delay and corruptor); the suite checks every declaration once, at construction, with
+the one rate helper (ssa_sim.rates): a rate must divide the physics rate, a latency must be a whole
+number of ticks. The GPS keeps a ring buffer of the true position and velocity so a fix reports the
+state of `latency_s` earlier.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from pydantic import Field
 
 from ssa_sim.config import StrictModel
-from ssa_sim.sensors._noise import delay_ticks, ticks_per_sample
+from ssa_sim.rates import delay_ticks, ticks_per
 from ssa_sim.sensors.gps import Gps, GpsConfig, GpsFix
 from ssa_sim.sensors.imu import AccelConfig, Accelerometer, Gyro, GyroConfig
 from ssa_sim.sensors.infrared import Infrared, InfraredConfig
@@ -29,6 +31,31 @@ class SensorsConfig(StrictModel):
     ir: InfraredConfig = InfraredConfig()
     gps: GpsConfig = GpsConfig()
     noise_scale: float = Field(1.0, ge=0)
+
+
+@dataclass(frozen=True)
+class SensorDecl:
+    """A sensor's declaration: rate (None = every physics tick), latency, and its noise levels (std, scaled)."""
+
+    name: str
+    rate_hz: float | None
+    latency_s: float
+    noise: dict[str, float] = field(default_factory=dict)
+
+
+def declarations(cfg: SensorsConfig) -> tuple[SensorDecl, ...]:
+    """What each sensor of the suite declares."""
+    s = cfg.noise_scale
+    g, a, ir, gps = cfg.gyro, cfg.accel, cfg.ir, cfg.gps
+    return (
+        SensorDecl("gyro", None, 0.0, {"noise_std_radps": s * g.noise_std_radps, "bias_std_radps": s * g.bias_std_radps}),
+        SensorDecl("accel", None, 0.0, {"noise_std_mps2": s * a.noise_std_mps2, "bias_std_mps2": s * a.bias_std_mps2}),
+        SensorDecl("ir", ir.rate_hz, 0.0, {"noise_std_counts": s * ir.noise_std_counts}),
+        SensorDecl("gps", gps.rate_hz, gps.latency_s,
+                   {"position_std_horizontal_m": s * gps.position_std_horizontal_m,
+                    "position_std_vertical_m": s * gps.position_std_vertical_m,
+                    "velocity_std_horizontal_mps": s * gps.velocity_std_horizontal_mps}),
+    )  # fmt: skip
 
 
 @dataclass(slots=True)
@@ -55,9 +82,11 @@ class SensorSuite:
         self.cfg = cfg
         self.physics_hz = float(physics_hz)
         self.dt_s = 1.0 / self.physics_hz
-        self.ir_every = ticks_per_sample(cfg.ir.rate_hz, physics_hz, "ir.rate_hz", source)
-        self.gps_every = ticks_per_sample(cfg.gps.rate_hz, physics_hz, "gps.rate_hz", source)
-        self.gps_delay = delay_ticks(cfg.gps.latency_s, physics_hz, "gps.latency_s", source)
+        self.decls = {d.name: d for d in declarations(cfg)}
+        self.every = {n: 1 if d.rate_hz is None else ticks_per(d.rate_hz, physics_hz, f"{n}.rate_hz", source)
+                      for n, d in self.decls.items()}  # fmt: skip
+        self.delay = {n: delay_ticks(d.latency_s, physics_hz, f"{n}.latency_s", source) for n, d in self.decls.items()}
+        self.ir_every, self.gps_every, self.gps_delay = self.every["ir"], self.every["gps"], self.delay["gps"]
         s = cfg.noise_scale
         self.gyro = Gyro(cfg.gyro, seed, self.dt_s, s)
         self.accel = Accelerometer(cfg.accel, seed, self.dt_s, s)

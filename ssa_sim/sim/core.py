@@ -22,7 +22,6 @@ import logging
 import math
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -32,54 +31,12 @@ from ssa_sim.rates import ticks_per
 from ssa_sim.sim import parts
 from ssa_sim.sim.experiment import ExperimentConfig
 from ssa_sim.sim.observers import CameraFrame, Observer, StageTimer, TrajectoryRecorder
+from ssa_sim.sim.state import LoopState, PendingFrame, RunResult
 from ssa_sim.sim.stops import StopRule, default_stop_rules
-from ssa_sim.ssa.avoidance import FrameInput, FrameOutcome, PolicyContext, make_policy
-from ssa_sim.vehicles.state import NavCommand, VehicleState
+from ssa_sim.ssa.avoidance import FrameInput, PolicyContext, make_policy
+from ssa_sim.vehicles.state import VehicleState
 
 log = logging.getLogger(__name__)
-
-
-@dataclass
-class PendingFrame:
-    """A camera frame rendered and detected, waiting for the policy (the observation of a step)."""
-
-    time_s: float
-    frame: Any  # the renderer's Frame (rgb, sky_mask, depth_m)
-    sky: np.ndarray
-    uncertainty: np.ndarray | None
-    detection: Any
-
-
-@dataclass
-class LoopState:
-    """Everything that changes during a run."""
-
-    state: VehicleState
-    est: Any
-    tick: int = 0
-    cmd: NavCommand | None = None
-    detection: Any = None
-    outcome: FrameOutcome = field(default_factory=FrameOutcome)
-    pending: PendingFrame | None = None
-    frames: int = 0
-    done: bool = False
-    stop_reason: str = ""
-    wall_start_s: float | None = None
-    wall_s: float = 0.0
-
-
-@dataclass
-class RunResult:
-    recorder: Any
-    sim_time_s: float
-    wall_time_s: float
-    waypoints_reached: int
-    waypoints_total: int
-    completed: bool
-    stop_reason: str
-    camera_frames: int
-    policy_summary: dict
-    signal_threshold: float | None
 
 
 class Simulation:

@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 import yaml
-from pydantic import BaseModel, Field, field_validator
+from pydantic import Field, field_validator
 
 from ssa_sim.config import StrictModel, load_yaml, parse_model
 from ssa_sim.errors import ConfigError
@@ -25,6 +25,7 @@ from ssa_sim.render.camera import CameraModel
 from ssa_sim.sensors import SensorsConfig
 from ssa_sim.sensors.infrared import SkyPreset
 from ssa_sim.sim.mission import MissionConfig, resolve_mission_data
+from ssa_sim.sim.overrides import SHORTHANDS, apply_overrides, parse_override  # noqa: F401 - re-exported
 from ssa_sim.ssa.config import SsaConfig
 from ssa_sim.vision.registry import SegmenterConfig, check_segmenter
 
@@ -165,66 +166,6 @@ def resolve_path(p: str) -> Path:
     return PROJECT_ROOT / path
 
 
-# ---- overrides -------------------------------------------------------------------------------------
-def parse_override(text: str) -> tuple[list[str], Any]:
-    """'ssa.tau_b=40' -> (['ssa', 'tau_b'], 40); the value is parsed as YAML."""
-    if "=" not in text:
-        raise ConfigError("--set", text, "expected key=value")
-    key, _, raw = text.partition("=")
-    key = key.strip()
-    parts = key.split(".")
-    if not key or any(not p for p in parts):
-        raise ConfigError("--set", text, "expected dotted.key=value")
-    try:
-        value = yaml.safe_load(raw) if raw.strip() else None
-    except yaml.YAMLError:
-        raise ConfigError("--set", key, f"cannot parse value {raw!r}") from None
-    return parts, value
-
-
-def _check_key_path(parts: list[str]) -> None:
-    """Walk the model classes along `parts`; an unknown key raises ConfigError naming the key path."""
-    model: type[BaseModel] | None = ExperimentConfig
-    for depth, part in enumerate(parts):
-        dotted = ".".join(parts[: depth + 1])
-        if model is None:
-            return  # inside a free-form mapping (vehicle_params) or a list: anything goes
-        if part not in model.model_fields:
-            raise ConfigError("--set", dotted, "unknown key")
-        ann = model.model_fields[part].annotation
-        model = _model_in(ann)
-
-
-def _model_in(annotation: Any) -> type[BaseModel] | None:
-    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
-        return annotation
-    for arg in getattr(annotation, "__args__", ()) or ():
-        if isinstance(arg, type) and issubclass(arg, BaseModel):
-            return arg
-    return None
-
-
-# Top-level keys that may be written as a plain string: `mission: simple`, `vehicle: helicopter`.
-_SHORTHANDS = {"mission": "preset", "vehicle": "kind", "segmenter": "name"}
-
-
-def apply_overrides(data: dict, overrides: Sequence[str]) -> dict:
-    """Return a copy of `data` with each 'dotted.key=value' applied (nested mappings created)."""
-    data = json.loads(json.dumps(data, default=str)) if data else {}
-    for text in overrides:
-        parts, value = parse_override(text)
-        _check_key_path(parts)
-        node = data
-        for part in parts[:-1]:
-            if node is data and isinstance(node.get(part), str) and part in _SHORTHANDS:
-                node[part] = {_SHORTHANDS[part]: node[part]}
-            if not isinstance(node.get(part), dict):
-                node[part] = {}
-            node = node[part]
-        node[parts[-1]] = value
-    return data
-
-
 # ---- loading ---------------------------------------------------------------------------------------
 def load_experiment(path: str | Path, overrides: Sequence[str] = ()) -> ExperimentConfig:
     """Read an experiment YAML, apply overrides, resolve the mission preset and validate."""
@@ -240,7 +181,7 @@ def experiment_from_dict(data: dict, source: str | Path, overrides: Sequence[str
     if "mission" not in data:
         raise ConfigError(source, "mission", "required key is missing")
     data["mission"] = resolve_mission_data(data["mission"], source)
-    for key, inner in _SHORTHANDS.items():
+    for key, inner in SHORTHANDS.items():
         if key != "mission" and isinstance(data.get(key), str):
             data[key] = {inner: data[key]}
     _sync_condition(data, source)

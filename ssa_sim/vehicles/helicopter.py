@@ -28,7 +28,6 @@ from ssa_sim.rates import steps_in
 from ssa_sim.vehicles.params import HelicopterParams
 from ssa_sim.vehicles.state import NavCommand, VehicleState
 
-
 _MIN_THRUST_UP = 0.2  # thrust-axis up component floor: no infinite thrust when tilted near 90 deg
 _MAX_THRUST_G = 2.5  # thrust limit per unit mass, in g
 

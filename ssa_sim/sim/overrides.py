@@ -1,0 +1,77 @@
+"""Command-line overrides of an experiment: "dotted.key=value", the value parsed as YAML, the key checked
+against the experiment's model tree before anything runs."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Sequence
+from typing import Any
+
+import yaml
+from pydantic import BaseModel
+
+from ssa_sim.errors import ConfigError
+
+
+# ---- overrides -------------------------------------------------------------------------------------
+def parse_override(text: str) -> tuple[list[str], Any]:
+    """'ssa.tau_b=40' -> (['ssa', 'tau_b'], 40); the value is parsed as YAML."""
+    if "=" not in text:
+        raise ConfigError("--set", text, "expected key=value")
+    key, _, raw = text.partition("=")
+    key = key.strip()
+    parts = key.split(".")
+    if not key or any(not p for p in parts):
+        raise ConfigError("--set", text, "expected dotted.key=value")
+    try:
+        value = yaml.safe_load(raw) if raw.strip() else None
+    except yaml.YAMLError:
+        raise ConfigError("--set", key, f"cannot parse value {raw!r}") from None
+    return parts, value
+
+
+def _check_key_path(parts: list[str]) -> None:
+    """Walk the model classes along `parts`; an unknown key raises ConfigError naming the key path."""
+    from ssa_sim.sim.experiment import ExperimentConfig  # the schema imports this module
+
+    model: type[BaseModel] | None = ExperimentConfig
+    for depth, part in enumerate(parts):
+        dotted = ".".join(parts[: depth + 1])
+        if model is None:
+            return  # inside a free-form mapping (vehicle_params) or a list: anything goes
+        if part not in model.model_fields:
+            raise ConfigError("--set", dotted, "unknown key")
+        ann = model.model_fields[part].annotation
+        model = _model_in(ann)
+
+
+def _model_in(annotation: Any) -> type[BaseModel] | None:
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    for arg in getattr(annotation, "__args__", ()) or ():
+        if isinstance(arg, type) and issubclass(arg, BaseModel):
+            return arg
+    return None
+
+
+# Top-level keys that may be written as a plain string: `mission: simple`, `vehicle: helicopter`.
+SHORTHANDS = {"mission": "preset", "vehicle": "kind", "segmenter": "name"}
+
+
+def apply_overrides(data: dict, overrides: Sequence[str]) -> dict:
+    """Return a copy of `data` with each 'dotted.key=value' applied (nested mappings created)."""
+    data = json.loads(json.dumps(data, default=str)) if data else {}
+    for text in overrides:
+        parts, value = parse_override(text)
+        _check_key_path(parts)
+        node = data
+        for part in parts[:-1]:
+            if node is data and isinstance(node.get(part), str) and part in SHORTHANDS:
+                node[part] = {SHORTHANDS[part]: node[part]}
+            if not isinstance(node.get(part), dict):
+                node[part] = {}
+            node = node[part]
+        node[parts[-1]] = value
+    return data
+
+
