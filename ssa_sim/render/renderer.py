@@ -8,6 +8,11 @@ triangle batches (see ssa_sim.world.geometry), drawn with pyrender's FLAT shader
 shadows, one draw call per batch); the sky, clouds, sun and haze are composited in numpy where the
 depth buffer says nothing was hit (ssa_sim.render.sky). The sky mask is that same test: ground truth.
 
+Two frame paths over the same pyrender-built scene: `backend="lean"` (default) draws each frame with a
+few raw OpenGL calls (ssa_sim.render.gl_lean: one vertex buffer, one program, uniforms once per frame,
+read-back into preallocated buffers); `backend="pyrender"` lets pyrender draw it, the reference the
+lean path is tested against pixel for pixel.
+
 One OpenGL context per process: every Renderer shares the module's single OffscreenRenderer.
 """
 
@@ -15,6 +20,7 @@ from __future__ import annotations
 
 import logging
 import os
+import weakref
 from collections import OrderedDict
 from dataclasses import dataclass
 
@@ -100,25 +106,69 @@ def _offscreen(width: int, height: int):
     return _OFFSCREEN
 
 
-class Renderer:
-    """Renders `world` through `camera` under sky preset `sky` (seeded)."""
+BACKENDS = ("lean", "pyrender")
+# a world's triangle batches, shared by its renderers (they differ in sky and camera only)
+_GEOMETRY: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
-    def __init__(self, world, camera: CameraModel | None = None, sky: str = "clear", seed: int = 0):
-        pyrender = _import_pyrender()
 
+def _geometry(world):
+    """build_geometry(world), built once per world object (the renderers never modify it)."""
+    geom = _GEOMETRY.get(world)
+    if geom is None:
         from ssa_sim.world.geometry import build_geometry
+
+        geom = _GEOMETRY[world] = build_geometry(world)
+    return geom
+
+
+_CURRENT = None  # the platform's id of our context when we last made it current
+
+
+def _make_current(offscreen) -> None:
+    """Make the process's context current unless it is (pyrender's EGL make_uncurrent is a no-op,
+    so it stays current in the thread that created it, as on the pyrender path)."""
+    global _CURRENT
+    from OpenGL import platform
+
+    now = platform.PLATFORM.GetCurrentContext()
+    if _CURRENT is None or now != _CURRENT:
+        offscreen._platform.make_current()
+        _CURRENT = platform.PLATFORM.GetCurrentContext()
+
+
+def _free_lean(lean) -> None:
+    """Delete a lean scene's GL objects in the process's context (when its Renderer goes)."""
+    if _OFFSCREEN is None or _OFFSCREEN._platform is None:
+        return  # the context is gone, and its objects with it
+    _make_current(_OFFSCREEN)
+    lean.delete()
+
+
+class Renderer:
+    """Renders `world` through `camera` under sky preset `sky` (seeded).
+
+    `backend`: "lean" (default) draws with ssa_sim.render.gl_lean; "pyrender" with pyrender's own
+    renderer, the bit-identical reference.
+    """
+
+    def __init__(self, world, camera: CameraModel | None = None, sky: str = "clear", seed: int = 0,
+                 backend: str = "lean"):
+        if backend not in BACKENDS:
+            raise InputError("backend", None, f"unknown renderer backend {backend!r} (choose from {', '.join(BACKENDS)})")
+        pyrender = _import_pyrender()
 
         self.world = world
         self.camera = camera or CameraModel()
         self.preset = get_preset(sky)
         self.seed = int(seed)
         self.sky = SkyModel(self.preset, self.seed, self.camera)
-        geom = build_geometry(world)
+        geom = _geometry(world)
         self.n_triangles = geom.n_triangles
         p = self.preset
         sun = self.preset.sun_dir_enu.astype(np.float32)
         tint_sun, tint_sky = np.asarray(p.sun_tint, np.float32), np.asarray(p.sky_tint, np.float32)
         prims = []
+        self._ground_prim = None  # index of the ground's primitive (one plane, two triangles)
         atlas = facade_atlas(world.seed)
         for name, batch in geom.batches.items():
             if batch.n_triangles == 0:
@@ -126,6 +176,7 @@ class Renderer:
             colours = batch.lit_colours(sun, p.sun_light, p.sky_light, tint_sun, tint_sky)
             tex = None
             if name == "ground":
+                self._ground_prim = len(prims)
                 tex = bake_shadows(geom.ground_map, geom.ground_region, world, sun,
                                    shadow_factor(sun, p.sun_light, p.sky_light))
             else:
@@ -147,6 +198,10 @@ class Renderer:
         cam = pyrender.IntrinsicsCamera(c.fx, c.fy, c.cx + 0.5, c.cy + 0.5, znear=c.near_m, zfar=c.far_m)
         self._cam_node = self.scene.add(cam, pose=np.eye(4))
         self._flags = pyrender.RenderFlags.FLAT
+        self.backend = backend
+        self._prims, self._pr_cam = prims, cam
+        self._lean = None  # built on the first lean frame, when the GL context exists
+        self._lean_finalizer = None
         log.debug("renderer for %s: %d triangles, sky %s", world.name, self.n_triangles, p.name)
 
     def render(self, position_enu, roll: float, pitch: float, yaw: float) -> Frame:
@@ -160,12 +215,39 @@ class Renderer:
         """Frame for a camera pose given directly: R (OpenCV camera -> ENU) and the camera position."""
         r = np.asarray(r_world_from_cam, float)
         pos = np.asarray(position, float)
-        self.scene.set_pose(self._cam_node, gl_pose_from_cv(r, pos))
-        gl = _offscreen(self.camera.width, self.camera.height)
-        colour, depth = gl.render(self.scene, flags=self._flags)
+        pose = gl_pose_from_cv(r, pos)
+        if self.backend == "pyrender":
+            self.scene.set_pose(self._cam_node, pose)
+            gl = _offscreen(self.camera.width, self.camera.height)
+            colour, depth = gl.render(self.scene, flags=self._flags)
+        else:
+            colour, depth = self._draw_lean(pose)
         rgb, sky = self.sky.composite(colour, depth, r, pos)
         depth_m = np.where(sky, np.float32(np.inf), depth)
         return Frame(rgb, sky, depth_m)
+
+    def _draw_lean(self, pose: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Raw colour and linear depth of the lean path (scratch buffers, overwritten next frame)."""
+        c = self.camera
+        _make_current(_offscreen(c.width, c.height))
+        if self._lean is None:
+            from ssa_sim.render.gl_lean import LeanScene
+
+            proj = self._pr_cam.get_projection_matrix(width=c.width, height=c.height)
+            # the ground may go last only if pyrender draws it first (see LeanScene)
+            last = 0 if self._ground_prim == 0 else None
+            self._lean = LeanScene(self._prims, proj, self._pr_cam.znear, self._pr_cam.zfar, c.width, c.height,
+                                   draw_last=last)
+            self._lean_finalizer = weakref.finalize(self, _free_lean, self._lean)
+            self._lean_finalizer.atexit = False
+        # V exactly as pyrender computes it: inv(world pose of the camera node)
+        return self._lean.draw(np.linalg.inv(np.dot(pose, np.eye(4))))
+
+    def close(self) -> None:
+        """Free this renderer's GL objects now (they are also freed when it is garbage-collected)."""
+        if self._lean_finalizer is not None:
+            self._lean_finalizer()
+            self._lean, self._lean_finalizer = None, None
 
 
 _CACHE: OrderedDict[tuple, Renderer] = OrderedDict()
@@ -189,5 +271,5 @@ def get_renderer(world, camera: CameraModel | None = None, sky: str = "clear", s
         _CACHE[key] = r
     _CACHE.move_to_end(key)
     while len(_CACHE) > _CACHE_SIZE:
-        _CACHE.popitem(last=False)
+        _CACHE.popitem(last=False)[1].close()
     return r
