@@ -1,0 +1,217 @@
+"""C99 code of the flight features 35-65 (recipes in flight_features.py), used by cfeatures.render.
+
+Frame statistics (Otsu threshold and separability, top-row median, y8 percentiles) are integers or one
+double per frame; window sums are exact int32 running sums with a replicate border; each feature plane
+is then one double operation rounded to float32, as the numpy code does it, so they agree bit for bit.
+"""
+
+from __future__ import annotations
+
+from ssa_sim.vision import flight_features as FF
+
+CHANNEL = {"b": "B8", "y": "y8", "cb": "cb8", "d": "D8"}
+# Features that are one value per frame: tested as a scalar, no plane.
+CONSTANT = (*FF.PERCENTILE, *FF.OTSU_ETA)
+
+HELPERS = r"""
+/* Flight features (flight_features.py). Otsu threshold t and separability eta of a uint8 plane:
+   integer histogram sums, the score (S n1 - N s1)^2 / (n1 n2) in double, the first maximum. */
+static void otsu_stats(const uint8_t *restrict p, int n, int *t_out, double *eta_out) {
+    long long hist[256] = {0};
+    for (int i = 0; i < n; ++i) hist[p[i]]++;
+    long long N = n, S = 0, Q = 0;
+    for (int v = 0; v < 256; ++v) { S += (long long)v * hist[v]; Q += (long long)v * v * hist[v]; }
+    long long n1 = 0, s1 = 0;
+    double best = -1.0;
+    int t = -1;
+    for (int v = 0; v < 256; ++v) {
+        n1 += hist[v];
+        s1 += (long long)v * hist[v];
+        long long n2 = N - n1;
+        if (n1 > 0 && n2 > 0) {
+            double d = (double)(S * n1 - N * s1);
+            double sc = d * d / ((double)n1 * (double)n2);
+            if (sc > best) { best = sc; t = v; }
+        }
+    }
+    if (t < 0) {  /* one value: t is it, eta 0 */
+        int v = 0;
+        while (v < 255 && hist[v] == 0) ++v;
+        *t_out = v; *eta_out = 0.0;
+        return;
+    }
+    *t_out = t;
+    *eta_out = best / (double)(N * Q - S * S);
+}
+/* sorted(p[0 .. n-1])[k] from a histogram. */
+static int order_stat(const uint8_t *restrict p, int n, long long k) {
+    long long hist[256] = {0}, cum = 0;
+    for (int i = 0; i < n; ++i) hist[p[i]]++;
+    for (int v = 0; v < 256; ++v) { cum += hist[v]; if (cum > k) return v; }
+    return 255;
+}
+static inline int clampi(int i, int n) { return i < 0 ? 0 : (i >= n ? n - 1 : i); }
+/* Exact (2r+1)^2 window sums of src (power 1) or src^2 (power 2), replicate border: running column
+   sums down the rows, running sums along each row. col: w int32. */
+static void box_sum_rep(const uint8_t *restrict src, int w, int h, int r, int power, int32_t *restrict out, int32_t *restrict col) {
+    for (int x = 0; x < w; ++x) {
+        int32_t s = 0;
+        for (int dy = -r; dy <= r; ++dy) { int32_t v = src[clampi(dy, h) * w + x]; s += power == 1 ? v : v * v; }
+        col[x] = s;
+    }
+    for (int y = 0; y < h; ++y) {
+        int32_t *o = out + (size_t)y * (size_t)w;
+        int32_t acc = 0;
+        for (int dx = -r; dx <= r; ++dx) acc += col[clampi(dx, w)];
+        for (int x = 0; x < w; ++x) { o[x] = acc; acc += col[clampi(x + r + 1, w)] - col[clampi(x - r, w)]; }
+        if (y + 1 < h) {
+            const uint8_t *a = src + (size_t)clampi(y + r + 1, h) * (size_t)w, *b = src + (size_t)clampi(y - r, h) * (size_t)w;
+            if (power == 1) for (int x = 0; x < w; ++x) col[x] += (int32_t)a[x] - (int32_t)b[x];
+            else for (int x = 0; x < w; ++x) col[x] += (int32_t)a[x] * a[x] - (int32_t)b[x] * b[x];
+        }
+    }
+}
+"""
+
+
+def _cd(x: float) -> str:
+    return "0.0" if x == 0.0 else float(x).hex()
+
+
+def needs(fid: int) -> set[str]:
+    """Flight intermediates of feature fid (tokens read by buffers / code)."""
+    if fid in FF.OTSU_REL:
+        c = FF.OTSU_REL[fid]
+        return {f"ch_{c}", f"otsu_{c}"}
+    if fid in FF.TOP_REL:
+        c = FF.TOP_REL[fid]
+        return {f"ch_{c}", f"top_{c}"}
+    if fid in FF.PERCENTILE or fid == 44:
+        return {"ch_y", "ypct"}
+    if fid in FF.MEANS:
+        c, k = FF.MEANS[fid]
+        return {f"ch_{c}", f"sum_{c}_{k}"}
+    if fid in FF.OTSU_MEANS:
+        c, k = FF.OTSU_MEANS[fid]
+        return {f"ch_{c}", f"sum_{c}_{k}", f"otsu_{c}"}
+    if fid == 56:
+        return {"ch_y", "sum_y_9", "sq_y_9"}
+    if fid == 57:
+        return {"ch_d"}
+    if fid == 59:
+        return {"ch_y", "sum_y_33"}
+    if fid in FF.OTSU_ABOVE:
+        c = FF.OTSU_ABOVE[fid]
+        return {f"ch_{c}", f"otsu_{c}"}
+    if fid in FF.OTSU_ETA:
+        c = FF.OTSU_ETA[fid]
+        return {f"ch_{c}", f"otsu_{c}"}
+    raise KeyError(f"no C code for feature {fid}")
+
+
+def _sorted(tokens: set[str]) -> list[str]:
+    order = {"ch": 0, "otsu": 1, "top": 2, "ypct": 3, "sum": 4, "sq": 5}
+    return sorted(tokens, key=lambda t: (order[t.split("_")[0]], t))
+
+
+def buffers(tokens: set[str]) -> list[tuple[str, str, str]]:
+    out = []
+    if "ch_b" in tokens:
+        out.append(("uint8_t", "B8", "n"))
+    if "ch_d" in tokens:
+        out.append(("uint8_t", "D8", "n"))
+    sums = [t for t in _sorted(tokens) if t.startswith(("sum_", "sq_"))]
+    if sums:
+        out.append(("int32_t", "BOXCOL", "w"))
+    for t in sums:
+        out.append(("int32_t", t.upper(), "n"))
+    return out
+
+
+def code(tokens: set[str]) -> list[str]:
+    """C statements computing the intermediates (after ycc), in dependency order."""
+    L = []
+    for t in _sorted(tokens):
+        kind, _, rest = t.partition("_")
+        if t == "ch_b":
+            L.append("    for (int i = 0; i < n; ++i) B8[i] = rgb[3 * i + 2];")
+        elif t == "ch_d":
+            L.append(
+                "    for (int i = 0; i < n; ++i) {\n"
+                "        int r = rgb[3 * i], g = rgb[3 * i + 1], b = rgb[3 * i + 2];\n"
+                "        int v = r > g ? r : g; v = v > b ? v : b;\n"
+                "        int m = r < g ? r : g; m = m < b ? m : b;\n"
+                "        D8[i] = (uint8_t)(v - m);\n    }"
+            )
+        elif kind == "ch":
+            continue  # y8, cb8 come from ycc
+        elif kind == "otsu":
+            L.append(f"    int OT_{rest}; double ETA_{rest}; otsu_stats({CHANNEL[rest]}, n, &OT_{rest}, &ETA_{rest}); (void)ETA_{rest};")
+        elif kind == "top":
+            den = FF.TOP_FRACTION_DEN
+            L.append(
+                f"    int TOP_{rest};\n    {{ int rows = h / {den} > 1 ? h / {den} : 1; "
+                f"TOP_{rest} = order_stat({CHANNEL[rest]}, rows * w, ((long long)rows * w - 1) / 2); }}"
+            )
+        elif t == "ypct":
+            L.append(
+                "    int P10 = order_stat(y8, n, (10LL * (n - 1)) / 100), P50 = order_stat(y8, n, (50LL * (n - 1)) / 100),"
+                " P90 = order_stat(y8, n, (90LL * (n - 1)) / 100);\n    (void)P10; (void)P50; (void)P90;"
+            )
+        elif kind == "sum":
+            c, k = rest.rsplit("_", 1)
+            L.append(f"    box_sum_rep({CHANNEL[c]}, w, h, {int(k) // 2}, 1, {t.upper()}, BOXCOL);")
+        elif kind == "sq":
+            c, k = rest.rsplit("_", 1)
+            L.append(f"    box_sum_rep({CHANNEL[c]}, w, h, {int(k) // 2}, 2, {t.upper()}, BOXCOL);")
+    return L
+
+
+def _lut_plane(src: str, ref: str, out: str) -> str:
+    return (
+        f"    {{\n        float lut[256];\n        for (int k = 0; k < 256; ++k) lut[k] = (float)((double)(k - {ref}) / 255.0);\n"
+        f"        for (int i = 0; i < n; ++i) {out}[i] = lut[{src}[i]];\n    }}"
+    )
+
+
+def constant_expr(fid: int) -> str:
+    """C float expression of a per-frame feature (CONSTANT)."""
+    if fid in FF.PERCENTILE:
+        return f"(float)((double)P{FF.PERCENTILE[fid]} / 255.0)"
+    return f"(float)ETA_{FF.OTSU_ETA[fid]}"
+
+
+def plane_code(fid: int, out: str) -> str:
+    loop = "    for (int i = 0; i < n; ++i) "
+    if fid in FF.OTSU_REL:
+        c = FF.OTSU_REL[fid]
+        return _lut_plane(CHANNEL[c], f"OT_{c}", out)
+    if fid in FF.TOP_REL:
+        c = FF.TOP_REL[fid]
+        return _lut_plane(CHANNEL[c], f"TOP_{c}", out)
+    if fid == 44:
+        return _lut_plane("y8", "P90", out)
+    if fid in FF.MEANS:
+        c, k = FF.MEANS[fid]
+        return f"{loop}{out}[i] = (float)((double)SUM_{c.upper()}_{k}[i] / {_cd(k * k * 255.0)});"
+    if fid in FF.OTSU_MEANS:
+        c, k = FF.OTSU_MEANS[fid]
+        return f"{loop}{out}[i] = (float)((double)((long long)SUM_{c.upper()}_{k}[i] - {k * k}LL * OT_{c}) / {_cd(k * k * 255.0)});"
+    if fid == 56:
+        return (
+            f"{loop}{{\n        long long s1 = SUM_Y_9[i], num = 81LL * SQ_Y_9[i] - s1 * s1;\n"
+            f"        {out}[i] = (float)sqrt((double)num / {_cd(81.0 * 81.0 * 255.0 * 255.0)});\n    }}"
+        )
+    if fid == 57:
+        return f"{loop}{out}[i] = (float)((double)D8[i] / 255.0);"
+    if fid == 59:
+        return f"{loop}{out}[i] = (float)((double)(1089 * (int32_t)y8[i] - SUM_Y_33[i]) / {_cd(1089 * 255.0)});"
+    if fid in FF.OTSU_ABOVE:
+        c = FF.OTSU_ABOVE[fid]
+        src = CHANNEL[c]
+        return (
+            f"    for (int x = 0; x < w; ++x) {{\n        int a = 0;\n        for (int y = 0; y < h; ++y) {{\n"
+            f"            {out}[y * w + x] = (float)((double)a / (double)h);\n"
+            f"            a += {src}[y * w + x] <= OT_{c};\n        }}\n    }}"
+        )
+    raise KeyError(fid)
