@@ -134,7 +134,8 @@ class LeanScene:
 
     `draw_last`: index of a primitive that pyrender draws first and whose triangles never overlap
     one another on screen (the ground: one plane, two triangles). It is drawn last with GL_LEQUAL
-    instead, which gives the same pixels (see docs/profile.md) and shades only its visible part.
+    instead, which gives the same pixels (see docs/profile.md) and shades only its visible part;
+    in the rare view where its far corner nears the far plane, it is drawn first as pyrender does.
     """
 
     def __init__(self, primitives, projection: np.ndarray, znear: float, zfar: float, width: int, height: int,
@@ -188,6 +189,10 @@ class LeanScene:
             order.append((*draws[draw_last], GL_LEQUAL))
             del order[draw_last]
         self._draw_order = order
+        self._order_first = [(*d, GL_LESS) for d in draws]  # pyrender's order, when deferring is unsafe
+        self._last_vertices = (np.asarray(primitives[draw_last].positions, np.float64)
+                               if draw_last is not None else None)
+        self.deferred_frames = 0  # frames drawn with the deferred order (for tests and profiles)
         vdata = np.ascontiguousarray(np.concatenate(verts).reshape(-1))
         idata = np.ascontiguousarray(np.concatenate(idx))
 
@@ -297,7 +302,9 @@ class LeanScene:
         g.glBindVertexArray(self._vao)
         g.glActiveTexture(GL_TEXTURE0)
         bound = None
-        for tex, two_sided, count, offset, depth_func in self._draw_order:
+        order = self._draw_order if self._can_defer(view) else self._order_first
+        self.deferred_frames += order is self._draw_order and self._last_vertices is not None
+        for tex, two_sided, count, offset, depth_func in order:
             if tex != bound:
                 g.glBindTexture(GL_TEXTURE_2D, tex)
                 bound = tex
@@ -330,6 +337,24 @@ class LeanScene:
         np.divide(self._k_num, d, out=d)
         d[self._is_far] = 0.0
         return (rgb if self._invert else np.ascontiguousarray(rgb)), d
+
+    def _can_defer(self, view: np.ndarray) -> bool:
+        """Whether drawing the `draw_last` primitive last gives the same pixels for this view.
+
+        It does when none of its fragments can reach the cleared depth 1.0 (where LESS against
+        the clear value fails and LEQUAL passes): its farthest vertex, which bounds the depth of
+        every fragment, must stay well inside the far plane (16 depth quanta of 24 bits).
+        """
+        if self._last_vertices is None:
+            return True
+        rot, t = view[:3, :3], view[:3, 3]
+        cam = -rot.T @ t
+        d = float(np.sqrt(((self._last_vertices - cam) ** 2).sum(axis=1).max()))
+        n, f = self.znear, self.zfar
+        if d <= n:
+            return True
+        z_window = 0.5 * ((f + n) / (f - n) - 2.0 * f * n / ((f - n) * d)) + 0.5
+        return z_window < 1.0 - 16.0 / (2**24 - 1)
 
     def delete(self) -> None:
         """Free the GL objects (the context must be current)."""

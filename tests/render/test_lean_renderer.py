@@ -125,6 +125,21 @@ def test_two_sided_meshes_equal(tmp_path):
     r.close()
 
 
+def test_ground_is_drawn_last_only_where_that_is_exact(worlds):
+    # near the ground's edge the inner square's far corner lies beyond the far plane: there the
+    # ground is drawn first, as pyrender does; elsewhere last. Both give pyrender's pixels.
+    r = Renderer(worlds["tudelft_campus.yaml"], CameraModel(), "clear", seed=0)
+    r.render([0.0, 130.0, 40.0], 0.0, 0.0, math.radians(90))
+    lean = r._lean
+    assert lean.deferred_frames == 1
+    edge = [([5900.0, 5900.0, 30.0], 0.0, 0.0, math.radians(225)), ([5900.0, 5900.0, 300.0], 0.0, -0.3, math.radians(225))]
+    assert_same_frames(r, edge)
+    assert lean.deferred_frames == 1  # neither edge view was deferred
+    assert_same_frames(r, [([-300.0, 100.0, 25.0], 0.1, -0.2, 1.0)])
+    assert lean.deferred_frames == 2
+    r.close()
+
+
 def test_backends_interleave_in_one_context(worlds):
     # pyrender changes GL state and leaves the context released; the lean path must not care
     world = worlds["park.yaml"]
