@@ -1,4 +1,4 @@
-"""Commands of the render package: `view`, `flythrough` and `bench render`."""
+"""Commands of the render package: `view`, `flythrough`, `render-set`, `compare-sets`, `bench render|collide|camera`."""
 
 from __future__ import annotations
 
@@ -33,6 +33,21 @@ def register(sub: argparse._SubParsersAction) -> None:
     f.add_argument("--seed", type=int, default=0)
     f.set_defaults(func=_flythrough)
 
+    r = sub.add_parser("render-set", help="labelled frames from random flyable poses, as a mask folder (images/, masks/)")
+    r.add_argument("world", help="world YAML file")
+    r.add_argument("--frames", type=int, required=True, help="number of frames (1..100000)")
+    r.add_argument("--out", required=True, help="output mask folder (written atomically)")
+    r.add_argument("--camera", default="ideal", help="camera-effects preset: ideal, uav_cmos, analog_link")
+    r.add_argument("--sky", default="random", help="sky preset, or random (one draw per frame from the seed)")
+    r.add_argument("--seed", type=int, default=0)
+    r.set_defaults(func=_render_set)
+
+    c = sub.add_parser("compare-sets", help="realism score: feature distance between two mask folders")
+    c.add_argument("a", help="mask folder A (images/, masks/)")
+    c.add_argument("b", help="mask folder B")
+    c.add_argument("--top", type=int, default=5, help="also list the N (class, feature) pairs farthest apart")
+    c.set_defaults(func=_compare_sets)
+
 
 def register_bench(bench_sub: argparse._SubParsersAction) -> None:
     b = bench_sub.add_parser("render", help="camera frames/s (image + sky mask) along a path over a world")
@@ -47,6 +62,13 @@ def register_bench(bench_sub: argparse._SubParsersAction) -> None:
     c.add_argument("--queries", type=int, default=20000, help="queries per repeat")
     c.add_argument("--repeats", type=int, default=5)
     c.set_defaults(func=_bench_collide)
+
+    e = bench_sub.add_parser("camera", help="post-render camera model: ms per 160x120 frame (rendered frames)")
+    e.add_argument("--camera", default="uav_cmos", help="camera-effects preset")
+    e.add_argument("--frames", type=int, default=300, help="frames per repeat (rendered once, before timing)")
+    e.add_argument("--repeats", type=int, default=5, help="repeats; the median is reported")
+    e.add_argument("--sky", default="scattered", help="sky preset of the rendered frames")
+    e.set_defaults(func=_bench_camera)
 
 
 # ---- helpers -------------------------------------------------------------------------------------
@@ -229,4 +251,89 @@ def _bench_collide(args: argparse.Namespace) -> int:
         us.append(1e6 * (time.perf_counter() - t0) / len(seg))
     print(f"world {world.name}: {len(world.obstacles)} obstacles; {len(seg)} queries x {args.repeats}, {hits} hits per repeat")
     print(f"collide_us {statistics.median(us):.2f}")
+    return 0
+
+
+def _camera_preset(name: str):
+    from ssa_sim.render.camera_effects import parse_effects
+
+    return parse_effects(name, "--camera")
+
+
+def _render_set(args: argparse.Namespace) -> int:
+    from ssa_sim.errors import InputError
+    from ssa_sim.render.render_set import render_set
+    from ssa_sim.render.sky import resolve_sky
+    from ssa_sim.world import load_world
+
+    if not (1 <= args.frames <= 100000):
+        raise InputError("--frames", None, f"must be in 1..100000, got {args.frames}")
+    effects = _camera_preset(args.camera)
+    resolve_sky(args.sky, args.seed)  # an unknown preset is reported before anything is rendered
+    world = load_world(args.world)
+    info = render_set(world, args.out, args.frames, effects, args.sky, args.seed)
+    skies = ", ".join(f"{k} {v}" for k, v in sorted(info["skies"].items()))
+    print(f"{args.out}: {info['frames']} frames of {world.name}, camera {args.camera}, skies: {skies}")
+    return 0
+
+
+def _compare_sets(args: argparse.Namespace) -> int:
+    from ssa_sim.errors import InputError
+    from ssa_sim.render.realism import CLASSES, FEATURE_IDS, distance_table, sample_folder
+    from ssa_sim.vision.features import FEATURE_NAMES
+
+    a, b = sample_folder(args.a), sample_folder(args.b)
+    try:
+        table = distance_table(a, b)
+    except ValueError as exc:
+        raise InputError(args.a, None, str(exc)) from None
+    pairs = sorted(((float(table[c][j]), c, FEATURE_IDS[j]) for c in CLASSES for j in range(len(FEATURE_IDS))), reverse=True)
+    print(f"A {args.a}: {a.n_images} images ({len(a.sky)} sky / {len(a.non_sky)} non-sky pixels sampled)")
+    print(f"B {args.b}: {b.n_images} images ({len(b.sky)} sky / {len(b.non_sky)} non-sky pixels sampled)")
+    for c in CLASSES:
+        print(f"{c}: mean {float(table[c].mean()):.4f}")
+    for d, c, fid in pairs[:max(args.top, 0)]:
+        print(f"  {c:8s} {fid:2d} {FEATURE_NAMES[fid]:14s} {d:.4f}")
+    print(f"feature_distance {float(sum(table[c].mean() for c in CLASSES) / len(CLASSES)):.4f}")
+    return 0
+
+
+def _bench_camera(args: argparse.Namespace) -> int:
+    """Median ms per frame of CameraEffects.apply on frames rendered along the fly-through path.
+
+    The frames, depths and body rates (finite differences of the path's attitude) are prepared first;
+    only apply() is timed, the way the loop calls it (one instance, in order, dt = 1/30 s).
+    """
+    import numpy as np
+
+    from ssa_sim.errors import InputError
+    from ssa_sim.render.camera_effects import CameraEffects
+    from ssa_sim.render.renderer import get_renderer
+    from ssa_sim.render.sky import get_preset
+    from ssa_sim.world import load_world
+
+    if args.frames < 10 or args.repeats < 1:
+        raise InputError("--frames", None, "need at least 10 frames and 1 repeat")
+    cfg = _camera_preset(args.camera)
+    get_preset(args.sky)
+    world = load_world(DEFAULT_WORLD)
+    r = get_renderer(world, sky=args.sky, seed=0)
+    poses = flight_path(args.frames / 30.0)
+    frames = [r.render(p, roll, pitch, yaw) for p, roll, pitch, yaw in poses]
+    att = np.array([[roll, pitch, yaw] for _, roll, pitch, yaw in poses])
+    rates = np.gradient(np.unwrap(att, axis=0), 1.0 / 30.0, axis=0)  # Euler rates ~ body rates at small angles
+    fx = CameraEffects(cfg, seed=0)
+    fx.set_focal(r.camera.fx)
+    print(f"camera {args.camera}: {len(frames)} frames {r.camera.width}x{r.camera.height} of {world.name} "
+          f"({args.sky}) x {args.repeats}")
+    ms = []
+    for k in range(args.repeats):
+        fx.reset(k)
+        t0 = time.perf_counter()
+        for f, w in zip(frames, rates, strict=True):
+            fx.apply(f.rgb, dt_s=1.0 / 30.0, body_rates_radps=(w[0], w[1], w[2]),
+                     velocity_body_mps=(25.0, 0.0, 0.0), depth_m=f.depth_m)
+        ms.append(1e3 * (time.perf_counter() - t0) / len(frames))
+        print(f"repeat {k + 1}: {ms[-1]:.4f} ms per frame")
+    print(f"camera_ms {statistics.median(ms):.4f}")
     return 0

@@ -46,6 +46,12 @@ class SkyPreset:
     sun_tint: tuple[float, float, float] = (1.0, 0.97, 0.92)
     sky_tint: tuple[float, float, float] = (0.92, 0.96, 1.05)
     vignette: float = 0.08
+    # added for flight-footage variety (issue 12); the defaults leave the first four presets unchanged
+    haze_scale_height_m: float = 0.0  # > 0: haze density falls as exp(-z / H) (range AND height); 0: uniform
+    cloud_fade_start: float = 0.02  # clouds fade in from this sin(elevation) ...
+    cloud_fade_width: float = 0.1  # ... over this width (small: clouds reach down to the horizon)
+    glare: float = 0.0  # lens bloom around the sun, over sky AND geometry (fraction of white)
+    veil: float = 0.0  # veiling glare over the whole frame when the sun is near the optical axis
 
     @property
     def sun_dir_enu(self) -> np.ndarray:
@@ -72,13 +78,83 @@ PRESETS: dict[str, SkyPreset] = {
         cloud_dark=(0.74, 0.68, 0.72), visibility_m=4500.0, sun_light=0.75, sky_light=0.5,
         sun_tint=(1.0, 0.80, 0.58), sky_tint=(0.85, 0.92, 1.08),
     ),
+    # ---- flight-footage skies (issue 12) ----
+    "hazy": SkyPreset(  # pale, milky summer haze: the horizon melts into a near-white sky
+        "hazy", zenith=(0.68, 0.73, 0.84), horizon=(0.93, 0.93, 0.93), horizon_power=1.6,
+        sun_azimuth_deg=160.0, sun_elevation_deg=40.0, glow_near=0.25, glow_wide=0.18, cloud_cover=0.12,
+        cloud_bright=(1.0, 1.0, 1.0), cloud_dark=(0.86, 0.86, 0.90), visibility_m=6000.0,
+        haze_scale_height_m=800.0, sun_light=0.5, sky_light=0.8, sky_tint=(0.97, 0.98, 1.02),
+    ),
+    "grey_overcast": SkyPreset(  # uniform mid-grey deck, flat light
+        "grey_overcast", zenith=(0.72, 0.73, 0.76), horizon=(0.82, 0.83, 0.85), horizon_power=1.2,
+        sun_disc_deg=0.0, glow_near=0.0, glow_wide=0.03, cloud_cover=1.0, cloud_soft=0.7,
+        cloud_bright=(0.84, 0.85, 0.87), cloud_dark=(0.66, 0.67, 0.70), cloud_height_m=900.0,
+        cloud_scale_m=4000.0, cloud_fade_start=0.0, cloud_fade_width=0.05, visibility_m=5000.0,
+        haze_scale_height_m=1000.0, sun_light=0.05, sky_light=0.85, sun_tint=(1, 1, 1), sky_tint=(1, 1, 1.02),
+    ),
+    "dark_overcast": SkyPreset(  # low, dark rain clouds
+        "dark_overcast", zenith=(0.42, 0.44, 0.48), horizon=(0.60, 0.61, 0.64), horizon_power=1.2,
+        sun_disc_deg=0.0, glow_near=0.0, glow_wide=0.02, cloud_cover=1.0, cloud_soft=0.5,
+        cloud_bright=(0.58, 0.59, 0.62), cloud_dark=(0.36, 0.37, 0.40), cloud_height_m=600.0,
+        cloud_scale_m=3000.0, cloud_fade_start=0.0, cloud_fade_width=0.04, visibility_m=4000.0,
+        haze_scale_height_m=600.0, sun_light=0.0, sky_light=0.55, sun_tint=(1, 1, 1), sky_tint=(0.98, 1, 1.03),
+    ),
+    "dusk": SkyPreset(  # sun just above the horizon behind haze: orange band, dark zenith, dim ground
+        "dusk", zenith=(0.20, 0.26, 0.42), horizon=(0.92, 0.62, 0.40), horizon_power=6.0,
+        sun_azimuth_deg=290.0, sun_elevation_deg=3.0, sun_disc_deg=1.4, glow=(1.0, 0.62, 0.35),
+        glow_near=0.55, glow_wide=0.45, cloud_cover=0.25, cloud_bright=(0.95, 0.66, 0.55),
+        cloud_dark=(0.42, 0.36, 0.45), visibility_m=5000.0, haze_scale_height_m=500.0, sun_light=0.35,
+        sky_light=0.30, sun_tint=(1.0, 0.62, 0.38), sky_tint=(0.80, 0.85, 1.05), glare=0.10, veil=0.05,
+    ),
+    "sun_glare": SkyPreset(  # sun low in front: a bright bloom over sky and buildings, veiling glare
+        "sun_glare", zenith=(0.38, 0.52, 0.78), horizon=(0.92, 0.90, 0.86), horizon_power=3.0,
+        sun_azimuth_deg=90.0, sun_elevation_deg=14.0, sun_disc_deg=2.0, glow=(1.0, 0.93, 0.80),
+        glow_near=0.8, glow_wide=0.4, cloud_cover=0.2, visibility_m=8000.0, haze_scale_height_m=800.0,
+        sun_light=0.7, sky_light=0.55, sun_tint=(1.0, 0.90, 0.78), glare=0.35, veil=0.12,
+    ),
+    "fog_1km": SkyPreset(  # radiation fog: grey-white sky, ground gone within a kilometre
+        "fog_1km", zenith=(0.80, 0.81, 0.82), horizon=(0.86, 0.86, 0.86), horizon_power=1.0,
+        sun_disc_deg=0.0, glow_near=0.05, glow_wide=0.08, visibility_m=1000.0, haze_scale_height_m=300.0,
+        sun_light=0.08, sky_light=0.85, sun_tint=(1, 1, 1), sky_tint=(1, 1, 1),
+    ),
+    "fog_3km": SkyPreset(  # mist / thick haze, 3 km
+        "fog_3km", zenith=(0.70, 0.74, 0.80), horizon=(0.86, 0.87, 0.88), horizon_power=1.5,
+        sun_elevation_deg=30.0, sun_disc_deg=0.8, glow_near=0.15, glow_wide=0.15, cloud_cover=0.3,
+        cloud_soft=0.5, visibility_m=3000.0, haze_scale_height_m=400.0, sun_light=0.3, sky_light=0.8,
+        sky_tint=(1, 1, 1.02),
+    ),
+    "low_clouds": SkyPreset(  # broken cumulus on a low layer, reaching down to the horizon
+        "low_clouds", zenith=(0.52, 0.62, 0.80), horizon=(0.88, 0.89, 0.91), horizon_power=2.0,
+        sun_azimuth_deg=120.0, sun_elevation_deg=35.0, cloud_cover=0.62, cloud_soft=0.18,
+        cloud_bright=(1.0, 1.0, 1.0), cloud_dark=(0.70, 0.72, 0.78), cloud_height_m=700.0,
+        cloud_scale_m=2500.0, cloud_fade_start=0.0, cloud_fade_width=0.015, visibility_m=10000.0,
+        haze_scale_height_m=1000.0, sun_light=0.5, sky_light=0.75,
+    ),
 }
+
+#: the presets `sky: random` draws from and their weights: every preset can occur, in proportions chosen
+#: on horizon_uav/train (flight footage is mostly pale, hazy or grey; deep-blue and dusk skies are rarer)
+RANDOM_WEIGHTS: dict[str, float] = {
+    "clear": 0.5, "scattered": 0.5, "overcast": 1.5, "low_sun": 1.0, "hazy": 3.0, "grey_overcast": 1.5,
+    "dark_overcast": 1.0, "dusk": 0.5, "sun_glare": 1.0, "fog_1km": 0.5, "fog_3km": 2.0, "low_clouds": 1.0,
+}
+RANDOM_POOL: tuple[str, ...] = tuple(RANDOM_WEIGHTS)
 
 
 def get_preset(name: str) -> SkyPreset:
     if name not in PRESETS:
-        raise InputError("--sky", None, f"unknown sky preset {name!r} (choose from {', '.join(PRESETS)})")
+        raise InputError("--sky", None, f"unknown sky preset {name!r} (choose from {', '.join(PRESETS)}, or random)")
     return PRESETS[name]
+
+
+def resolve_sky(name: str, seed: int) -> str:
+    """A concrete preset name: "random" -> one of RANDOM_POOL drawn from `seed`; a known name -> itself."""
+    if name == "random":
+        rng = child_rng(int(seed), "render.sky.random")
+        w = np.array([RANDOM_WEIGHTS[k] for k in RANDOM_POOL])
+        return RANDOM_POOL[int(rng.choice(len(RANDOM_POOL), p=w / w.sum()))]
+    get_preset(name)
+    return name
 
 
 N_ELEV = 256  # LUT rows: dz = sin(elevation) from -1 to 1
@@ -155,7 +231,7 @@ class SkyModel:
         self.has_clouds = p.cloud_cover > 0
         # clouds fade out towards the horizon (foreshortened, behind haze); table over the LUT rows
         dz = np.linspace(-1, 1, N_ELEV, dtype=np.float32)
-        self._cloud_fade_255 = (np.clip((dz - 0.02) / 0.1, 0, 1) / 255.0).astype(np.float32)
+        self._cloud_fade_255 = (np.clip((dz - p.cloud_fade_start) / p.cloud_fade_width, 0, 1) / 255.0).astype(np.float32)
         # blur level by elevation: a pixel's footprint on the layer grows ~ H / dz^2 (radially)
         texel_m = p.cloud_scale_m / CLOUD_TEX
         pix_rad = camera.hfov_rad / camera.width
@@ -168,6 +244,7 @@ class SkyModel:
         rays = camera.pixel_rays.reshape(-1, 3).astype(np.float32)
         self._rays = rays
         self._inv_rayz_k = (-self._haze_k / rays[:, 2]).astype(np.float32)  # range = z-depth / ray z
+        self._inv_rayz = (1.0 / rays[:, 2]).astype(np.float32)
         u = (np.arange(camera.width) - camera.cx) / (camera.width / 2)
         v = (np.arange(camera.height) - camera.cy) / (camera.width / 2)
         r2 = (u[None, :] ** 2 + v[:, None] ** 2).reshape(-1)
@@ -230,12 +307,36 @@ class SkyModel:
             a[hit[sl].reshape(r1 - r0, w)] = 0.0
             bg[r0:r1] = cv2.blendLinear(bg[r0:r1], cv2.cvtColor(cl, cv2.COLOR_RGBA2RGB), 1.0 - a, a)
         # aerial perspective: haze fraction from the range along the ray (z-depth / ray z)
-        f = 1.0 - np.exp(flat_depth * self._inv_rayz_k)
+        if self.preset.haze_scale_height_m > 0.0:
+            f = self._layered_haze(flat_depth, dz, float(cam_pos[2]))
+        else:
+            f = 1.0 - np.exp(flat_depth * self._inv_rayz_k)
         f[~hit] = 1.0
         w2 = f * self._vignette
         w1 = self._vignette - w2
         out = cv2.blendLinear(rgb, bg, w1.reshape(h, w), w2.reshape(h, w))
+        if self.preset.glare > 0.0 or self.preset.veil > 0.0:
+            out = self._bloom(out, d4[:, 3], float(r_world_from_cam[:, 2] @ self.sun))
         return out, ~hit.reshape(h, w)
+
+    def _layered_haze(self, flat_depth: np.ndarray, dz: np.ndarray, z0: float) -> np.ndarray:
+        """Haze fraction with density exp(-z / H) relative to the ground: the optical depth along a ray
+        of range R from height z0 with vertical direction dz is k R exp(-z0 / H) (1 - exp(-x)) / x,
+        x = R dz / H. Looking down from height sees through thinner air than along the ground."""
+        hs = self.preset.haze_scale_height_m
+        rng_m = flat_depth * self._inv_rayz
+        x = rng_m * (dz / hs)
+        small = np.abs(x) < 1e-4
+        g = np.where(small, 1.0, -np.expm1(-x) / np.where(small, 1.0, x))
+        tau = self._haze_k * math.exp(-max(z0, 0.0) / hs) * rng_m * g
+        return (-np.expm1(-tau)).astype(np.float32)
+
+    def _bloom(self, out: np.ndarray, cos_sun: np.ndarray, cos_axis: float) -> np.ndarray:
+        """Lens bloom around the sun (over sky and geometry alike) plus a veil when it faces the sun."""
+        p = self.preset
+        b = p.glare * np.exp((cos_sun - 1.0) / 0.015) + p.veil * max(cos_axis, 0.0) ** 8
+        add = (b[:, None] * (np.asarray(p.glow, np.float32) * 255.0)).clip(0, 255).astype(np.uint8)
+        return cv2.add(out, add.reshape(out.shape))
 
 
 def with_overrides(preset: SkyPreset, **kw) -> SkyPreset:

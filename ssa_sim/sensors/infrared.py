@@ -34,7 +34,8 @@ from ssa_sim.sensors._noise import GaussianBlock, GaussMarkovBlock
 
 _DEG = math.pi / 180.0
 
-SkyPreset = Literal["clear", "scattered", "overcast", "low_sun"]
+SkyPreset = Literal["clear", "scattered", "overcast", "low_sun", "hazy", "grey_overcast", "dark_overcast", "dusk",
+                    "sun_glare", "fog_1km", "fog_3km", "low_clouds"]
 
 #: preset -> (nominal contrast C in counts, relative std of its slow variation)
 SKY_CONTRAST: dict[str, tuple[float, float]] = {
@@ -42,6 +43,15 @@ SKY_CONTRAST: dict[str, tuple[float, float]] = {
     "scattered": (120.0, 0.15),
     "overcast": (50.0, 0.10),
     "low_sun": (100.0, 0.10),
+    # issue 12 skies, same reasoning: a cloud deck or fog radiates near ground temperature
+    "hazy": (120.0, 0.05),
+    "grey_overcast": (50.0, 0.10),
+    "dark_overcast": (35.0, 0.12),
+    "dusk": (80.0, 0.10),
+    "sun_glare": (100.0, 0.10),
+    "fog_1km": (30.0, 0.10),
+    "fog_3km": (60.0, 0.10),
+    "low_clouds": (90.0, 0.20),
 }
 
 #: C never drops below this fraction of its preset value (the variation is a perturbation)

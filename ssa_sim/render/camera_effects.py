@@ -1,0 +1,397 @@
+"""The camera after rendering: what a real small camera (or a 2010 analogue FPV link) does to a frame.
+
+    fx = CameraEffects(CameraEffectsConfig(preset="uav_cmos"), seed=3)
+    out = fx.apply(frame.rgb, dt_s=1/30, body_rates_radps=(p, q, r), velocity_body_mps=(u, v, w),
+                   depth_m=frame.depth_m)            # uint8 HxWx3
+    mask = fx.warp_mask(frame.sky_mask)              # the ground truth through the same lens geometry
+
+Pipeline, in the order light meets it (each stage off when its parameter is 0 / "none"):
+  1. auto-exposure meters the incoming frame (mean luma) and moves its gain towards the target with a
+     first-order lag in log-gain (`ae_tau_s`); the first frame after `reset` starts settled;
+  2. lens: radial distortion (k1, remap; the corners keep the rendered field of view) and analogue
+     line jitter (a per-row horizontal shift) in one remap; motion blur along the image flow of the
+     body rates and the lateral velocity over `exposure_time_s`; vignetting (cos^4-like fall-off);
+  3. colour: white balance (R and B gains, an Ornstein-Uhlenbeck drift in log-gain) and saturation,
+     one 3x3 matrix in the encoded domain;
+  4. sensor noise: one Gaussian field added before the exposure gain, so the gain amplifies it as an
+     analogue gain does. Shot noise is ~constant in gamma-encoded units (the gamma ~1/2 transfer
+     stabilises its variance), so shot and read noise are combined in quadrature into one sigma;
+  5. exposure gain, veiling flare (a fraction of the mean light added everywhere: lifted blacks, low
+     contrast) and a soft highlight shoulder, one 256-entry look-up table;
+  6. link: analogue chroma smear, noise bands and dropouts; or JPEG at a chosen quality.
+Every random draw comes from `child_rng(seed, "camera.effects")`; the noise field is a pre-drawn bank
+read at a random offset per frame (drawing 57,600 normals per frame would cost 0.6 ms).
+The reasoning and the measurements are in docs/rendering.md ("Camera realism").
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Literal
+
+import cv2
+import numpy as np
+from pydantic import Field
+
+from ssa_sim.config import StrictModel
+from ssa_sim.errors import InputError
+from ssa_sim.rng import child_rng
+
+PresetName = Literal["ideal", "uav_cmos", "analog_link"]
+
+
+class CameraEffectsConfig(StrictModel):
+    """`camera.effects` of an experiment: a preset and optional overrides (None = the preset's value)."""
+
+    preset: PresetName = "ideal"
+    # auto-exposure
+    exposure_time_s: float | None = Field(None, ge=0.0, le=0.1, description="shutter time (motion blur), s")
+    ae_target: float | None = Field(None, gt=0.0, lt=1.0, description="target mean luma (0..1, encoded)")
+    ae_tau_s: float | None = Field(None, ge=0.0, le=10.0, description="exposure lag time constant, s")
+    ae_max_gain: float | None = Field(None, ge=1.0, le=64.0, description="gain range [1/max, max] (linear)")
+    ev_bias: float | None = Field(None, ge=-4.0, le=4.0, description="exposure compensation, stops")
+    # tone
+    flare: float | None = Field(None, ge=0.0, le=0.5, description="veiling glare: fraction of the mean light")
+    highlight_knee: float | None = Field(None, ge=0.3, le=1.0, description="start of the soft shoulder (linear)")
+    saturation: float | None = Field(None, ge=0.0, le=2.0, description="1 = unchanged")
+    contrast: float | None = Field(None, ge=0.5, le=2.0, description="tone-curve exponent on encoded values (> 1: darker mid-tones, white stays white)")
+    sharpen: float | None = Field(None, ge=0.0, le=3.0, description="unsharp-mask amount of the ISP (0 = off)")
+    # noise
+    shot_noise_dn: float | None = Field(None, ge=0.0, le=40.0, description="shot noise std, 8-bit units")
+    read_noise_dn: float | None = Field(None, ge=0.0, le=40.0, description="read noise std, 8-bit units")
+    noise_grain_px: float | None = Field(None, ge=0.0, le=3.0, description="spatial correlation of the noise (demosaicing, denoising), Gaussian sigma in px")
+    noise_chroma: float | None = Field(None, ge=0.0, le=1.0, description="share of the noise variance that is per-channel (the rest is common to R, G, B)")
+    # lens
+    distortion_k1: float | None = Field(None, ge=-0.5, le=0.5, description="radial k1 (< 0 barrel)")
+    vignetting: float | None = Field(None, ge=0.0, lt=1.0, description="light lost in the corners (linear)")
+    # white balance
+    wb_warmth: float | None = Field(None, ge=-0.5, le=0.5, description="mean log-gain +R / -B of the auto white balance")
+    wb_drift: float | None = Field(None, ge=0.0, le=0.5, description="std of the R, B log-gains")
+    wb_tau_s: float | None = Field(None, gt=0.0, le=600.0, description="correlation time of the drift, s")
+    # link
+    compression: Literal["none", "jpeg"] | None = None
+    jpeg_quality: int | None = Field(None, ge=1, le=100)
+    line_jitter_px: float | None = Field(None, ge=0.0, le=10.0, description="std of per-row shifts, px")
+    chroma_smear_px: float | None = Field(None, ge=0.0, le=10.0, description="horizontal chroma blur, px")
+    noise_band_rate: float | None = Field(None, ge=0.0, le=10.0, description="noise bands per frame (mean)")
+    dropout_prob: float | None = Field(None, ge=0.0, le=1.0, description="chance of a dropout per frame")
+
+
+_FIELDS = tuple(k for k in CameraEffectsConfig.model_fields if k != "preset")
+
+_IDEAL = dict(
+    exposure_time_s=0.0, ae_target=0.45, ae_tau_s=0.0, ae_max_gain=1.0, ev_bias=0.0, flare=0.0,
+    highlight_knee=1.0, saturation=1.0, contrast=1.0, sharpen=0.0, wb_warmth=0.0, shot_noise_dn=0.0, read_noise_dn=0.0, noise_grain_px=0.0, noise_chroma=1.0, distortion_k1=0.0,
+    vignetting=0.0, wb_drift=0.0, wb_tau_s=60.0, compression="none", jpeg_quality=100, line_jitter_px=0.0,
+    chroma_smear_px=0.0, noise_band_rate=0.0, dropout_prob=0.0,
+)
+
+# The values of uav_cmos and analog_link were chosen on horizon_uav/train (see docs/rendering.md);
+# horizon_uav/val was only used to check them.
+PRESETS: dict[str, dict] = {
+    "ideal": dict(_IDEAL),
+    "uav_cmos": dict(
+        _IDEAL, exposure_time_s=0.004, ae_target=0.85, ae_tau_s=0.25, ae_max_gain=8.0, flare=0.15,
+        highlight_knee=0.45, saturation=1.6, contrast=2.0, sharpen=1.2, shot_noise_dn=3.5, read_noise_dn=2.5,
+        noise_grain_px=0.5, noise_chroma=0.5, vignetting=0.45, wb_warmth=0.1, wb_drift=0.05, wb_tau_s=20.0,
+        compression="jpeg", jpeg_quality=45,
+    ),
+    "analog_link": dict(
+        _IDEAL, exposure_time_s=0.012, ae_target=0.8, ae_tau_s=0.4, ae_max_gain=8.0, flare=0.2,
+        highlight_knee=0.45, saturation=1.3, contrast=1.8, sharpen=0.5, shot_noise_dn=6.0, read_noise_dn=5.0,
+        noise_grain_px=0.8, noise_chroma=0.3, distortion_k1=-0.12, vignetting=0.5, wb_warmth=0.05,
+        wb_drift=0.08, wb_tau_s=10.0, line_jitter_px=0.6, chroma_smear_px=2.5, noise_band_rate=0.3,
+        dropout_prob=0.02,
+    ),
+}
+
+PRESET_HELP = {
+    "ideal": "the renderer's frames unchanged (the paper table's camera)",
+    "uav_cmos": "a small digital camera: auto-exposure for the ground (sky near white), flare, punchy colour, noise, sharpening, JPEG q45",
+    "analog_link": "a 2010 FPV video link: barrel lens, strong noise, line jitter, chroma smear, bands, dropouts",
+}
+
+_GAMMA = 2.2  # the renderer's frames are treated as gamma-2.2 encoded
+_LUMA = np.array([0.299, 0.587, 0.114])
+_NOISE_BANK_FRAMES = 6
+
+
+def resolve(cfg: CameraEffectsConfig) -> dict:
+    """The effective parameter values: the preset's, with the config's non-None overrides."""
+    vals = dict(PRESETS[cfg.preset])
+    for k in _FIELDS:
+        v = getattr(cfg, k)
+        if v is not None:
+            vals[k] = v
+    return vals
+
+
+def parse_effects(value, source: str = "camera.effects") -> CameraEffectsConfig:
+    """A preset name (shorthand) or a mapping -> CameraEffectsConfig; bad values raise one InputError line."""
+    from ssa_sim.config import parse_model
+
+    if isinstance(value, CameraEffectsConfig):
+        return value
+    if isinstance(value, str):
+        if value not in PRESETS:
+            raise InputError(source, "preset", f"unknown camera preset {value!r} (choose from {', '.join(PRESETS)})")
+        return CameraEffectsConfig(preset=value)
+    return parse_model(CameraEffectsConfig, value, source)
+
+
+def _tone_lut(gain: float, flare_add: float, knee: float, contrast: float = 1.0) -> np.ndarray:
+    """256-entry table: encoded in -> linear, + flare, x gain, soft shoulder above `knee`, encoded out
+    (raised to `contrast`)."""
+    x = (np.arange(256) / 255.0) ** _GAMMA
+    y = x * gain + flare_add
+    if knee < 1.0:
+        # exponential shoulder: continuous slope at the knee, approaches 1 (white) asymptotically
+        over = np.maximum(y - knee, 0.0)
+        y = np.where(y > knee, knee + (1.0 - knee) * (1.0 - np.exp(-over / (1.0 - knee))), y)
+    y = np.clip(y, 0.0, 1.0) ** (contrast / _GAMMA)
+    return (y * 255.0 + 0.5).astype(np.uint8)
+
+
+class CameraEffects:
+    """The post-render camera of one run. `apply` is called once per camera frame, in order."""
+
+    def __init__(self, cfg: CameraEffectsConfig, seed: int) -> None:
+        self.cfg = cfg
+        self.params = p = resolve(cfg)
+        self.active = p != PRESETS["ideal"]
+        self._shape: tuple[int, int] | None = None
+        self._luts: dict[tuple[int, int], np.ndarray] = {}
+        self._fx_override: float | None = None
+        self.reset(seed)
+
+    # ---- life cycle -----------------------------------------------------------------------------
+    def reset(self, seed: int) -> None:
+        """Start a new run: fresh random stream, exposure to be settled on the next frame, WB re-drawn."""
+        self.seed = int(seed)
+        self._log_gain: float | None = None
+        self.gain = 1.0
+        self._rng = None
+        self._wb = np.zeros(2)
+        self._bank = None
+        self._shape = None
+        if not self.active:
+            return  # ideal: no random numbers at all
+        self._rng = child_rng(self.seed, "camera.effects")
+        p = self.params
+        self._wb = self._rng.normal(0.0, p["wb_drift"], 2) if p["wb_drift"] > 0 else np.zeros(2)
+
+    def _setup(self, h: int, w: int) -> None:
+        """Per-size tables: noise bank, lens maps, vignette; drawn from the run's stream once."""
+        p = self.params
+        self._shape = (h, w)
+        sigma = math.hypot(p["shot_noise_dn"], p["read_noise_dn"])
+        if sigma > 0:
+            z = self._noise_field(h, w, p) * sigma
+            # positive and negative parts as uint8: add one, subtract the other (saturating, 2 cheap ops)
+            zi = np.clip(np.rint(z), -255, 255).astype(np.int16)
+            self._bank_pos = np.maximum(zi, 0).astype(np.uint8)
+            self._bank_neg = np.maximum(-zi, 0).astype(np.uint8)
+            self._bank = True
+        else:
+            self._bank = None
+        u = (np.arange(w, dtype=np.float64) - (w - 1) / 2) / (w / 2)
+        v = (np.arange(h, dtype=np.float64) - (h - 1) / 2) / (w / 2)
+        uu, vv = np.meshgrid(u, v)
+        r2 = uu**2 + vv**2
+        r2c = float(r2.max())
+        if p["vignetting"] > 0:
+            # linear fall-off 1 - a (r / r_corner)^2 (cos^4 to second order), applied to encoded values
+            lin = 1.0 - p["vignetting"] * r2 / r2c
+            enc = np.clip(lin, 1e-3, 1.0) ** (1.0 / _GAMMA)
+            self._vig = np.repeat((enc * 255.0 + 0.5).astype(np.uint8)[..., None], 3, axis=2)
+        else:
+            self._vig = None
+        k1 = p["distortion_k1"]
+        self._base_x = self._base_y = None
+        self._maps = None
+        if k1 != 0.0:
+            # output (distorted) pixel -> source (pinhole) pixel: x_s = s x_d (1 + k1 r_d^2); s keeps the
+            # corners at the corners, so no border appears and the diagonal field of view is unchanged
+            s = 1.0 / (1.0 + k1 * r2c)
+            f = s * (1.0 + k1 * r2)
+            self._base_x = (uu * f * (w / 2) + (w - 1) / 2).astype(np.float32)
+            self._base_y = (vv * f * (w / 2) + (h - 1) / 2).astype(np.float32)
+        elif p["line_jitter_px"] > 0:
+            self._base_x = np.broadcast_to(np.arange(w, dtype=np.float32), (h, w)).copy()
+            self._base_y = np.broadcast_to(np.arange(h, dtype=np.float32)[:, None], (h, w)).copy()
+        if self._base_x is not None and p["line_jitter_px"] == 0:
+            self._maps = cv2.convertMaps(self._base_x, self._base_y, cv2.CV_16SC2)
+        self._last_maps = self._maps
+
+    def _noise_field(self, h: int, w: int, p: dict) -> np.ndarray:
+        """Unit-variance noise for _NOISE_BANK_FRAMES frames, flat (frames*h*w*3,): a common (luma) part and
+        a per-channel part, each blurred by `noise_grain_px` and renormalised."""
+        rows = h * _NOISE_BANK_FRAMES
+        common = self._rng.standard_normal((rows, w, 1)).astype(np.float32)
+        chroma = self._rng.standard_normal((rows, w, 3)).astype(np.float32)
+        g = p["noise_grain_px"]
+        if g > 0:
+            common = cv2.GaussianBlur(common, (0, 0), g)[..., None]
+            chroma = cv2.GaussianBlur(chroma, (0, 0), g)
+            common /= max(float(common.std()), 1e-6)
+            chroma /= max(float(chroma.std()), 1e-6)
+        c = p["noise_chroma"]
+        return (math.sqrt(1.0 - c) * common + math.sqrt(c) * chroma).reshape(-1)
+
+    def set_focal(self, fx_px: float) -> None:
+        """The renderer camera's focal length in pixels (motion blur converts rad/s to px/s with it)."""
+        self._fx_override = float(fx_px)
+
+    # ---- per frame --------------------------------------------------------------------------------
+    def apply(self, rgb: np.ndarray, *, dt_s: float, body_rates_radps=(0.0, 0.0, 0.0),
+              velocity_body_mps=(0.0, 0.0, 0.0), depth_m: np.ndarray | None = None) -> np.ndarray:
+        """The camera's output for the rendered frame `rgb` (uint8 HxWx3), `dt_s` after the last one.
+
+        body_rates_radps: (p, q, r) about body forward-right-down; velocity_body_mps: (u, v, w) in the
+        same frame; depth_m: HxW z-depth (inf for sky), used for the translational part of the blur.
+        """
+        if not self.active:
+            return rgb
+        p = self.params
+        h, w = rgb.shape[:2]
+        if self._shape != (h, w):
+            self._setup(h, w)
+        rng = self._rng
+        # 1. auto-exposure: meter the incoming light, lag the log-gain
+        mean = cv2.mean(rgb)
+        luma = (0.299 * mean[0] + 0.587 * mean[1] + 0.114 * mean[2]) / 255.0
+        target = min(p["ae_target"] * 2.0 ** (p["ev_bias"] / _GAMMA), 0.99)
+        lg_max = math.log(p["ae_max_gain"])
+        want = _GAMMA * (math.log(target) - math.log(max(luma, 1e-3)))  # linear gain that maps luma to target
+        want = min(max(want, -lg_max), lg_max)
+        if self._log_gain is None or p["ae_tau_s"] <= 0:
+            self._log_gain = want
+        else:
+            self._log_gain += (1.0 - math.exp(-max(dt_s, 0.0) / p["ae_tau_s"])) * (want - self._log_gain)
+        self.gain = math.exp(self._log_gain)
+        img = rgb
+        # 2. lens geometry (+ line jitter)
+        maps = self._maps
+        if p["line_jitter_px"] > 0:
+            jit = rng.normal(0.0, p["line_jitter_px"], h).astype(np.float32)
+            maps = cv2.convertMaps(self._base_x + jit[:, None], self._base_y, cv2.CV_16SC2)
+        self._last_maps = maps
+        if maps is not None:
+            img = cv2.remap(img, maps[0], maps[1], cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+        img = self._motion_blur(img, p, body_rates_radps, velocity_body_mps, depth_m)
+        if self._vig is not None:
+            img = cv2.multiply(img, self._vig, scale=1.0 / 255.0)
+        # 3. white balance + saturation in one matrix
+        self._step_wb(p, dt_s)
+        if p["saturation"] != 1.0 or p["wb_drift"] > 0 or p["wb_warmth"] != 0:
+            s = p["saturation"]
+            grey = np.tile(_LUMA, (3, 1))
+            m = s * np.eye(3) + (1.0 - s) * grey
+            wr, wb = self._wb[0] + p["wb_warmth"], self._wb[1] - p["wb_warmth"]
+            gains = np.array([math.exp(wr), 1.0, math.exp(wb)]) ** (1.0 / _GAMMA)
+            img = cv2.transform(img, (gains[:, None] * m).astype(np.float32))
+        # 4. noise, before the gain
+        if self._bank is not None:
+            n = h * w * 3
+            o = int(rng.integers(0, n * (_NOISE_BANK_FRAMES - 1) // 3)) * 3  # whole pixels: channels stay apart
+            img = cv2.add(img, self._bank_pos[o:o + n].reshape(h, w, 3))
+            img = cv2.subtract(img, self._bank_neg[o:o + n].reshape(h, w, 3))
+        # 5. exposure gain, flare, shoulder
+        flare_add = p["flare"] * (luma**_GAMMA) * self.gain
+        # tables for gain steps of 1/100 in log-gain (0.014 stop) and flare steps of 0.002 are cached
+        key = (round(self._log_gain * 100.0), round(flare_add * 500.0))
+        lut = self._luts.get(key)
+        if lut is None:
+            if len(self._luts) > 4096:
+                self._luts.clear()
+            lut = self._luts[key] = _tone_lut(math.exp(key[0] / 100.0), key[1] / 500.0, p["highlight_knee"], p["contrast"])
+        img = cv2.LUT(img, lut)
+        if p["sharpen"] > 0:
+            # the ISP's unsharp mask: img + a (img - blur), saturating
+            img = cv2.addWeighted(img, 1.0 + p["sharpen"], cv2.GaussianBlur(img, (3, 3), 0), -p["sharpen"], 0.0)
+        # 6. link
+        if p["chroma_smear_px"] > 0:
+            img = self._chroma_smear(img, p["chroma_smear_px"])
+        if p["noise_band_rate"] > 0 or p["dropout_prob"] > 0:
+            img = self._analog_faults(img, p, rng)
+        if p["compression"] == "jpeg":
+            ok, buf = cv2.imencode(".jpg", img, [int(cv2.IMWRITE_JPEG_QUALITY), int(p["jpeg_quality"])])
+            img = cv2.imdecode(buf, cv2.IMREAD_UNCHANGED)  # channel order is irrelevant to the codec
+        return img
+
+    def warp_mask(self, mask: np.ndarray) -> np.ndarray:
+        """The ground-truth mask (HxW bool or uint8) through the last frame's lens geometry (nearest)."""
+        maps = self._last_maps if self.active else None
+        if maps is None:
+            return mask
+        m8 = mask.astype(np.uint8)
+        out = cv2.remap(m8, maps[0], maps[1], cv2.INTER_NEAREST, borderMode=cv2.BORDER_REPLICATE)
+        return out.astype(bool) if mask.dtype == bool else out
+
+    # ---- stages -----------------------------------------------------------------------------------
+    def _step_wb(self, p: dict, dt_s: float) -> None:
+        if p["wb_drift"] <= 0 or dt_s <= 0:
+            return
+        # Ornstein-Uhlenbeck in log-gain: stationary std wb_drift, correlation time wb_tau_s
+        a = math.exp(-dt_s / p["wb_tau_s"])
+        self._wb = a * self._wb + math.sqrt(1.0 - a * a) * p["wb_drift"] * self._rng.standard_normal(2)
+
+    def _motion_blur(self, img, p, rates, vel, depth) -> np.ndarray:
+        t = p["exposure_time_s"]
+        if t <= 0:
+            return img
+        h, w = img.shape[:2]
+        fx = self._fx_override or (w / 2) / math.tan(math.radians(45.0))  # default: the 90 deg camera
+        pr, qr, rr = (float(x) for x in rates)
+        _, vy, vz = (float(x) for x in vel)
+        d = math.inf
+        if depth is not None and (vy != 0.0 or vz != 0.0):
+            finite = depth[np.isfinite(depth)]
+            if finite.size:
+                d = float(np.median(finite))
+        # image flow (px/s): yaw rate moves the scene left, pitch rate down; lateral and vertical
+        # velocity move the ground (at its median depth) the other way; roll adds a rotation whose mean
+        # speed over the frame is |p| x (mean radius ~ w/3), folded into the length along the same line
+        du = -fx * rr - (fx * vy / d if math.isfinite(d) else 0.0)
+        dv = fx * qr - (fx * vz / d if math.isfinite(d) else 0.0)
+        length = t * math.hypot(du, dv)
+        roll_len = t * abs(pr) * w / 3.0
+        total = math.hypot(length, roll_len)
+        if total < 0.5:
+            return img  # below half a pixel the kernel is the identity
+        ang = math.atan2(dv, du) if length > 1e-9 else 0.0
+        n = min(int(math.ceil(total)) | 1, 31)
+        k = np.zeros((n, n), np.float32)
+        c = n // 2
+        for i in range(n):
+            s = (i - c) * total / max(n - 1, 1)
+            x, y = c + s * math.cos(ang), c + s * math.sin(ang)
+            k[min(max(int(round(y)), 0), n - 1), min(max(int(round(x)), 0), n - 1)] += 1.0
+        k /= k.sum()
+        return cv2.filter2D(img, -1, k, borderType=cv2.BORDER_REPLICATE)
+
+    @staticmethod
+    def _chroma_smear(img: np.ndarray, px: float) -> np.ndarray:
+        # composite video carries chroma in a narrow band: smear Cr/Cb horizontally, keep luma
+        ycc = cv2.cvtColor(img, cv2.COLOR_RGB2YCrCb)
+        k = int(2 * math.ceil(2 * px) + 1)
+        ycc[..., 1:] = cv2.GaussianBlur(ycc[..., 1:], (k, 1), px)
+        return cv2.cvtColor(ycc, cv2.COLOR_YCrCb2RGB)
+
+    @staticmethod
+    def _analog_faults(img: np.ndarray, p: dict, rng: np.random.Generator) -> np.ndarray:
+        h, w = img.shape[:2]
+        img = img.copy()
+        for _ in range(int(rng.poisson(p["noise_band_rate"]))):
+            # a band of interference: strong noise, brightened, a few rows high
+            r0 = int(rng.integers(0, h))
+            hh = int(rng.integers(2, max(h // 12, 3)))
+            band = img[r0:r0 + hh].astype(np.int16)
+            band += rng.normal(25.0, 35.0, band.shape[:2])[..., None].astype(np.int16)
+            img[r0:r0 + hh] = np.clip(band, 0, 255).astype(np.uint8)
+        if rng.random() < p["dropout_prob"]:
+            # loss of sync: the lower part of the frame is snow
+            r0 = int(rng.integers(0, h))
+            snow = rng.integers(0, 256, (h - r0, w), dtype=np.uint8)
+            img[r0:] = snow[..., None]
+        return img
