@@ -34,6 +34,9 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "view": ("ssa_sim.render.commands", "render one onboard-camera frame of a world (and its sky mask)"),
     "flythrough": ("ssa_sim.render.commands",
                    "render a short fly-through of a world to an MP4 and a few PNGs"),
+    "render-set": ("ssa_sim.render.commands",
+                   "labelled frames from random flyable poses, as a mask folder (images/, masks/)"),
+    "compare-sets": ("ssa_sim.render.commands", "realism score: feature distance between two mask folders"),
     "eval-seg": ("ssa_sim.vision.commands", "score sky segmenters (trees and baselines) on a mask folder"),
     "train-tree": ("ssa_sim.vision.commands", "train the J48-style sky trees from labelled photographs"),
     "export-c": ("ssa_sim.vision.commands", "write the portable C99 segmenter (tree + its features)"),
@@ -44,6 +47,7 @@ BENCHES: dict[str, tuple[str, str]] = {
     "render": ("ssa_sim.render.commands", "camera frames/s (image + sky mask) along a path over a world"),
     "collide": ("ssa_sim.render.commands",
                 "world collision queries: microseconds per swept-sphere query"),
+    "camera": ("ssa_sim.render.commands", "post-render camera model: ms per 160x120 frame (rendered frames)"),
     "dynamics": ("ssa_sim.vehicles.commands", "JSBSim fixed wing + autopilot (and helicopter) steps per second"),
     "estimator": ("ssa_sim.estimation.commands",
                   "fly a scripted pattern on the estimate; ends with 'attitude_rms_deg <value>'"),
@@ -55,6 +59,8 @@ BENCHES: dict[str, tuple[str, str]] = {
     "soak": ("ssa_sim.sweep.commands",
              "N short runs in one process: resident memory growth per run and open GL contexts"),
 }  # fmt: skip
+
+INTERRUPT_STATUSES = (128 + 2, 128 + 15)  # SIGINT, SIGTERM
 
 BENCH_HELP = "benchmarks; each ends with one line '<metric> <value>'"
 

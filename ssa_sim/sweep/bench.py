@@ -1,4 +1,5 @@
-"""`bench sweep`: throughput of 2 local workers over 1 on the same small sweep.
+"""`bench sweep`: throughput of 2 local workers over 1 on the same small sweep; `bench soak`: memory
+growth and OpenGL contexts over many runs in one process (end of the file).
 
 For each cluster size: start the LocalCluster (timed as start-up), run one warm-up run pinned to each
 worker (builds its renderer; timed as warm-up), then `repeats` timed sweeps of the same `runs` runs,
@@ -9,6 +10,8 @@ printed beside it.
 
 from __future__ import annotations
 
+import os
+import shutil
 import statistics
 import tempfile
 import time
@@ -81,4 +84,76 @@ def bench_sweep(sweep_file: Path, *, runs: int, repeats: int, backend_name: str,
     print(f"cold speedup (start-up + warm-up + first sweep included): {cold[2] / cold[1]:.2f}")
     print("steady-state speedup (warm workers, start-up excluded) follows")
     print(f"speedup {out[1]['median_s'] / out[2]['median_s']:.2f}")
+    return 0
+
+
+# ---------------------------------------------------------------------------------------------------------
+# `bench soak`: many runs in one process, as a sweep worker does; memory growth and GL contexts.
+
+
+def rss_mb() -> float:
+    """Resident set size of this process in MB (10^6 bytes)."""
+    import psutil
+
+    return psutil.Process().memory_info().rss / 1e6
+
+
+def open_gl_contexts() -> int:
+    """Live OpenGL contexts pyrender holds in this process (EGL or OSMesa platforms with a context)."""
+    import gc
+    import sys
+
+    base = sys.modules.get("pyrender.platforms.base")
+    if base is None:
+        return 0  # pyrender never imported: no context can exist
+    n = 0
+    for obj in gc.get_objects():
+        if isinstance(obj, base.Platform):
+            ctx = getattr(obj, "_egl_context", None) or getattr(obj, "_context", None)
+            n += ctx is not None
+    return n
+
+
+def growth_per_run(rss: list[float]) -> float:
+    """Least-squares slope of RSS (MB) against run index: robust to one noisy sample."""
+    import numpy as np
+
+    if len(rss) < 2:
+        return 0.0
+    x = np.arange(len(rss), dtype=float)
+    return float(np.polyfit(x, np.asarray(rss, float), 1)[0])
+
+
+def bench_soak(experiment: Path, *, runs: int, warmup: int, overrides: list[str], backend_name: str) -> int:
+    """`warmup` + `runs` runs (seeds 0, 1, ...) through execute_run, the sweep's worker task, in this
+    process; RSS after each (after a gc), the slope over the counted runs and the GL context count."""
+    import gc
+
+    backend = resolve_backend(backend_name)
+    cfgs = [backend.load(experiment, [*overrides, f"seed={k}"]) for k in range(warmup + runs)]  # all checked first
+    print(f"bench soak: {experiment}, {warmup} warm-up + {runs} counted runs in process {os.getpid()}"
+          + (f", {' '.join(overrides)}" if overrides else ""))  # fmt: skip
+    rss: list[float] = []
+    contexts: list[int] = []
+    with tempfile.TemporaryDirectory(prefix="ssa_bench_soak_") as tmp:
+        for k, cfg in enumerate(cfgs):
+            folder = Path(tmp) / f"run{k:03d}"
+            res = execute_run(backend.run, cfg, str(folder), None)
+            if res["status"] != "ok":
+                raise RuntimeError(f"soak run {k} failed: {res.get('error')}")
+            shutil.rmtree(folder)  # disk stays flat; the files are not what is measured
+            gc.collect()
+            mb, ctx = rss_mb(), open_gl_contexts()
+            counted = k >= warmup
+            if counted:
+                rss.append(mb)
+                contexts.append(ctx)
+            print(f"run {k + 1:3d}{'' if counted else ' (warm-up)'}: {res['elapsed_s']:.2f} s, "
+                  f"rss {mb:.1f} MB, gl_contexts {ctx}")  # fmt: skip
+    if rss:
+        print(f"rss first {rss[0]:.1f} MB, last {rss[-1]:.1f} MB, "
+              f"(last - first) / (runs - 1) = {(rss[-1] - rss[0]) / max(1, len(rss) - 1):.3f} MB")
+        print(f"gl_contexts min {min(contexts)} max {max(contexts)} (one per process expected)")
+    print(f"gl_contexts_open {contexts[-1] if contexts else open_gl_contexts()}")
+    print(f"rss_growth_mb_per_run {growth_per_run(rss):.3f}")
     return 0

@@ -8,6 +8,7 @@ nothing imported OpenGL in that worker yet (start remote workers with PYOPENGL_P
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import os
 from collections.abc import Callable
@@ -32,10 +33,19 @@ WORKER_ENV = {
 ALLOWED_FAILURES = 3
 
 
+def _drop_cancel_notices(record: logging.LogRecord) -> bool:
+    """False for the worker's 'Async instruction ... ended with CancelledError' warning: a cancelled run
+    is the sweep's own business (manifest.json says which), not a problem to print."""
+    return "ended with CancelledError" not in record.getMessage()
+
+
 def _worker_setup(warm: Callable[[], None] | None) -> None:
-    """Runs once in every worker process (plugin setup): environment, then the optional warm-up."""
+    """Runs once in every worker process (plugin setup): environment, log filter, optional warm-up."""
     for k, v in WORKER_ENV.items():
         os.environ.setdefault(k, v)
+    state_log = logging.getLogger("distributed.worker.state_machine")
+    if _drop_cancel_notices not in state_log.filters:
+        state_log.addFilter(_drop_cancel_notices)
     if warm is not None:
         warm()
 
@@ -119,3 +129,29 @@ def connect(address: str, timeout_s: float = 10.0):
 
 def worker_count(client) -> int:
     return len(client.scheduler_info().get("workers", {}))
+
+
+def stop_local_workers(cluster, timeout_s: float = 1.0) -> None:
+    """Kill a LocalCluster's worker processes now, runs in progress or not (an interrupted sweep does not
+    wait for them, and a worker shut down gracefully logs its broken connections). Each nanny is first
+    marked as closing, so it closes instead of restarting its worker. The killed runs' temporary
+    folders are the caller's to remove."""
+    import asyncio
+    import signal
+
+    from distributed.core import Status
+
+    nannies = list(getattr(cluster, "workers", {}).values())
+
+    async def kill_all() -> None:
+        for n in nannies:
+            pid = getattr(getattr(n, "process", None), "pid", None)
+            n.status = Status.closing_gracefully  # on the worker's exit: close, do not restart
+            if pid:
+                with contextlib.suppress(ProcessLookupError):
+                    os.kill(pid, signal.SIGKILL)
+        await asyncio.gather(*(n.close(timeout=timeout_s, reason="sweep-interrupted") for n in nannies),
+                             return_exceptions=True)  # fmt: skip
+
+    if nannies:
+        cluster.sync(kill_all, callback_timeout=2 * timeout_s + 1)

@@ -1,14 +1,17 @@
-"""Commands: `sweep SWEEP.yaml` (grids of runs on Dask) and `bench sweep` (2-worker over 1-worker speedup)."""
+"""Commands: `sweep SWEEP.yaml` (grids of runs on Dask), `bench sweep` (2-worker over 1-worker speedup)
+and `bench soak` (memory growth over many runs in one process)."""
 
 from __future__ import annotations
 
 import argparse
+import logging
 import os
 from pathlib import Path
 
 from ssa_sim.sweep.backend import DEFAULT_BACKEND
 
 DEFAULT_SMOKE = Path(__file__).resolve().parents[2] / "experiments" / "sweeps" / "smoke.yaml"
+DEFAULT_SOAK = Path(__file__).resolve().parents[2] / "experiments" / "simple_path.yaml"
 
 
 def register(sub) -> None:
@@ -56,6 +59,26 @@ def register_bench(bench_sub) -> None:
     p.add_argument("--backend", default=DEFAULT_BACKEND, help=argparse.SUPPRESS)
     p.set_defaults(func=_bench)
 
+    s = bench_sub.add_parser(
+        "soak",
+        help="N short runs in one process: resident memory growth per run and open GL contexts",
+        description="Runs EXPERIMENT --warmup + --runs times (seeds 0, 1, ...) in this one process through "
+        "the sweep's worker task, as a sweep worker does, each into a temporary folder; prints the "
+        "resident memory (after a garbage collection) and the open OpenGL contexts after each run. "
+        "Ends with 'rss_growth_mb_per_run <least-squares slope over the counted runs, MB per run>'.",
+    )
+    s.add_argument("experiment", nargs="?", type=Path, default=DEFAULT_SOAK,
+                   help="experiment YAML (default experiments/simple_path.yaml)")  # fmt: skip
+    s.add_argument("--runs", type=int, default=20, help="counted runs (default 20)")
+    s.add_argument("--warmup", type=int, default=2,
+                   help="runs first, not counted: caches, renderer, JIT-like first-use costs (default 2)")  # fmt: skip
+    s.add_argument("--duration", type=float, default=10.0, metavar="S",
+                   help="simulated seconds per run (default 10)")  # fmt: skip
+    s.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a field in every run")  # fmt: skip
+    s.add_argument("--backend", default=DEFAULT_BACKEND, help=argparse.SUPPRESS)
+    s.set_defaults(func=_bench_soak)
+
 
 def _quiet_dask(verbose: bool) -> None:
     """Dask logs every scheduler event at INFO; keep its warnings (a worker died) unless -v."""
@@ -97,8 +120,8 @@ def _sweep(args) -> int:
     from ssa_sim.errors import InputError
     from ssa_sim.sweep.aggregate import aggregate
     from ssa_sim.sweep.backend import resolve_backend
-    from ssa_sim.sweep.cluster import WorkerSetup, check_address, connect, start_local
-    from ssa_sim.sweep.execute import run_plan
+    from ssa_sim.sweep.cluster import WorkerSetup, check_address, connect, start_local, stop_local_workers
+    from ssa_sim.sweep.execute import remove_stale_temporaries, run_plan
     from ssa_sim.sweep.plan import expand
     from ssa_sim.sweep.spec import load_sweep
 
@@ -123,13 +146,27 @@ def _sweep(args) -> int:
     else:
         n = args.workers or max(1, min(os.cpu_count() or 1, len(plan.runs)))
         cluster, client = start_local(n)
+
+    def on_interrupt() -> None:
+        """Interrupted: local workers die now (not after their runs), before they log cancellations."""
+        if cluster is not None:
+            logging.getLogger("distributed").setLevel(logging.CRITICAL)
+            stop_local_workers(cluster)
+
+    interrupted = False
     try:
         client.register_plugin(WorkerSetup(backend.warm))
-        result = run_plan(plan, out, client, backend, resume=args.resume, progress=not args.no_progress)
+        result = run_plan(plan, out, client, backend, resume=args.resume, progress=not args.no_progress,
+                          on_interrupt=on_interrupt)  # fmt: skip
+    except BaseException:
+        interrupted = True
+        raise
     finally:
-        client.close()
+        client.close(timeout=2 if interrupted else None)
         if cluster is not None:
-            cluster.close()
+            cluster.close(timeout=2 if interrupted else None)
+            if interrupted:  # the killed workers' half-written run folders; finished runs stay
+                remove_stale_temporaries(out)
     aggregate(out, plots=not args.no_plots)
     c = result.counts
     print(f"runs: {c['ok']} ok, {c['skipped']} skipped (complete), {c['failed']} failed; "
@@ -150,3 +187,20 @@ def _bench(args) -> int:
         raise InputError("bench sweep", None, "need --runs >= 2, --repeats >= 1 and --duration > 0")
     return bench_sweep(args.sweep_file, runs=args.runs, repeats=args.repeats, backend_name=args.backend,
                        duration_s=args.duration)  # fmt: skip
+
+
+def _bench_soak(args) -> int:
+    from ssa_sim.errors import InputError
+    from ssa_sim.sweep.bench import bench_soak
+
+    if args.runs < 2:
+        raise InputError("--runs", None, f"need at least 2 counted runs for a growth rate (got {args.runs})")
+    if args.warmup < 0:
+        raise InputError("--warmup", None, f"must be >= 0 (got {args.warmup})")
+    if not 0 < args.duration < 1e6:
+        raise InputError("--duration", None, f"must be a positive number of seconds (got {args.duration})")
+    if not args.verbose:  # one line per run is the soak's own; the run's INFO summary repeats it
+        logging.getLogger("ssa_sim.sim").setLevel(logging.WARNING)
+    overrides = [*args.overrides, f"duration_s={args.duration}"]
+    return bench_soak(args.experiment, runs=args.runs, warmup=args.warmup, overrides=overrides,
+                      backend_name=args.backend)  # fmt: skip

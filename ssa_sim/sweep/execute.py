@@ -143,11 +143,14 @@ def run_plan(
     *,
     resume: bool = False,
     progress: bool = True,
+    on_interrupt=None,
 ) -> SweepResult:
     """Run every run of `plan` on `client`'s cluster; returns when all are done (ok or failed).
 
-    On KeyboardInterrupt the outstanding tasks are cancelled, the manifest says which runs were
-    cancelled, and the interrupt propagates; finished runs stay on disk for `resume`.
+    On KeyboardInterrupt (or any exception) `on_interrupt()` is called first (the CLI kills local
+    workers there, before they log the cancellations), the outstanding tasks are cancelled, the
+    manifest says which runs were cancelled, and the exception propagates; finished runs stay on disk
+    for `resume`.
     """
     from distributed import as_completed
 
@@ -218,10 +221,14 @@ def run_plan(
                 write_manifest(out_dir, plan, records)
                 last_write = time.perf_counter()
     except BaseException:
+        if on_interrupt is not None:
+            on_interrupt()
         for fut, i in futures.items():
             if records[i]["status"] == "pending":
                 fut.cancel()
-                records[i]["status"] = "cancelled"
+                # A run can finish on disk between the interrupt and its worker's stop: then it is done.
+                done = read_summary(run_dir(out_dir, plan.runs[i]), plan.runs[i].config_hash) is not None
+                records[i]["status"] = "ok" if done else "cancelled"
         write_manifest(out_dir, plan, records, interrupted=True)
         raise
     finally:
@@ -230,3 +237,18 @@ def run_plan(
     write_manifest(out_dir, plan, records, wall_s=result.wall_s)
     result.counts = {s: sum(r["status"] == s for r in records) for s in ("ok", "skipped", "failed")}
     return result
+
+
+def remove_stale_temporaries(out_dir: str | Path) -> list[Path]:
+    """Remove the temporary run folders (.NAME.*.tmp / .NAME.*.old) under out_dir/runs. Only safe when no
+    worker can still be writing them (the local cluster is gone)."""
+    removed = []
+    runs = Path(out_dir) / "runs"
+    for pattern in (".*.tmp", ".*.old"):
+        for p in runs.glob(pattern):
+            if p.is_dir():
+                shutil.rmtree(p, ignore_errors=True)
+            else:
+                p.unlink(missing_ok=True)
+            removed.append(p)
+    return removed
