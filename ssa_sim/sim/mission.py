@@ -21,6 +21,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Annotated
 
 import numpy as np
 from pydantic import Field, model_validator
@@ -31,16 +32,24 @@ from ssa_sim.errors import ConfigError
 MISSIONS_DIR = Path(__file__).resolve().parents[2] / "experiments" / "missions"
 
 
+# Physical ranges (docs/exit_status.md): a waypoint within 100 km of the origin, heights from the
+# ground to 5 km above it (far above any small UAV's ceiling, so only typos are refused).
+MAX_COORD_M = 100_000.0
+MAX_HEIGHT_M = 5_000.0
+Coord = Annotated[float, Field(ge=-MAX_COORD_M, le=MAX_COORD_M)]
+Height = Annotated[float, Field(ge=0.0, le=MAX_HEIGHT_M)]
+
+
 class Waypoint(StrictModel):
     """One waypoint: ENU x (east) and y (north) in metres; `height_m` set makes it a star."""
 
-    x_m: float
-    y_m: float
-    height_m: float | None = None
+    x_m: Coord
+    y_m: Coord
+    height_m: Height | None = None
     # Height ordered for the leg TO this waypoint, applied when it becomes the target (it may be lower
     # than the current height: section 5.1's "ordered to descend to 0 m" towards the trees).
-    leg_height_m: float | None = None
-    label: str = ""
+    leg_height_m: Height | None = None
+    label: str = Field("", max_length=200)
 
 
 class MissionConfig(StrictModel):
@@ -51,15 +60,15 @@ class MissionConfig(StrictModel):
     """
 
     preset: str | None = None
-    description: str = ""
-    waypoints: list[Waypoint] = Field(default_factory=list)
-    reach_radius_m: float = Field(10.0, gt=0.0)
+    description: str = Field("", max_length=10_000)
+    waypoints: list[Waypoint] = Field(default_factory=list, max_length=10_000)
+    reach_radius_m: float = Field(10.0, gt=0.0, le=1000.0)
     settle: bool = True
-    settle_tolerance_m: float = Field(1.0, gt=0.0)
+    settle_tolerance_m: float = Field(1.0, gt=0.0, le=100.0)
     # The SSA may keep the vehicle above the forced height (obstacles in view while descending): after
     # this long at a star the mission goes on anyway ("settled" with detail "timeout").
-    settle_timeout_s: float = Field(150.0, gt=0.0)  # a descent from 110 m at 1.5 m/s takes 70 s
-    all_heights_m: float | None = None
+    settle_timeout_s: float = Field(150.0, gt=0.0, le=86_400.0)  # a descent from 110 m at 1.5 m/s takes 70 s
+    all_heights_m: Height | None = None
     # The first waypoint is where the vehicle starts; the first leg flies to waypoints[1].
     start_at_first: bool = True
 

@@ -17,8 +17,22 @@ from pydantic import Field, field_validator, model_validator
 
 from ssa_sim.config import StrictModel
 
+# Physical ranges (docs/exit_status.md): anything outside them is a typo, not a world.
+MAX_COORD_M = 100_000.0  # positions: within 100 km of the origin (the ground is at most 50 km wide)
+MAX_SIZE_M = 10_000.0  # a footprint side, a radius, a spacing
+MAX_HEIGHT_M = 2_000.0  # a structure's height or base height (the tallest building is 828 m)
+MAX_TREE_M = 200.0  # the tallest trees are ~115 m
+
 PosFloat = Annotated[float, Field(gt=0.0)]
-NonNegFloat = Annotated[float, Field(ge=0.0)]
+Coord = Annotated[float, Field(ge=-MAX_COORD_M, le=MAX_COORD_M)]
+Size = Annotated[float, Field(gt=0.0, le=MAX_SIZE_M)]
+NonNegSize = Annotated[float, Field(ge=0.0, le=MAX_SIZE_M)]
+Height = Annotated[float, Field(gt=0.0, le=MAX_HEIGHT_M)]
+BaseHeight = Annotated[float, Field(ge=0.0, le=MAX_HEIGHT_M)]
+TreeHeight = Annotated[float, Field(gt=0.0, le=MAX_TREE_M)]
+Angle = Annotated[float, Field(ge=-720.0, le=720.0)]  # degrees, two turns either way
+Seed = Annotated[int, Field(ge=0, le=2**63 - 1)]  # numpy SeedSequence needs a non-negative entropy
+Rect = tuple[Coord, Coord, Coord, Coord]
 Name = Annotated[str, Field(min_length=1, max_length=80, pattern=r"^[A-Za-z0-9_.\-]+$")]
 Colour = tuple[
     Annotated[int, Field(ge=0, le=255)], Annotated[int, Field(ge=0, le=255)], Annotated[int, Field(ge=0, le=255)]
@@ -32,8 +46,8 @@ class MaterialSpec(StrictModel):
     colour: Colour
     roof_colour: Colour | None = None
     facade: FacadeStyle = "plain"
-    storey_m: PosFloat = 3.4  # window pattern repeats every storey
-    bay_m: PosFloat = 3.6  # ... and every bay horizontally
+    storey_m: Annotated[float, Field(gt=0.0, le=100.0)] = 3.4  # window pattern repeats every storey
+    bay_m: Annotated[float, Field(gt=0.0, le=100.0)] = 3.6  # ... and every bay horizontally
     jitter: Annotated[float, Field(ge=0.0, le=0.5)] = 0.06  # per-object brightness/colour jitter
 
 
@@ -43,10 +57,10 @@ class GroundSpec(StrictModel):
     colour: Colour = (88, 108, 62)
     colour_b: Colour = (120, 118, 84)  # second colour of the large-scale patches (fields, dry grass)
     paved_colour: Colour = (128, 126, 120)
-    paved: list[tuple[float, float, float, float]] = []  # paved rectangles (xmin, ymin, xmax, ymax)
-    patch_scale_m: PosFloat = 400.0
+    paved: list[Rect] = []  # paved rectangles (xmin, ymin, xmax, ymax)
+    patch_scale_m: Annotated[float, Field(gt=0.0, le=100_000.0)] = 400.0
     texture: Literal["grass", "pavement", "none"] = "grass"
-    texture_tile_m: PosFloat = 24.0
+    texture_tile_m: Size = 24.0
 
     @field_validator("paved")
     @classmethod
@@ -61,13 +75,13 @@ class BoxSpec(StrictModel):
     """A building: footprint centre (x, y), width w (local x) and depth d (local y), height above z0."""
 
     name: Name
-    x: float
-    y: float
-    w: PosFloat
-    d: PosFloat
-    height: PosFloat
-    yaw_deg: float = 0.0
-    z0: NonNegFloat = 0.0
+    x: Coord
+    y: Coord
+    w: Size
+    d: Size
+    height: Height
+    yaw_deg: Angle = 0.0
+    z0: BaseHeight = 0.0
     material: Name = "concrete"
 
 
@@ -75,11 +89,11 @@ class CylinderSpec(StrictModel):
     """A vertical cylinder (chimney, silo, mast)."""
 
     name: Name
-    x: float
-    y: float
-    radius: PosFloat
-    height: PosFloat
-    z0: NonNegFloat = 0.0
+    x: Coord
+    y: Coord
+    radius: Annotated[float, Field(gt=0.0, le=1000.0)]
+    height: Height
+    z0: BaseHeight = 0.0
     material: Name = "chimney"
 
 
@@ -87,12 +101,12 @@ class TreeSpec(StrictModel):
     """A tree: trunk cylinder up to trunk_height, ellipsoidal crown from trunk_height to height."""
 
     name: Name
-    x: float
-    y: float
-    height: PosFloat
-    trunk_height: PosFloat
-    crown_radius: PosFloat
-    trunk_radius: PosFloat = 0.3
+    x: Coord
+    y: Coord
+    height: TreeHeight
+    trunk_height: TreeHeight
+    crown_radius: Annotated[float, Field(gt=0.0, le=100.0)]
+    trunk_radius: Annotated[float, Field(gt=0.0, le=20.0)] = 0.3
     colour: Colour = (58, 84, 40)
 
     @model_validator(mode="after")
@@ -108,12 +122,12 @@ class TreeGroupSpec(StrictModel):
     """Seeded scatter of `count` trees in a rectangle (xmin, ymin, xmax, ymax); names are `<name>_<i>`."""
 
     name: Name
-    region: tuple[float, float, float, float]
+    region: Rect
     count: Annotated[int, Field(ge=1, le=5000)]
-    height_m: tuple[PosFloat, PosFloat] = (8.0, 16.0)  # uniform range
+    height_m: tuple[TreeHeight, TreeHeight] = (8.0, 16.0)  # uniform range
     crown_fraction: tuple[PosFloat, PosFloat] = (0.55, 0.75)  # crown depth / height
-    crown_radius_m: tuple[PosFloat, PosFloat] = (2.5, 5.0)
-    min_spacing_m: NonNegFloat = 4.0
+    crown_radius_m: tuple[Annotated[float, Field(gt=0.0, le=100.0)], Annotated[float, Field(gt=0.0, le=100.0)]] = (2.5, 5.0)
+    min_spacing_m: Annotated[float, Field(ge=0.0, le=1000.0)] = 4.0
     colour: Colour = (58, 84, 40)
 
     @model_validator(mode="after")
@@ -137,12 +151,12 @@ class MeshSpec(StrictModel):
     """
 
     name: Name
-    file: str = Field(min_length=1)
-    x: float = 0.0
-    y: float = 0.0
-    z: float = 0.0
-    yaw_deg: float = 0.0
-    scale: PosFloat = 1.0
+    file: str = Field(min_length=1, max_length=4096)
+    x: Coord = 0.0
+    y: Coord = 0.0
+    z: Annotated[float, Field(ge=-MAX_HEIGHT_M, le=MAX_HEIGHT_M)] = 0.0
+    yaw_deg: Angle = 0.0
+    scale: Annotated[float, Field(gt=0.0, le=10_000.0)] = 1.0
     material: Name = "concrete"
 
 
@@ -151,20 +165,20 @@ class CityBlocksSpec(StrictModel):
 
     kind: Literal["city_blocks"] = "city_blocks"
     name: Name = "city"
-    seed: int = 0
-    origin: tuple[float, float] = (0.0, 0.0)  # south-west corner
+    seed: Seed = 0
+    origin: tuple[Coord, Coord] = (0.0, 0.0)  # south-west corner
     blocks: tuple[Annotated[int, Field(ge=1, le=60)], Annotated[int, Field(ge=1, le=60)]] = (6, 6)
-    block_m: Annotated[float, Field(ge=10.0)] = 90.0
-    street_m: Annotated[float, Field(ge=4.0)] = 20.0
+    block_m: Annotated[float, Field(ge=10.0, le=1000.0)] = 90.0
+    street_m: Annotated[float, Field(ge=4.0, le=1000.0)] = 20.0
     lots_per_side: tuple[Annotated[int, Field(ge=1, le=8)], Annotated[int, Field(ge=1, le=8)]] = (2, 4)
-    setback_m: NonNegFloat = 3.0
-    height_m: tuple[PosFloat, PosFloat] = (8.0, 30.0)  # log-uniform range
+    setback_m: Annotated[float, Field(ge=0.0, le=500.0)] = 3.0
+    height_m: tuple[Height, Height] = (8.0, 30.0)  # log-uniform range
     tall_fraction: Annotated[float, Field(ge=0.0, le=1.0)] = 0.05
-    tall_height_m: tuple[PosFloat, PosFloat] = (40.0, 80.0)
+    tall_height_m: tuple[Height, Height] = (40.0, 80.0)
     empty_fraction: Annotated[float, Field(ge=0.0, le=1.0)] = 0.1
     materials: list[Name] = ["brick", "concrete", "office_grey", "residential_light"]
-    exclude: list[tuple[float, float, float, float]] = []  # rectangles kept free of buildings
-    street_trees: NonNegFloat = 0.0  # probability of a tree at each lot's street front
+    exclude: list[Rect] = []  # rectangles kept free of buildings
+    street_trees: Annotated[float, Field(ge=0.0, le=1.0)] = 0.0  # probability of a tree at each lot's street front
 
     @model_validator(mode="after")
     def _ranges(self) -> CityBlocksSpec:
@@ -181,8 +195,8 @@ class CityBlocksSpec(StrictModel):
 
 class WorldSpec(StrictModel):
     name: Name
-    seed: int = 0
-    description: str = ""
+    seed: Seed = 0
+    description: str = Field("", max_length=10_000)
     ground: GroundSpec = GroundSpec()
     materials: dict[Name, MaterialSpec] = {}
     boxes: list[BoxSpec] = []
