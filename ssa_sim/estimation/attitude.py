@@ -1,4 +1,4 @@
-"""Attitude EKF (filterpy ExtendedKalmanFilter): gyros propagate, thermopiles / gravity / GPS course correct.
+"""Attitude EKF (filterpy ExtendedKalmanFilter, as LeanEKF): gyros propagate, thermopiles / gravity / GPS course correct.
 
 State x (7,): [roll, pitch, yaw (rad), gyro bias p, q, r (rad/s), IR contrast C (counts)].
 - Prediction every tick: Euler-angle kinematics driven by the bias-corrected gyros; the biases are
@@ -20,17 +20,17 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from filterpy.kalman import ExtendedKalmanFilter
 
 from ssa_sim.estimation.config import EstimatorConfig
 from ssa_sim.estimation.kinematics import ATTITUDE_JAC_ENTRIES, course_update, euler_predict
+from ssa_sim.estimation.lean_ekf import LeanEKF
 from ssa_sim.frames import G0
 
 ROLL, PITCH, YAW, BP, BQ, BR, CONTRAST = range(7)
 _JAC_FLAT = np.array([r * 7 + c for r, c in ATTITUDE_JAC_ENTRIES])  # into the 7x7 F
 
 
-class _KinematicEKF(ExtendedKalmanFilter):
+class _KinematicEKF(LeanEKF):
     """filterpy's EKF with a nonlinear state propagation (filterpy's default predict_x is F x + B u)."""
 
     def __init__(self, owner: AttitudeFilter):

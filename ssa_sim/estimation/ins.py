@@ -1,4 +1,4 @@
-"""Coupled GPS/INS EKF (filterpy ExtendedKalmanFilter): attitude, IR calibration, position, velocity.
+"""Coupled GPS/INS EKF (filterpy ExtendedKalmanFilter, as LeanEKF): attitude, IR calibration, position, velocity.
 
 State x (15,):
     0-2   roll, pitch, yaw (rad)                     3-5   gyro bias p, q, r (rad/s)
@@ -26,10 +26,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from filterpy.kalman import ExtendedKalmanFilter
 
 from ssa_sim.estimation.config import EstimatorConfig
 from ssa_sim.estimation.kinematics import ATTITUDE_JAC_ENTRIES, course_update, euler_predict
+from ssa_sim.estimation.lean_ekf import LeanEKF
 from ssa_sim.frames import G0, rot_ned_from_body
 
 ROLL, PITCH, YAW, BP, BQ, BR, CONTRAST, OFF_R, OFF_P = range(9)
@@ -41,7 +41,7 @@ _JAC_ENTRIES = ATTITUDE_JAC_ENTRIES + [(VEL + row, col) for col in (ROLL, PITCH,
 _JAC_FLAT = np.array([r * 15 + c for r, c in _JAC_ENTRIES])
 
 
-class _InsEKF(ExtendedKalmanFilter):
+class _InsEKF(LeanEKF):
     """filterpy's EKF with a nonlinear propagation (its default predict_x is F x + B u)."""
 
     def __init__(self, owner: InsFilter):
