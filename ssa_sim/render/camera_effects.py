@@ -92,8 +92,8 @@ PRESETS: dict[str, dict] = {
     "ideal": dict(_IDEAL),
     "uav_cmos": dict(
         _IDEAL, exposure_time_s=0.004, ae_target=0.85, ae_tau_s=0.25, ae_max_gain=8.0, flare=0.15,
-        highlight_knee=0.45, saturation=1.6, contrast=2.0, sharpen=1.2, shot_noise_dn=3.5, read_noise_dn=2.5,
-        noise_grain_px=0.5, noise_chroma=0.5, vignetting=0.45, wb_warmth=0.1, wb_drift=0.05, wb_tau_s=20.0,
+        highlight_knee=0.45, saturation=1.4, contrast=2.0, sharpen=0.8, shot_noise_dn=2.5, read_noise_dn=2.0,
+        noise_grain_px=0.0, noise_chroma=0.2, vignetting=0.55, wb_warmth=0.15, wb_drift=0.05, wb_tau_s=20.0,
         compression="jpeg", jpeg_quality=45,
     ),
     "analog_link": dict(
