@@ -170,15 +170,20 @@ class Simulation:
             tm.lap("ssa")
         L.pending = PendingFrame(self.time_s, frame, sky, unc, det)
 
+    def frame_input(self, action: Any = None) -> FrameInput:
+        """The pending frame as the policy sees it."""
+        L, cfg = self.loop, self.cfg
+        t = L.pending.time_s
+        return FrameInput(t, L.state, L.est, L.pending.detection, cfg.avoidance and t >= cfg.avoidance_after_s, action)
+
     def _decide(self, action: Any) -> None:
-        L, cfg, tm = self.loop, self.cfg, self.timer
+        L, tm = self.loop, self.timer
         if tm:
             tm.start()
-        pf = L.pending
-        t, s, est, det = pf.time_s, L.state, L.est, pf.detection
+        pf, s, est, det = L.pending, L.state, L.est, L.pending.detection
+        t = pf.time_s
         L.frames += 1
-        armed = cfg.avoidance and t >= cfg.avoidance_after_s
-        out = self.policy.on_frame(FrameInput(t, s, est, det, armed, action))
+        out = self.policy.on_frame(self.frame_input(action))
         prev, p = L.outcome, s.position_enu_m
         if out.climbing != prev.climbing:
             self.emit(t, "climb_start" if out.climbing else "climb_stop", p, f"{s.height_m:.1f}")

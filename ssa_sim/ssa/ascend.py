@@ -5,12 +5,13 @@ The rule itself (thresholds, attitude gate, uncertainty, hold height) is Rotorcr
 
 from __future__ import annotations
 
+import copy
 import math
 
 import numpy as np
 
 from ssa_sim.ssa.avoidance import AvoidancePolicy, FrameInput, FrameOutcome, PolicyContext
-from ssa_sim.ssa.policy import CLEAR, Decision, RotorcraftPolicy
+from ssa_sim.ssa.policy import AGENT, CLEAR, Decision, RotorcraftPolicy
 from ssa_sim.vehicles.state import NavCommand
 
 NAN = math.nan
@@ -46,8 +47,15 @@ class AscendPolicy(AvoidancePolicy):
         if not frame.armed:
             self._decision = _NOT_ARMED
             return FrameOutcome(theta_r_rad=theta_r)
-        d = self._decision = self.rule.decide(det, frame.est.roll_rad, frame.est.pitch_rad)
+        d = self.rule.decide(det, frame.est.roll_rad, frame.est.pitch_rad)
+        if frame.action is not None and bool(frame.action) != d.ascend:  # an agent overrides the rule
+            d = Decision(bool(frame.action), AGENT)
+        self._decision = d
         return FrameOutcome(d.ascend, d.refused_uncertain, d.gated, None, theta_r)
+
+    def preview(self, frame: FrameInput) -> bool:
+        """Whether the rule would climb on this frame, leaving the policy as it is."""
+        return frame.armed and copy.deepcopy(self.rule).decide(frame.detection, frame.est.roll_rad, frame.est.pitch_rad).ascend
 
     def command(self, target_enu_m: np.ndarray, est, cruise_speed_mps: float) -> NavCommand:
         return self.rule.nav_command(self._decision, target_enu_m, float(est.position_enu_m[2]), cruise_speed_mps)

@@ -7,6 +7,7 @@ the policy about waypoints, respawns and crashes. A policy writes its own events
     POLICIES["ascend"]          rotorcraft: climb over what protrudes, hold the height (ssa/ascend.py)
     POLICIES["raise_waypoint"]  fixed wing: one-way ADC link, waypoint raising, theta_r crash
                                 explanation (ssa/raise_waypoint.py)
+    POLICIES["agent_steer"]     an outside agent's heading and climb (ssa/steer.py, for ssa_sim.envs)
 
 `register_policy(name, cls)` adds one, from a user's script too (examples/custom_policy.py). The vehicle
 spec names its default policy; `ssa.policy` overrides it, and `cls.fits(vehicle)` says whether it can fly
@@ -89,6 +90,11 @@ class AvoidancePolicy:
     def on_frame(self, frame: FrameInput) -> FrameOutcome:
         raise NotImplementedError
 
+    def preview(self, frame: FrameInput) -> bool:
+        """The avoid / go-on decision the policy would take on `frame`, without changing its state (what
+        ssa_sim.envs' SSA baseline agent plays)."""
+        raise NotImplementedError
+
     def command(self, target_enu_m: np.ndarray, est, cruise_speed_mps: float) -> NavCommand:
         return NavCommand(target_enu_m, cruise_speed_mps, None)
 
@@ -125,8 +131,9 @@ def _register_shipped() -> None:
     _shipped_registered = True
     from ssa_sim.ssa.ascend import AscendPolicy
     from ssa_sim.ssa.raise_waypoint import RaiseWaypointPolicy
+    from ssa_sim.ssa.steer import AgentSteerPolicy
 
-    for cls in (AscendPolicy, RaiseWaypointPolicy):
+    for cls in (AscendPolicy, RaiseWaypointPolicy, AgentSteerPolicy):
         POLICIES.setdefault(cls.name, cls)
 
 

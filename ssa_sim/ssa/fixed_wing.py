@@ -161,6 +161,11 @@ class FixedWingPolicy:
             ok = ok and self._settled_s >= cfg.attitude_settle_s - 1e-9
         if not (self.triggered(adc_max_sb, adc_s_all) and ok):
             return float(waypoint_z_m), False
+        return self.raise_height(waypoint_z_m, aircraft_z_m), True
+
+    def raise_height(self, waypoint_z_m: float, aircraft_z_m: float) -> float:
+        """The waypoint height after one raising frame (counted in `raises`)."""
+        cfg = self.cfg
         base = waypoint_z_m if cfg.raise_mode == "increment" else max(waypoint_z_m, aircraft_z_m)
         new = base + cfg.raise_step_m
         if cfg.raise_min_lead_m is not None:  # each raising frame is worth a climb of at least this
@@ -168,7 +173,7 @@ class FixedWingPolicy:
         if cfg.raise_lead_max_m is not None:  # capped above the aircraft, but never lowered
             new = max(float(waypoint_z_m), min(new, aircraft_z_m + cfg.raise_lead_max_m))
         self.raises += 1
-        return float(new), True
+        return float(new)
 
     def theta_max_rad(self, alpha_rad: float) -> float:
         if self.theta_max is None:

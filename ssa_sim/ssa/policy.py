@@ -38,6 +38,7 @@ S_ALL = "s_all"  # S_all > tau_all
 CENTRE_BIN = "centre_bin"  # a centre bin S_b > tau_b (and S_all below tau_all)
 ATTITUDE_GATE = "attitude_gate"  # above threshold, but no-state and |pitch| or |roll| too large
 UNCERTAIN = "uncertain"  # above threshold, but too uncertain
+AGENT = "agent"  # an outside agent's decision overrode the rule (ssa_sim.envs)
 
 
 @dataclass(frozen=True)

@@ -15,6 +15,7 @@ above the aircraft (`crash_explained_geometric` when the true theta_r already ex
 from __future__ import annotations
 
 import collections
+import copy
 import math
 from dataclasses import dataclass
 
@@ -80,9 +81,21 @@ class RaiseWaypointPolicy(AvoidancePolicy):
         new_z, raised = rule.update(
             adc[0], adc[1], est.roll_rad, est.pitch_rad, mission.height_ref_m, float(est.position_enu_m[2]), dt,
         )  # fmt: skip
+        if frame.action is not None and bool(frame.action) != raised:  # an agent overrides the rule
+            raised = bool(frame.action)
+            z_ref = mission.height_ref_m
+            new_z = rule.raise_height(z_ref, float(est.position_enu_m[2])) if raised else z_ref
         if raised:
             mission.set_height_ref(new_z)
         return FrameOutcome(climbing=raised, gated=not raised and triggered, adc=adc, theta_r_rad=theta_r)
+
+    def preview(self, frame: FrameInput) -> bool:
+        """Whether the rule would raise the waypoint on this frame, leaving the policy as it is."""
+        if not frame.armed:
+            return False
+        adc, est = self.link.encode(frame.detection), frame.est
+        return copy.deepcopy(self.rule).update(adc[0], adc[1], est.roll_rad, est.pitch_rad, self.ctx.mission.height_ref_m,
+                                               float(est.position_enu_m[2]), self.ctx.camera_dt_s)[1]  # fmt: skip
 
     def crash_detail(self, time_s: float, obstacle: str) -> str:
         hist = list(self._hist)
