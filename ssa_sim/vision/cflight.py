@@ -106,11 +106,14 @@ def needs(fid: int) -> set[str]:
     if fid in FF.OTSU_ETA:
         c = FF.OTSU_ETA[fid]
         return {f"ch_{c}", f"otsu_{c}"}
+    if fid in FF.OTSU_HORIZON:
+        c = FF.OTSU_HORIZON[fid]
+        return {f"ch_{c}", f"otsu_{c}", f"hcol_{c}"}
     raise KeyError(f"no C code for feature {fid}")
 
 
 def _sorted(tokens: set[str]) -> list[str]:
-    order = {"ch": 0, "otsu": 1, "top": 2, "ypct": 3, "sum": 4, "sq": 5}
+    order = {"ch": 0, "otsu": 1, "top": 2, "ypct": 3, "sum": 4, "sq": 5, "hcol": 6}
     return sorted(tokens, key=lambda t: (order[t.split("_")[0]], t))
 
 
@@ -125,6 +128,9 @@ def buffers(tokens: set[str]) -> list[tuple[str, str, str]]:
         out.append(("int32_t", "BOXCOL", "w"))
     for t in sums:
         out.append(("int32_t", t.upper(), "n"))
+    for t in _sorted(tokens):
+        if t.startswith("hcol_"):
+            out += [("int32_t", t.upper(), "w"), ("int32_t", t.upper() + "_CNT", "w")]
     return out
 
 
@@ -161,6 +167,14 @@ def code(tokens: set[str]) -> list[str]:
         elif kind == "sum":
             c, k = rest.rsplit("_", 1)
             L.append(f"    box_sum_rep({CHANNEL[c]}, w, h, {int(k) // 2}, 1, {t.upper()}, BOXCOL);")
+        elif kind == "hcol":
+            r = FF.HORIZON_COLS // 2
+            cnt, out = f"{t.upper()}_CNT", t.upper()
+            L.append(
+                f"    for (int x = 0; x < w; ++x) {cnt}[x] = 0;\n"
+                f"    for (int y = 0; y < h; ++y) for (int x = 0; x < w; ++x) {cnt}[x] += {CHANNEL[rest]}[y * w + x] > OT_{rest};\n"
+                f"    for (int x = 0; x < w; ++x) {{ int32_t s = 0; for (int d = -{r}; d <= {r}; ++d) s += {cnt}[clampi(x + d, w)]; {out}[x] = s; }}"
+            )
         elif kind == "sq":
             c, k = rest.rsplit("_", 1)
             L.append(f"    box_sum_rep({CHANNEL[c]}, w, h, {int(k) // 2}, 2, {t.upper()}, BOXCOL);")
@@ -213,5 +227,12 @@ def plane_code(fid: int, out: str) -> str:
             f"    for (int x = 0; x < w; ++x) {{\n        int a = 0;\n        for (int y = 0; y < h; ++y) {{\n"
             f"            {out}[y * w + x] = (float)((double)a / (double)h);\n"
             f"            a += {src}[y * w + x] <= OT_{c};\n        }}\n    }}"
+        )
+    if fid in FF.OTSU_HORIZON:
+        c = FF.OTSU_HORIZON[fid]
+        k = FF.HORIZON_COLS
+        return (
+            f"    for (int y = 0; y < h; ++y) for (int x = 0; x < w; ++x)\n"
+            f"        {out}[y * w + x] = (float)((double)(HCOL_{c.upper()}[x] - {k} * y) / ({float(k).hex()} * (double)h));"
         )
     raise KeyError(fid)

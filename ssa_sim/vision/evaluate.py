@@ -22,7 +22,9 @@ import numpy as np
 
 log = logging.getLogger(__name__)
 
-TREE_METHODS = ("hsv_tree", "full_tree", "tree_without_y", "bf_tree")
+PAPER_TREE_METHODS = ("hsv_tree", "full_tree", "tree_without_y", "bf_tree")
+FLIGHT_TREE_METHODS = ("flight_tree", "flight_bf_tree")  # issue #11: trained for the flying camera
+TREE_METHODS = PAPER_TREE_METHODS + FLIGHT_TREE_METHODS
 BASELINE_METHODS = ("hsv_hand", "otsu_blue", "otsu_gray", "fisher_rgb")
 DEFAULT_METHODS = TREE_METHODS + BASELINE_METHODS
 # Curve shifts m = -1, -0.9, ..., 1 (step 0.1, 21 points; m = 0 and the earlier step-0.2 points are
@@ -170,6 +172,8 @@ _STYLE = {
     "otsu_blue": ("tab:purple", ":", "+"),
     "otsu_gray": ("tab:gray", ":", "+"),
     "fisher_rgb": ("tab:brown", "-.", "d"),
+    "flight_tree": ("black", "-", "*"),
+    "flight_bf_tree": ("tab:cyan", "-", "P"),
 }
 
 

@@ -120,9 +120,12 @@ HSV_FEATURES: tuple[int, ...] = (4, 5, 6)
 NO_Y_FEATURES: tuple[int, ...] = tuple(i for i in ALL_FEATURES if i != 17)
 # Features the paper's BlackFin tree may use (YCbCr-derived): 7-16, 18-21, 25-29, 33-34.
 BF_FEATURES: tuple[int, ...] = (*range(7, 17), *range(18, 22), *range(25, 30), 33, 34)
-# The flight trees' candidates: all 59, and the DSP subset (the BF set plus the YCbCr-only new ones).
+# The flight trees' candidates: all of them, and the subset a DSP would run on its YCbCr frame at 10,000
+# frames/s: Cb, Cr, texture and FD_CbCr of the paper's BF set, and frame-adaptive features from one Otsu
+# threshold on Y (36, 61, 64, 67) and one on Cb (37), the top-row median of Y, p90 of Y, 9x9 windows only.
 FLIGHT_FEATURES: tuple[int, ...] = (*ALL_FEATURES, *FLIGHT_IDS)
-FLIGHT_BF_FEATURES: tuple[int, ...] = (*BF_FEATURES, *(i for i in FLIGHT_IDS if i not in RGB_BASED))
+FLIGHT_BF_FEATURES: tuple[int, ...] = (8, 9, 16, 34, 36, 37, 39, 43, 48, 56, 61, 64, 67)
+assert not set(FLIGHT_BF_FEATURES) & set(RGB_BASED)
 
 # Fisher-discriminant weights of the paper: (channel names, weights, bias). The paper prints "FD_SV" for
 # feature 32, but its formula uses H and S.

@@ -37,6 +37,9 @@ Features:
                         with c8 <= otsu(c8), i.e. not sky by Otsu: sky is what has no ground above it
   63-65 b/y/cb_otsu_eta    f32(best / (double)(N Q - S^2)), best the maximal Otsu score and Q the sum of c8^2:
                         Otsu's separability (between-class over total variance, one value per frame; 0 if flat)
+  66-68 b/y/cb_otsu_horizon f32((C9(x) - 9 row) / (9.0 H)), C9(x) the sum over columns x-4 .. x+4 (replicate)
+                        of each column's count of c8 > otsu(c8): positive above the horizon that Otsu's sky
+                        pixels, stacked from the top, would draw in the 9 columns around the pixel
 """
 
 from __future__ import annotations
@@ -76,6 +79,9 @@ FLIGHT_NAMES: dict[int, str] = {
     63: "b_otsu_eta",
     64: "y_otsu_eta",
     65: "cb_otsu_eta",
+    66: "b_otsu_horizon",
+    67: "y_otsu_horizon",
+    68: "cb_otsu_horizon",
 }
 FLIGHT_IDS: tuple[int, ...] = tuple(sorted(FLIGHT_NAMES))
 # Channel and window of each feature (the C export reads the same table).
@@ -87,8 +93,10 @@ MEANS = {45: ("y", 9), 46: ("y", 17), 47: ("y", 33), 48: ("cb", 9), 49: ("cb", 1
 OTSU_MEANS = {54: ("b", 9), 55: ("cb", 9)}
 OTSU_ABOVE = {60: "b", 61: "y", 62: "cb"}
 OTSU_ETA = {63: "b", 64: "y", 65: "cb"}
+OTSU_HORIZON = {66: "b", 67: "y", 68: "cb"}
+HORIZON_COLS = 9
 # Features that need the RGB channels (blue, chroma): not in the DSP's YCbCr subset.
-RGB_BASED = (35, 38, 51, 52, 53, 54, 57, 58, 60, 63)
+RGB_BASED = (35, 38, 51, 52, 53, 54, 57, 58, 60, 63, 66)
 TOP_FRACTION_DEN = 10  # top rows: max(1, H // 10)
 
 
@@ -226,4 +234,12 @@ class FlightFrame:
             return _f32_div(above, float(f.h))
         if fid in OTSU_ETA:
             return np.full((f.h, f.w), np.float32(self.otsu_eta(OTSU_ETA[fid])[1]), np.float32)
+        if fid in OTSU_HORIZON:
+            c = OTSU_HORIZON[fid]
+            counts = np.count_nonzero(self.chan8(c) > self.otsu(c), axis=0).astype(np.int64)
+            r = HORIZON_COLS // 2
+            padded = np.concatenate([np.repeat(counts[:1], r), counts, np.repeat(counts[-1:], r)])
+            csum = np.convolve(padded, np.ones(HORIZON_COLS, np.int64), mode="valid")
+            num = csum[None, :] - HORIZON_COLS * np.arange(f.h, dtype=np.int64)[:, None]
+            return _f32_div(num, float(HORIZON_COLS * f.h))
         raise KeyError(f"unknown flight feature {fid}")

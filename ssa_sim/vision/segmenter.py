@@ -26,10 +26,13 @@ from ssa_sim.vision.tree import FlatTree, J48Tree, apply_flat, load_tree, shifte
 
 log = logging.getLogger(__name__)
 
-MODEL_NAMES = ("hsv_tree", "full_tree", "tree_without_y", "bf_tree")
+PAPER_MODEL_NAMES = ("hsv_tree", "full_tree", "tree_without_y", "bf_tree")
+FLIGHT_MODEL_NAMES = ("flight_tree", "flight_bf_tree")  # issue #11: trained with UAV frames, features 35+
+MODEL_NAMES = PAPER_MODEL_NAMES + FLIGHT_MODEL_NAMES
 DEFAULT_MODEL = "bf_tree"
 #: short aliases accepted on the command line (`--tree bf`)
-ALIASES = {"hsv": "hsv_tree", "full": "full_tree", "noy": "tree_without_y", "without_y": "tree_without_y", "bf": "bf_tree"}
+ALIASES = {"hsv": "hsv_tree", "full": "full_tree", "noy": "tree_without_y", "without_y": "tree_without_y", "bf": "bf_tree",
+           "flight": "flight_tree", "flight_bf": "flight_bf_tree"}
 
 
 def model_path(name: str) -> Path:
@@ -138,7 +141,7 @@ class Segmenter:
 
 
 def load_segmenter(name: str = DEFAULT_MODEL, m: float | None = None) -> Segmenter:
-    """A shipped tree by name (hsv_tree, full_tree, tree_without_y, bf_tree; default bf_tree), at its
+    """A shipped tree by name (MODEL_NAMES: the paper's four, flight_tree, flight_bf_tree; default bf_tree), at its
     shipped operating point unless m is given (m = 0: the tree as learned)."""
     name = ALIASES.get(name, name)
     return Segmenter(load_tree(model_path(name)), m=m, name=name)
