@@ -54,6 +54,8 @@ BENCHES: dict[str, tuple[str, str]] = {
     "segment": ("ssa_sim.vision.commands", "sky segmentation frames/s at 160x120 (features included)"),
     "ssa": ("ssa_sim.ssa.commands", "per-frame cost of horizon binning, filtering and policy"),
     "loop": ("ssa_sim.sim.commands", "real-time factor of the closed loop; ends with 'rtf <median>'"),
+    "env": ("ssa_sim.envs.commands",
+            "Gymnasium env steps/s (SSA baseline agent) beside run's frames/s; ends with 'env_steps_per_s <median>'"),
     "sweep": ("ssa_sim.sweep.commands",
               "throughput of a 2-worker LocalCluster over a 1-worker one on the same small sweep"),
     "soak": ("ssa_sim.sweep.commands",
