@@ -21,6 +21,7 @@ from pydantic import Field, field_validator
 from ssa_sim.config import StrictModel, load_yaml, parse_model
 from ssa_sim.errors import ConfigError
 from ssa_sim.estimation.config import EstimatorConfig
+from ssa_sim.rates import ticks_per
 from ssa_sim.render.camera import CameraModel
 from ssa_sim.sensors import SensorsConfig
 from ssa_sim.sensors.infrared import SkyPreset
@@ -30,15 +31,18 @@ from ssa_sim.ssa.config import SsaConfig
 from ssa_sim.vision.registry import SegmenterConfig, check_segmenter
 
 PROJECT_ROOT = Path(__file__).resolve().parents[2]
+MAX_SEED = 2**32 - 1  # numpy's SeedSequence takes any non-negative int; a 32-bit range is plenty
+MAX_SPEED_MPS = 100.0  # small UAVs: well above any of them, far below what diverges the dynamics
+MAX_DURATION_S = 1e6  # eleven simulated days
 
 
 class CameraConfig(StrictModel):
     """The onboard camera (see ssa_sim.render.camera.CameraModel); angles in degrees for readability."""
 
-    width: int = Field(160, ge=8)
-    height: int = Field(120, ge=8)
+    width: int = Field(160, ge=8, le=4096)
+    height: int = Field(120, ge=8, le=4096)
     hfov_deg: float = Field(90.0, gt=0.0, lt=180.0)
-    tilt_deg: float = 0.0
+    tilt_deg: float = Field(0.0, ge=-90.0, le=90.0)
     offset_body_m: tuple[float, float, float] = (0.15, 0.0, 0.0)
     # The SSA side believes the camera is mounted untilted: with no state it then counts the top half of
     # the image, whatever the mount (the BlackFin of section 5.1). False: it knows tilt_deg.
@@ -64,8 +68,8 @@ class CameraConfig(StrictModel):
 class RatesConfig(StrictModel):
     """Loop rates. physics_hz None = the vehicle's own rate; camera_hz must divide it."""
 
-    physics_hz: float | None = Field(None, gt=0.0)
-    camera_hz: float = Field(30.0, gt=0.0)
+    physics_hz: float | None = Field(None, gt=0.0, le=10000.0)
+    camera_hz: float = Field(30.0, gt=0.0, le=1000.0)
 
 
 class StartConfig(StrictModel):
@@ -73,7 +77,7 @@ class StartConfig(StrictModel):
 
     position_enu_m: tuple[float, float, float] | None = None
     yaw_rad: float | None = None
-    speed_mps: float | None = Field(None, ge=0.0)
+    speed_mps: float | None = Field(None, ge=0.0, le=MAX_SPEED_MPS)
 
 
 class VehicleConfig(StrictModel):
@@ -94,23 +98,23 @@ class VehicleConfig(StrictModel):
 
 class StopConfig(StrictModel):
     on_complete: bool = True  # stop when the last waypoint is reached
-    max_height_m: float = Field(2000.0, gt=0.0)  # runaway climbs end the run (logged)
+    max_height_m: float = Field(2000.0, gt=0.0, le=20000.0)  # runaway climbs end the run (logged)
 
 
 class CrashConfig(StrictModel):
     """On a crash: record it; then stop, or put the vehicle `respawn_margin_m` above the obstacle."""
 
     stop_on_crash: bool = False
-    respawn_margin_m: float = Field(5.0, ge=0.0)
+    respawn_margin_m: float = Field(5.0, ge=0.0, le=1000.0)
     # The respawn height clears the highest obstacle within this radius of the crash, not only the one
     # under the vehicle: a respawn beside a taller neighbour (the chimney cluster) would crash again at once.
-    respawn_clear_radius_m: float = Field(30.0, ge=0.0)
+    respawn_clear_radius_m: float = Field(30.0, ge=0.0, le=10000.0)
 
 
 class OutputConfig(StrictModel):
-    trajectory_hz: float = Field(10.0, gt=0.0)
+    trajectory_hz: float = Field(10.0, gt=0.0, le=1000.0)
     plots: bool = True
-    video_every: int = Field(1, ge=1)  # with --video, write every n-th camera frame
+    video_every: int = Field(1, ge=1, le=10000)  # with --video, write every n-th camera frame
     # Fixed wing: Figure 15's plot (ADC signal vs threshold, waypoint height) under this file name.
     signal_plot: str = "signal.png"
 
@@ -120,23 +124,23 @@ class ExperimentConfig(StrictModel):
 
     name: str
     description: str = ""
-    seed: int = 0
+    seed: int = Field(0, ge=0, le=MAX_SEED)
     world: str
     vehicle: VehicleConfig
     condition: Literal["with_state", "no_state"] = "with_state"
-    cruise_speed_mps: float = Field(10.0, gt=0.0)
+    cruise_speed_mps: float = Field(10.0, gt=0.0, le=MAX_SPEED_MPS)
     avoidance: bool = True  # False: SSA never commands anything (crash tests, baselines)
     # SSA armed only after this much simulated time (the state estimate settles in the first seconds;
     # a real MAV would arm its avoidance after take-off). 0 = from the start.
-    avoidance_after_s: float = Field(0.0, ge=0.0)
+    avoidance_after_s: float = Field(0.0, ge=0.0, le=MAX_DURATION_S)
     # a segmenter of ssa_sim.vision.registry: `bf_tree`, `{name: bf_tree, backend: c}`, `ground_truth`
     segmenter: SegmenterConfig = SegmenterConfig()
     sky: SkyPreset = "clear"  # the renderer's sky and the IR thermopiles' contrast
     # Seed of the sky's clouds; kept apart from `seed` so that runs over seeds share one scene (and one
     # cached renderer per process) while their sensor noise differs.
-    sky_seed: int = 0
+    sky_seed: int = Field(0, ge=0, le=MAX_SEED)
     mission: MissionConfig
-    duration_s: float = Field(900.0, gt=0.0)  # simulated time limit
+    duration_s: float = Field(900.0, gt=0.0, le=MAX_DURATION_S)  # simulated time limit
     start: StartConfig = StartConfig()
     rates: RatesConfig = RatesConfig()
     stop: StopConfig = StopConfig()
@@ -168,12 +172,45 @@ def resolve_path(p: str) -> Path:
 
 # ---- loading ---------------------------------------------------------------------------------------
 def load_experiment(path: str | Path, overrides: Sequence[str] = ()) -> ExperimentConfig:
-    """Read an experiment YAML, apply overrides, resolve the mission preset and validate."""
+    """Read an experiment YAML (and the `base:` experiments it names), apply overrides, resolve the
+    mission preset and validate."""
     path = Path(path)
+    return experiment_from_dict(_read_with_bases(path, ()), path, overrides)
+
+
+def _read_with_bases(path: Path, chain: tuple[Path, ...]) -> dict:
+    """The file's mapping over its base's (`base: other.yaml`, relative to this file), recursively."""
+    from ssa_sim.vehicles.params import deep_merge
+
     data = load_yaml(path)
     if not isinstance(data, dict):
         raise ConfigError(path, None, "expected a mapping")
-    return experiment_from_dict(data, path, overrides)
+    _anchor_world(data, path)
+    base = data.pop("base", None)
+    if base is None:
+        return data
+    if not isinstance(base, str) or not base:
+        raise ConfigError(path, "base", "expected the path of another experiment file")
+    bpath = (path.parent / base).resolve()
+    if not bpath.is_file():
+        raise ConfigError(path, "base", f"base experiment not found: {base}")
+    if bpath in chain or bpath == path.resolve():
+        raise ConfigError(path, "base", f"experiments name each other as base in a cycle ({base})")
+    return deep_merge(_read_with_bases(bpath, (*chain, path.resolve())), data)
+
+
+def _anchor_world(data: dict, path: Path) -> None:
+    """A relative `world:` that exists next to the experiment file is taken from there (written relative
+    to the project root when it lies inside it, so shipped experiments keep their resolved form)."""
+    world = data.get("world")
+    if not isinstance(world, str) or not world or Path(world).is_absolute():
+        return
+    here = (path.parent / world).resolve()
+    if here.is_file():
+        try:
+            data["world"] = here.relative_to(PROJECT_ROOT).as_posix()
+        except ValueError:
+            data["world"] = str(here)
 
 
 def experiment_from_dict(data: dict, source: str | Path, overrides: Sequence[str] = ()) -> ExperimentConfig:
@@ -202,13 +239,15 @@ def _check_parts(cfg: ExperimentConfig, source: str | Path) -> None:
 
     check_segmenter(cfg.segmenter, source)
     policy_class(cfg.ssa.policy, cfg.vehicle.kind, source)  # fit to the vehicle is checked when it is built
-    if cfg.vehicle.params:
-        kind = cfg.vehicle.kind
-        try:
-            load_vehicle_params(VEHICLES[kind].default_file, overrides=cfg.vehicle.params, kind=kind)
-        except ConfigError as exc:
-            field = f"vehicle.params.{exc.field}" if exc.field else "vehicle.params"
-            raise ConfigError(source, field, exc.message) from None
+    kind = cfg.vehicle.kind
+    try:
+        params = load_vehicle_params(VEHICLES[kind].default_file, overrides=cfg.vehicle.params or None, kind=kind)
+    except ConfigError as exc:
+        field = f"vehicle.params.{exc.field}" if exc.field else "vehicle.params"
+        raise ConfigError(source, field, exc.message) from None
+    physics_hz = cfg.rates.physics_hz or float(params.physics_hz)
+    for field, rate in (("rates.camera_hz", cfg.rates.camera_hz), ("output.trajectory_hz", cfg.output.trajectory_hz)):
+        ticks_per(rate, physics_hz, field, str(source))
 
 
 def _sync_condition(data: dict, source: str | Path) -> None:
