@@ -43,7 +43,7 @@ def test_cli_gives_one_line_exit_2_and_writes_nothing(tmp_path, override):
 
 
 def test_base_experiment_is_overridden_and_chained(tmp_path):
-    a = write(tmp_path / "a.yaml", {"base": str(SIMPLE), "name": "a", "ssa": {"tau_b_px": 22}})
+    write(tmp_path / "a.yaml", {"base": str(SIMPLE), "name": "a", "ssa": {"tau_b_px": 22}})
     b = write(tmp_path / "b.yaml", {"base": "a.yaml", "name": "b", "seed": 4})
     cfg = load_experiment(b)
     assert (cfg.name, cfg.seed, cfg.ssa.tau_b_px, cfg.ssa.filter_tau_s) == ("b", 4, 22, 1.0)
