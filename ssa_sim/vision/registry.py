@@ -1,7 +1,7 @@
 """The segmenter registry: an experiment's `segmenter:` -> an object with `segment_frame(frame)`.
 
     segmenter: bf_tree                           # numpy backend (the reference)
-    segmenter: {name: bf_tree, backend: c}       # the C99 export of the same tree, bit-exact
+    segmenter: {name: bf_tree, backend: numpy}   # the reference walk (default: c, its C99 export, bit-exact)
     segmenter: ground_truth                      # the renderer's own sky mask
 
 Every name in `ssa_sim.vision.segmenter.MODEL_NAMES` is registered for both backends; `ground_truth`
@@ -36,7 +36,7 @@ class SegmenterConfig(StrictModel):
     """Which segmenter the loop runs; `segmenter: NAME` is short for `{name: NAME}`."""
 
     name: str = "bf_tree"
-    backend: Backend = "numpy"
+    backend: Backend = "c"  # bit-exact with "numpy" (tests/vision), ~6x faster
     m: float | None = Field(None, ge=-5.0, le=5.0)  # threshold shift; None = the model's operating point
 
 
