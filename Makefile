@@ -4,7 +4,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
-.PHONY: run test install lint bench clean
+.PHONY: run test install lint format bench clean
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -21,7 +21,11 @@ test: $(STAMP)
 	$(PY) -m pytest -q
 
 lint: $(STAMP)
-	$(PY) -m ruff check ssa_sim tests
+	$(PY) -m ruff check ssa_sim tests examples
+	$(PY) -m ruff format --check ssa_sim tests examples
+
+format: $(STAMP)
+	$(PY) -m ruff format ssa_sim tests examples
 
 clean:
 	rm -rf $(VENV) build *.egg-info

@@ -32,17 +32,6 @@ TRAJECTORY_COLUMNS: tuple[str, ...] = (
 
 EVENT_COLUMNS: tuple[str, ...] = ("time_s", "kind", "x_m", "y_m", "z_m", "detail")
 
-EVENT_KINDS = (
-    "crash",  # detail: obstacle name
-    "respawn",  # detail: new height
-    "waypoint",  # detail: index and label
-    "settled",
-    "completed",
-    "climb_start",
-    "climb_stop",
-    "uncertainty_refusal",  # a detection ignored because the segmentation was too uncertain
-    "attitude_refusal",  # no-state: a detection ignored because |theta|, |phi| were not near 0
-    "theta_r_exceeds_max",  # fixed wing: relative pitch to the obstacles beyond theta_max(alpha)
     "height_limit",
     "time_limit",
 )

@@ -29,6 +29,10 @@ def _lag_coeff(dt: float, tau: float) -> float:
     return 1.0 if tau <= 0.0 else 1.0 - math.exp(-dt / tau)
 
 
+RESPAWN_STALL_MARGIN_MPS = 1.0  # a respawned aircraft starts at least this far above its stall speed
+RESPAWN_MAX_TRIM_FACTOR = 1.3  # ... and at most this multiple of its trim speed
+
+
 class FixedWing:
     """JSBSim EasyStar with its autopilot. Build with make_vehicle('fixed_wing', ...)."""
 
@@ -104,7 +108,7 @@ class FixedWing:
         s = self.state
         stall = self.params.autopilot.stall
         speed = float(np.linalg.norm(s.velocity_enu_mps))
-        speed = min(max(speed, stall.v_min_mps + 1.0), 1.3 * self.params.trim_airspeed_mps)
+        speed = min(max(speed, stall.v_min_mps + RESPAWN_STALL_MARGIN_MPS), RESPAWN_MAX_TRIM_FACTOR * self.params.trim_airspeed_mps)
         new = self.trimmed_state(position_enu, s.yaw_rad, speed)
         new.time_s = s.time_s  # time goes on: reset() restarts the tick count from here
         return self.reset(new)
