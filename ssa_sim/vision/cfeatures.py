@@ -83,6 +83,9 @@ def condition(p: Plan, fid: int, threshold: float) -> str:
         return f"{LAZY[fid][1]} <= {_cf(threshold)}"
     if fid in cflight.CONSTANT:
         return f"FC{fid} <= {_cf(threshold)}"
+    if fid > 34:  # an integer key against a bound found once per frame (cflight.key)
+        name = p.bounds.setdefault((fid, _cf(threshold)), f"KB{len(p.bounds)}")
+        return f"{cflight.key(fid)[0]} <= {name}"
     return f"{p.plane_of[fid]}[i] <= {_cf(threshold)}"
 
 
@@ -93,6 +96,7 @@ class Plan:
     plane_of: dict[int, str] = field(default_factory=dict)
     float_planes: list[int] = field(default_factory=list)  # features that need a float plane
     flight: set[str] = field(default_factory=set)  # intermediates of features 35+ (cflight.py)
+    bounds: dict = field(default_factory=dict)  # (feature, threshold literal) -> C name of its key bound
 
 
 def plan(ids: list[int], debug_planes: bool = False) -> Plan:
@@ -104,7 +108,7 @@ def plan(ids: list[int], debug_planes: bool = False) -> Plan:
         else:
             flight |= cflight.needs(i)  # KeyError for an unknown feature
             needs.add("ycc")
-    floats = [i for i in ids if i not in LAZY and i not in cflight.CONSTANT and (debug_planes or i not in INT_KEYS)]
+    floats = [i for i in ids if i not in LAZY and i not in cflight.CONSTANT and (debug_planes or (i not in INT_KEYS and i <= 34))]
     return Plan(ids=list(ids), needs=[n for n in _ORDER if n in needs], plane_of={i: f"F{i}" for i in ids}, float_planes=floats,
                 flight=flight)
 
@@ -470,6 +474,8 @@ def render(p: Plan, walk: Walk | str, comment: str = "", debug_planes: bool = Fa
     for i in p.ids:
         if i in cflight.CONSTANT:
             L.append(f"    const float FC{i} = {cflight.constant_expr(i)};  /* feature {i}: {F.FEATURE_NAMES[i]} */")
+    for (fid, thr), name in p.bounds.items():
+        L.append(cflight.bound_code(name, fid, thr))
 
     # Whole-image feature planes.
     for i in p.float_planes:

@@ -16,9 +16,15 @@ CONSTANT = (*FF.PERCENTILE, *FF.OTSU_ETA)
 HELPERS = r"""
 /* Flight features (flight_features.py). Otsu threshold t and separability eta of a uint8 plane:
    integer histogram sums, the score (S n1 - N s1)^2 / (n1 n2) in double, the first maximum. */
-static void otsu_stats(const uint8_t *restrict p, int n, int *t_out, double *eta_out) {
-    long long hist[256] = {0};
-    for (int i = 0; i < n; ++i) hist[p[i]]++;
+static void histogram(const uint8_t *restrict p, int n, long long *restrict hist) {
+    uint32_t h4[4][256];  /* four interleaved counts: no store-to-load stall on runs of equal values */
+    memset(h4, 0, sizeof h4);
+    int i = 0;
+    for (; i + 4 <= n; i += 4) { h4[0][p[i]]++; h4[1][p[i + 1]]++; h4[2][p[i + 2]]++; h4[3][p[i + 3]]++; }
+    for (; i < n; ++i) h4[0][p[i]]++;
+    for (int v = 0; v < 256; ++v) hist[v] = (long long)h4[0][v] + h4[1][v] + h4[2][v] + h4[3][v];
+}
+static void otsu_stats(const long long *restrict hist, int n, int *t_out, double *eta_out) {
     long long N = n, S = 0, Q = 0;
     for (int v = 0; v < 256; ++v) { S += (long long)v * hist[v]; Q += (long long)v * v * hist[v]; }
     long long n1 = 0, s1 = 0;
@@ -43,17 +49,17 @@ static void otsu_stats(const uint8_t *restrict p, int n, int *t_out, double *eta
     *t_out = t;
     *eta_out = best / (double)(N * Q - S * S);
 }
-/* sorted(p[0 .. n-1])[k] from a histogram. */
-static int order_stat(const uint8_t *restrict p, int n, long long k) {
-    long long hist[256] = {0}, cum = 0;
-    for (int i = 0; i < n; ++i) hist[p[i]]++;
+/* sorted(values)[k] from their histogram. */
+static int order_stat(const long long *restrict hist, long long k) {
+    long long cum = 0;
     for (int v = 0; v < 256; ++v) { cum += hist[v]; if (cum > k) return v; }
     return 255;
 }
 static inline int clampi(int i, int n) { return i < 0 ? 0 : (i >= n ? n - 1 : i); }
 /* Exact (2r+1)^2 window sums of src (power 1) or src^2 (power 2), replicate border: running column
-   sums down the rows, running sums along each row. col: w int32. */
+   sums down the rows, running sums along each row. col: 2 w + 2 r + 1 int32. */
 static void box_sum_rep(const uint8_t *restrict src, int w, int h, int r, int power, int32_t *restrict out, int32_t *restrict col) {
+    int32_t *restrict colp = col + w;  /* w + 2 r + 1 more int32 (BOXCOL holds both) */
     for (int x = 0; x < w; ++x) {
         int32_t s = 0;
         for (int dy = -r; dy <= r; ++dy) { int32_t v = src[clampi(dy, h) * w + x]; s += power == 1 ? v : v * v; }
@@ -61,9 +67,12 @@ static void box_sum_rep(const uint8_t *restrict src, int w, int h, int r, int po
     }
     for (int y = 0; y < h; ++y) {
         int32_t *o = out + (size_t)y * (size_t)w;
+        /* col padded by replicate into colp: the row's window sums without index clamps */
+        for (int x = 0; x < r; ++x) { colp[x] = col[0]; colp[r + w + x] = col[w - 1]; }
+        memcpy(colp + r, col, sizeof(int32_t) * (size_t)w);
         int32_t acc = 0;
-        for (int dx = -r; dx <= r; ++dx) acc += col[clampi(dx, w)];
-        for (int x = 0; x < w; ++x) { o[x] = acc; acc += col[clampi(x + r + 1, w)] - col[clampi(x - r, w)]; }
+        for (int j = 0; j <= 2 * r; ++j) acc += colp[j];
+        for (int x = 0; x < w; ++x) { o[x] = acc; acc += colp[x + 2 * r + 1] - colp[x]; }
         if (y + 1 < h) {
             const uint8_t *a = src + (size_t)clampi(y + r + 1, h) * (size_t)w, *b = src + (size_t)clampi(y - r, h) * (size_t)w;
             if (power == 1) for (int x = 0; x < w; ++x) col[x] += (int32_t)a[x] - (int32_t)b[x];
@@ -102,7 +111,7 @@ def needs(fid: int) -> set[str]:
         return {"ch_y", "sum_y_33"}
     if fid in FF.OTSU_ABOVE:
         c = FF.OTSU_ABOVE[fid]
-        return {f"ch_{c}", f"otsu_{c}"}
+        return {f"ch_{c}", f"otsu_{c}", f"above_{c}"}
     if fid in FF.OTSU_ETA:
         c = FF.OTSU_ETA[fid]
         return {f"ch_{c}", f"otsu_{c}"}
@@ -112,8 +121,19 @@ def needs(fid: int) -> set[str]:
     raise KeyError(f"no C code for feature {fid}")
 
 
+def _with_hist(tokens: set[str]) -> set[str]:
+    out = set(tokens)
+    for t in tokens:
+        if t.startswith("otsu_"):
+            out.add("hist_" + t[5:])
+        if t == "ypct":
+            out.add("hist_y")
+    return out
+
+
 def _sorted(tokens: set[str]) -> list[str]:
-    order = {"ch": 0, "otsu": 1, "top": 2, "ypct": 3, "sum": 4, "sq": 5, "hcol": 6}
+    tokens = _with_hist(tokens)
+    order = {"ch": 0, "hist": 1, "otsu": 1.5, "top": 2, "ypct": 3, "sum": 4, "sq": 5, "hcol": 6, "above": 7}
     return sorted(tokens, key=lambda t: (order[t.split("_")[0]], t))
 
 
@@ -125,12 +145,14 @@ def buffers(tokens: set[str]) -> list[tuple[str, str, str]]:
         out.append(("uint8_t", "D8", "n"))
     sums = [t for t in _sorted(tokens) if t.startswith(("sum_", "sq_"))]
     if sums:
-        out.append(("int32_t", "BOXCOL", "w"))
+        out.append(("int32_t", "BOXCOL", "2 * w + 2 * 16 + 1"))  # col and its padded copy; r <= 16
     for t in sums:
         out.append(("int32_t", t.upper(), "n"))
     for t in _sorted(tokens):
         if t.startswith("hcol_"):
             out += [("int32_t", t.upper(), "w"), ("int32_t", t.upper() + "_CNT", "w")]
+        if t.startswith("above_"):
+            out.append(("int16_t", t.upper(), "n"))
     return out
 
 
@@ -151,18 +173,20 @@ def code(tokens: set[str]) -> list[str]:
             )
         elif kind == "ch":
             continue  # y8, cb8 come from ycc
+        elif kind == "hist":
+            L.append(f"    long long HIST_{rest}[256]; histogram({CHANNEL[rest]}, n, HIST_{rest});")
         elif kind == "otsu":
-            L.append(f"    int OT_{rest}; double ETA_{rest}; otsu_stats({CHANNEL[rest]}, n, &OT_{rest}, &ETA_{rest}); (void)ETA_{rest};")
+            L.append(f"    int OT_{rest}; double ETA_{rest}; otsu_stats(HIST_{rest}, n, &OT_{rest}, &ETA_{rest}); (void)ETA_{rest};")
         elif kind == "top":
             den = FF.TOP_FRACTION_DEN
             L.append(
-                f"    int TOP_{rest};\n    {{ int rows = h / {den} > 1 ? h / {den} : 1; "
-                f"TOP_{rest} = order_stat({CHANNEL[rest]}, rows * w, ((long long)rows * w - 1) / 2); }}"
+                f"    int TOP_{rest};\n    {{ int rows = h / {den} > 1 ? h / {den} : 1; long long th[256]; "
+                f"histogram({CHANNEL[rest]}, rows * w, th); TOP_{rest} = order_stat(th, ((long long)rows * w - 1) / 2); }}"
             )
         elif t == "ypct":
             L.append(
-                "    int P10 = order_stat(y8, n, (10LL * (n - 1)) / 100), P50 = order_stat(y8, n, (50LL * (n - 1)) / 100),"
-                " P90 = order_stat(y8, n, (90LL * (n - 1)) / 100);\n    (void)P10; (void)P50; (void)P90;"
+                "    int P10 = order_stat(HIST_y, (10LL * (n - 1)) / 100), P50 = order_stat(HIST_y, (50LL * (n - 1)) / 100),"
+                " P90 = order_stat(HIST_y, (90LL * (n - 1)) / 100);\n    (void)P10; (void)P50; (void)P90;"
             )
         elif kind == "sum":
             c, k = rest.rsplit("_", 1)
@@ -174,6 +198,13 @@ def code(tokens: set[str]) -> list[str]:
                 f"    for (int x = 0; x < w; ++x) {cnt}[x] = 0;\n"
                 f"    for (int y = 0; y < h; ++y) for (int x = 0; x < w; ++x) {cnt}[x] += {CHANNEL[rest]}[y * w + x] > OT_{rest};\n"
                 f"    for (int x = 0; x < w; ++x) {{ int32_t s = 0; for (int d = -{r}; d <= {r}; ++d) s += {cnt}[clampi(x + d, w)]; {out}[x] = s; }}"
+            )
+        elif kind == "above":  # count of c8 <= t in the rows above, row by row (vectorises)
+            A, src = t.upper(), CHANNEL[rest]
+            L.append(
+                f"    for (int x = 0; x < w; ++x) {A}[x] = 0;\n"
+                f"    for (int y = 1; y < h; ++y) for (int x = 0; x < w; ++x)\n"
+                f"        {A}[y * w + x] = (int16_t)({A}[(y - 1) * w + x] + ({src}[(y - 1) * w + x] <= OT_{rest}));"
             )
         elif kind == "sq":
             c, k = rest.rsplit("_", 1)
@@ -221,13 +252,7 @@ def plane_code(fid: int, out: str) -> str:
     if fid == 59:
         return f"{loop}{out}[i] = (float)((double)(1089 * (int32_t)y8[i] - SUM_Y_33[i]) / {_cd(1089 * 255.0)});"
     if fid in FF.OTSU_ABOVE:
-        c = FF.OTSU_ABOVE[fid]
-        src = CHANNEL[c]
-        return (
-            f"    for (int x = 0; x < w; ++x) {{\n        int a = 0;\n        for (int y = 0; y < h; ++y) {{\n"
-            f"            {out}[y * w + x] = (float)((double)a / (double)h);\n"
-            f"            a += {src}[y * w + x] <= OT_{c};\n        }}\n    }}"
-        )
+        return f"{loop}{out}[i] = (float)((double)ABOVE_{FF.OTSU_ABOVE[fid].upper()}[i] / (double)h);"
     if fid in FF.OTSU_HORIZON:
         c = FF.OTSU_HORIZON[fid]
         k = FF.HORIZON_COLS
@@ -236,3 +261,55 @@ def plane_code(fid: int, out: str) -> str:
             f"        {out}[y * w + x] = (float)((double)(HCOL_{c.upper()}[x] - {k} * y) / ({float(k).hex()} * (double)h));"
         )
     raise KeyError(fid)
+
+
+def key(fid: int) -> tuple[str, str, str, str]:
+    """Every per-pixel flight feature is a non-decreasing function f of an exact integer key: the tree tests
+    key <= bound, the bound found once per frame by bisection on f (its C expression in `k`). Returns (C key
+    at pixel i / (x, y), smallest key, largest key, f(k) as the float32 the numpy code computes)."""
+    if fid in FF.OTSU_REL or fid in FF.TOP_REL or fid == 44:
+        if fid == 44:
+            c, ref = "y", "P90"
+        elif fid in FF.OTSU_REL:
+            c = FF.OTSU_REL[fid]
+            ref = f"OT_{c}"
+        else:
+            c = FF.TOP_REL[fid]
+            ref = f"TOP_{c}"
+        return f"{CHANNEL[c]}[i]", "0", "255", f"(float)((double)(k - {ref}) / 255.0)"
+    if fid in FF.MEANS:
+        c, w = FF.MEANS[fid]
+        return f"SUM_{c.upper()}_{w}[i]", "0", str(w * w * 255), f"(float)((double)k / {_cd(w * w * 255.0)})"
+    if fid in FF.OTSU_MEANS:
+        c, w = FF.OTSU_MEANS[fid]
+        return f"SUM_{c.upper()}_{w}[i]", "0", str(w * w * 255), f"(float)((double)(k - {w * w}LL * OT_{c}) / {_cd(w * w * 255.0)})"
+    if fid == 56:
+        return ("(81 * SQ_Y_9[i] - SUM_Y_9[i] * SUM_Y_9[i])", "0", str(81 * 81 * 255 * 255),
+                f"(float)sqrt((double)k / {_cd(81.0 * 81.0 * 255.0 * 255.0)})")
+    if fid == 57:
+        return "D8[i]", "0", "255", "(float)((double)k / 255.0)"
+    if fid == 59:
+        return "(1089 * (int32_t)y8[i] - SUM_Y_33[i])", str(-1089 * 255), str(1089 * 255), f"(float)((double)k / {_cd(1089 * 255.0)})"
+    if fid in FF.OTSU_ABOVE:
+        return f"ABOVE_{FF.OTSU_ABOVE[fid].upper()}[i]", "0", "h", "(float)((double)k / (double)h)"
+    if fid in FF.OTSU_HORIZON:
+        c, n = FF.OTSU_HORIZON[fid], FF.HORIZON_COLS
+        return (f"(HCOL_{c.upper()}[x] - {n} * y)", f"(-{n}LL * h)", f"({n}LL * h)",
+                f"(float)((double)k / ({float(n).hex()} * (double)h))")
+    raise KeyError(fid)
+
+
+def bound_code(name: str, fid: int, thr_literal: str) -> str:
+    """C block setting `long long name` to the largest key k with f(k) <= threshold (smallest key - 1 if none)."""
+    _, lo, hi, f = key(fid)
+    return (
+        f"    long long {name};\n"
+        f"    {{   /* feature {fid} <= {thr_literal}: largest key k with f(k) <= t (f non-decreasing) */\n"
+        f"        long long lo = {lo}, hi = {hi}, k = lo;\n"
+        f"        if (!({f} <= {thr_literal})) {name} = lo - 1;\n"
+        f"        else {{\n"
+        f"            while (lo < hi) {{ k = lo + (hi - lo + 1) / 2; if ({f} <= {thr_literal}) lo = k; else hi = k - 1; }}\n"
+        f"            {name} = lo;\n"
+        f"        }}\n"
+        f"    }}"
+    )
