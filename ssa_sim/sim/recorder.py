@@ -32,10 +32,6 @@ TRAJECTORY_COLUMNS: tuple[str, ...] = (
 
 EVENT_COLUMNS: tuple[str, ...] = ("time_s", "kind", "x_m", "y_m", "z_m", "detail")
 
-    "height_limit",
-    "time_limit",
-)
-
 
 def _fmt(v: float) -> str:
     if isinstance(v, str):
