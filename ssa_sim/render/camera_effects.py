@@ -222,6 +222,8 @@ class CameraEffects:
         if self._base_x is not None and p["line_jitter_px"] == 0:
             self._maps = cv2.convertMaps(self._base_x, self._base_y, cv2.CV_16SC2)
         self._last_maps = self._maps
+        sat = p["saturation"]
+        self._sat_matrix = (sat * np.eye(3) + (1.0 - sat) * np.tile(_LUMA, (3, 1))).astype(np.float32)
 
     def _noise_field(self, h: int, w: int, p: dict) -> np.ndarray:
         """Unit-variance noise for _NOISE_BANK_FRAMES frames, flat (frames*h*w*3,): a common (luma) part and
@@ -284,18 +286,15 @@ class CameraEffects:
         # 3. white balance + saturation in one matrix
         self._step_wb(p, dt_s)
         if p["saturation"] != 1.0 or p["wb_drift"] > 0 or p["wb_warmth"] != 0:
-            s = p["saturation"]
-            grey = np.tile(_LUMA, (3, 1))
-            m = s * np.eye(3) + (1.0 - s) * grey
             wr, wb = self._wb[0] + p["wb_warmth"], self._wb[1] - p["wb_warmth"]
-            gains = np.array([math.exp(wr), 1.0, math.exp(wb)]) ** (1.0 / _GAMMA)
-            img = cv2.transform(img, (gains[:, None] * m).astype(np.float32))
+            gains = np.array([[math.exp(wr / _GAMMA)], [1.0], [math.exp(wb / _GAMMA)]], np.float32)
+            img = cv2.transform(img, gains * self._sat_matrix)
         # 4. noise, before the gain
         if self._bank is not None:
             n = h * w * 3
             o = int(rng.integers(0, n * (_NOISE_BANK_FRAMES - 1) // 3)) * 3  # whole pixels: channels stay apart
             img = cv2.add(img, self._bank_pos[o:o + n].reshape(h, w, 3))
-            img = cv2.subtract(img, self._bank_neg[o:o + n].reshape(h, w, 3))
+            cv2.subtract(img, self._bank_neg[o:o + n].reshape(h, w, 3), dst=img)  # img is ours by now
         # 5. exposure gain, flare, shoulder
         flare_add = p["flare"] * (luma**_GAMMA) * self.gain
         # tables for gain steps of 1/100 in log-gain (0.014 stop) and flare steps of 0.002 are cached
@@ -307,8 +306,9 @@ class CameraEffects:
             lut = self._luts[key] = _tone_lut(math.exp(key[0] / 100.0), key[1] / 500.0, p["highlight_knee"], p["contrast"])
         img = cv2.LUT(img, lut)
         if p["sharpen"] > 0:
-            # the ISP's unsharp mask: img + a (img - blur), saturating
-            img = cv2.addWeighted(img, 1.0 + p["sharpen"], cv2.GaussianBlur(img, (3, 3), 0), -p["sharpen"], 0.0)
+            # the ISP's unsharp mask img + a (img - blur3x3), saturating (2x faster than one filter2D)
+            a = p["sharpen"]
+            img = cv2.addWeighted(img, 1.0 + a, cv2.GaussianBlur(img, (3, 3), 0), -a, 0.0)
         # 6. link
         if p["chroma_smear_px"] > 0:
             img = self._chroma_smear(img, p["chroma_smear_px"])

@@ -326,14 +326,17 @@ def _bench_camera(args: argparse.Namespace) -> int:
     fx.set_focal(r.camera.fx)
     print(f"camera {args.camera}: {len(frames)} frames {r.camera.width}x{r.camera.height} of {world.name} "
           f"({args.sky}) x {args.repeats}")
-    ms = []
+    ms, cpu_ms = [], []
     for k in range(args.repeats):
         fx.reset(k)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.thread_time()
         for f, w in zip(frames, rates, strict=True):
             fx.apply(f.rgb, dt_s=1.0 / 30.0, body_rates_radps=(w[0], w[1], w[2]),
                      velocity_body_mps=(25.0, 0.0, 0.0), depth_m=f.depth_m)
         ms.append(1e3 * (time.perf_counter() - t0) / len(frames))
-        print(f"repeat {k + 1}: {ms[-1]:.4f} ms per frame")
+        cpu_ms.append(1e3 * (time.thread_time() - c0) / len(frames))
+        print(f"repeat {k + 1}: {ms[-1]:.4f} ms per frame ({cpu_ms[-1]:.4f} ms CPU)")
+    # this thread's CPU time: less sensitive to other processes on a loaded machine
+    print(f"camera_ms_cpu_time {statistics.median(cpu_ms):.4f}")
     print(f"camera_ms {statistics.median(ms):.4f}")
     return 0
