@@ -40,9 +40,10 @@ def at(img, name, r=1, c=1):
 # --- names ---------------------------------------------------------------------------------------------------
 
 
-def test_names_cover_1_to_34_and_round_trip():
-    assert sorted(FEATURE_NAMES) == list(range(1, 35))
-    assert len(set(FEATURE_NAMES.values())) == 34
+def test_names_cover_1_to_68_and_round_trip():
+    # 1..34 the paper's, 35..68 the flight features (flight_features.py)
+    assert sorted(FEATURE_NAMES) == list(range(1, 69))
+    assert len(set(FEATURE_NAMES.values())) == 68
     for i, n in FEATURE_NAMES.items():
         assert feature_index(n) == i
     assert feature_index("fd_ycbcr") == 33 and feature_index("patch_texture") == 16 and feature_index("i1") == 25
@@ -50,7 +51,7 @@ def test_names_cover_1_to_34_and_round_trip():
     with pytest.raises(KeyError):
         feature_index("nope")
     with pytest.raises(KeyError):
-        compute_features(solid((1, 2, 3)), [35])
+        compute_features(solid((1, 2, 3)), [69])
 
 
 def test_bad_image_is_input_error():
