@@ -129,6 +129,10 @@ def lower_order_statistic(hist: np.ndarray, k: int) -> int:
 
 
 def hist8(img8: np.ndarray) -> np.ndarray:
+    """256-bin histogram (int64) of a uint8 image (cv2.calcHist counts exactly in float32 below 2^24 pixels)."""
+    img8 = np.ascontiguousarray(img8)
+    if img8.size < (1 << 24):
+        return cv2.calcHist([img8.reshape(-1, 1)], [0], None, [256], [0, 256]).ravel().astype(np.int64)
     return np.bincount(img8.ravel(), minlength=256).astype(np.int64)
 
 
@@ -172,8 +176,11 @@ class FlightFrame:
     def otsu(self, c: str) -> int:
         return self.otsu_eta(c)[0]
 
+    def hist(self, c: str) -> np.ndarray:
+        return self._memo(("hist", c), lambda: hist8(self.chan8(c)))
+
     def otsu_eta(self, c: str) -> tuple[int, float]:
-        return self._memo(("otsu", c), lambda: otsu(hist8(self.chan8(c))))
+        return self._memo(("otsu", c), lambda: otsu(self.hist(c)))
 
     def top(self, c: str) -> int:
         def med():
@@ -185,8 +192,7 @@ class FlightFrame:
 
     def percentile(self, q: int) -> int:
         def pct():
-            y = self.f.y8
-            return lower_order_statistic(self._memo(("hist", "y"), lambda: hist8(y)), (q * (y.size - 1)) // 100)
+            return lower_order_statistic(self.hist("y"), (q * (self.f.y8.size - 1)) // 100)
 
         return self._memo(("pct", q), pct)
 
@@ -228,10 +234,11 @@ class FlightFrame:
             return _f32_div(num, 1089 * 255.0)
         if fid in OTSU_ABOVE:
             c = OTSU_ABOVE[fid]
-            ground = (self.chan8(c) <= self.otsu(c)).astype(np.int32)
+            ground = cv2.compare(self.chan8(c), self.otsu(c), cv2.CMP_LE) & 1  # 1 where c8 <= t
             above = np.zeros((f.h, f.w), np.int32)
-            np.cumsum(ground[:-1], axis=0, out=above[1:])
-            return _f32_div(above, float(f.h))
+            np.cumsum(ground[:-1], axis=0, dtype=np.int32, out=above[1:])
+            table = _f32_div(np.arange(f.h + 1), float(f.h))  # count -> f32(count / H), the same division
+            return table[above]
         if fid in OTSU_ETA:
             return np.full((f.h, f.w), np.float32(self.otsu_eta(OTSU_ETA[fid])[1]), np.float32)
         if fid in OTSU_HORIZON:
@@ -240,6 +247,8 @@ class FlightFrame:
             r = HORIZON_COLS // 2
             padded = np.concatenate([np.repeat(counts[:1], r), counts, np.repeat(counts[-1:], r)])
             csum = np.convolve(padded, np.ones(HORIZON_COLS, np.int64), mode="valid")
-            num = csum[None, :] - HORIZON_COLS * np.arange(f.h, dtype=np.int64)[:, None]
-            return _f32_div(num, float(HORIZON_COLS * f.h))
+            n = HORIZON_COLS * f.h
+            table = _f32_div(np.arange(-n, n + 1), float(n))  # key -> f32(key / (9 H)) for every key
+            key = csum[None, :] + (n - HORIZON_COLS * np.arange(f.h, dtype=np.int64)[:, None])
+            return table[key]
         raise KeyError(f"unknown flight feature {fid}")
