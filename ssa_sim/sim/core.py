@@ -27,11 +27,13 @@ from typing import Any
 import numpy as np
 
 from ssa_sim.errors import ConfigError, DivergedError
+from ssa_sim.frames import rot_enu_from_body
 from ssa_sim.rates import ticks_per
+from ssa_sim.render.camera_effects import CameraEffects
 from ssa_sim.sim import parts
 from ssa_sim.sim.experiment import ExperimentConfig
 from ssa_sim.sim.observers import CameraFrame, Observer, StageTimer, TrajectoryRecorder
-from ssa_sim.sim.state import LoopState, PendingFrame, RunResult
+from ssa_sim.sim.state import CapturedFrame, LoopState, PendingFrame, RunResult
 from ssa_sim.sim.stops import StopRule, default_stop_rules
 from ssa_sim.ssa.avoidance import FrameInput, PolicyContext, make_policy
 from ssa_sim.vehicles.state import VehicleState
@@ -63,6 +65,8 @@ class Simulation:
         self.renderer = parts.build_renderer(cfg, self.world) if renderer is None else renderer
         self.segmenter = parts.build_segmenter(cfg) if segmenter is None else segmenter
         self.perception = SsaPerception(cfg.camera.ssa_model(), cfg.ssa)
+        self.effects = CameraEffects(cfg.camera.effects, cfg.seed)
+        self.effects.set_focal(cfg.camera.model().fx)
         self.radius_m = float(self.vehicle.body_radius_m)
         self.recorder_observer = TrajectoryRecorder()
         self.observers: list[Observer] = [self.recorder_observer, *observers]
@@ -111,6 +115,7 @@ class Simulation:
         self.sensors = SensorSuite(cfg.sensors, cfg.seed, self.physics_hz)
         self.estimator = Estimator(cfg.estimator, self.physics_hz)
         self.perception.reset()
+        self.effects.reset(cfg.seed)
         ctx = PolicyContext(cfg, self.vehicle, self.mission, self.world, self.perception, self.camera_dt_s, self.emit)
         self.policy = make_policy(cfg.ssa.policy, ctx, "experiment")
         self.vehicle.reset(self.initial_state())
@@ -162,6 +167,13 @@ class Simulation:
         frame = self.renderer.render(s.position_enu_m, s.roll_rad, s.pitch_rad, s.yaw_rad)
         if tm:
             tm.lap("render")
+        if self.effects.active:  # what the real camera makes of the rendered light
+            v_body = rot_enu_from_body(s.roll_rad, s.pitch_rad, s.yaw_rad).T @ s.velocity_enu_mps
+            rgb = self.effects.apply(frame.rgb, dt_s=self.camera_dt_s, body_rates_radps=s.body_rates_radps,
+                                     velocity_body_mps=v_body, depth_m=frame.depth_m)  # fmt: skip
+            frame = CapturedFrame(rgb, self.effects.warp_mask(frame.sky_mask), frame.depth_m)
+            if tm:
+                tm.lap("camera")
         sky, unc = self.segmenter.segment_frame(frame)
         if tm:
             tm.lap("segment")

@@ -23,6 +23,7 @@ from ssa_sim.errors import ConfigError
 from ssa_sim.estimation.config import EstimatorConfig
 from ssa_sim.rates import ticks_per
 from ssa_sim.render.camera import CameraModel
+from ssa_sim.render.camera_effects import CameraEffectsConfig
 from ssa_sim.sensors import SensorsConfig
 from ssa_sim.sensors.infrared import SkyPreset
 from ssa_sim.sim.mission import MissionConfig, resolve_mission_data
@@ -47,6 +48,14 @@ class CameraConfig(StrictModel):
     # The SSA side believes the camera is mounted untilted: with no state it then counts the top half of
     # the image, whatever the mount (the BlackFin of section 5.1). False: it knows tilt_deg.
     ssa_assumes_untilted: bool = False
+    # The camera after rendering (ssa_sim.render.camera_effects): `ideal` (the renderer's frame, the paper
+    # table), `uav_cmos`, `analog_link`, or a mapping with per-effect overrides.
+    effects: CameraEffectsConfig = CameraEffectsConfig()
+
+    @field_validator("effects", mode="before")
+    @classmethod
+    def _effects_shorthand(cls, v: Any) -> Any:
+        return {"preset": v} if isinstance(v, str) else v
 
     def model(self) -> CameraModel:
         return CameraModel(
@@ -222,6 +231,11 @@ def experiment_from_dict(data: dict, source: str | Path, overrides: Sequence[str
         if key != "mission" and isinstance(data.get(key), str):
             data[key] = {inner: data[key]}
     _sync_condition(data, source)
+    if data.get("sky") == "random":  # domain randomisation: one concrete sky per run seed
+        from ssa_sim.render.sky import resolve_sky
+
+        seed = data.get("seed", 0)
+        data["sky"] = resolve_sky("random", seed if isinstance(seed, int) and seed >= 0 else 0)
     _sync_sky(data, source)
     cfg = parse_model(ExperimentConfig, data, source)
     if not cfg.world_path().is_file():

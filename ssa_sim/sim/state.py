@@ -11,6 +11,15 @@ from ssa_sim.ssa.avoidance import FrameOutcome
 from ssa_sim.vehicles.state import NavCommand, VehicleState
 
 
+@dataclass(frozen=True)
+class CapturedFrame:
+    """A rendered frame after the camera model: what the camera delivered, its sky mask through the lens."""
+
+    rgb: np.ndarray
+    sky_mask: np.ndarray
+    depth_m: np.ndarray
+
+
 @dataclass
 class PendingFrame:
     """A camera frame rendered and detected, waiting for the policy (the observation of a step)."""
