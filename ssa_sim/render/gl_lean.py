@@ -9,7 +9,8 @@ with boolean-indexed temporaries. Here the same data is drawn with the same shad
   one index buffer, one vertex array object, one program (pyrender's own FLAT shaders and defines);
 - per frame: the view matrix (the only uniform that changes), the fixed GL state, one glDrawElements
   per batch (the ground's texture, the facade atlas, two-sided meshes: 2-3 draws), and two
-  glReadPixels into preallocated buffers (rows top-down with GL_MESA_pack_invert when offered);
+  glReadPixels (depth as float, colour as RGBA) into preallocated buffers (rows top-down with
+  GL_MESA_pack_invert when offered);
 - every per-frame call goes through ctypes function pointers from the platform's GetProcAddress,
   skipping PyOpenGL's argument conversion and per-call error check; one glGetError per frame.
 
@@ -25,6 +26,7 @@ from __future__ import annotations
 import ctypes
 import logging
 
+import cv2
 import numpy as np
 
 log = logging.getLogger(__name__)
@@ -263,11 +265,12 @@ class LeanScene:
         self._invert = has_extension("GL_MESA_pack_invert")
         self._raw_depth = np.empty((h, w), np.float32)
         self._raw_rgb = np.empty((h, w, 3), np.uint8)
+        self._raw_rgba = np.empty((h, w, 4), np.uint8)
         self._depth = np.empty((h, w), np.float32)
         self._is_far = np.empty((h, w), bool)
         self._view = np.empty((4, 4), np.float32)
         self._p_depth = self._raw_depth.ctypes.data_as(ctypes.c_void_p)
-        self._p_rgb = self._raw_rgb.ctypes.data_as(ctypes.c_void_p)
+        self._p_rgba = self._raw_rgba.ctypes.data_as(ctypes.c_void_p)
         self._p_view = self._view.ctypes.data_as(ctypes.c_void_p)
         n, f = self.znear, self.zfar
         # pyrender's expression 2 n f / (f + n - d (f - n)) with its Python-float constants, each
@@ -315,7 +318,8 @@ class LeanScene:
         if self._invert:
             g.glPixelStorei(GL_PACK_INVERT_MESA, 1)
         g.glReadPixels(0, 0, self.width, self.height, GL_DEPTH_COMPONENT, GL_FLOAT, self._p_depth)
-        g.glReadPixels(0, 0, self.width, self.height, GL_RGB, GL_UNSIGNED_BYTE, self._p_rgb)
+        # RGBA is a plain copy in Mesa; RGB is repacked per pixel (~25 us slower at 160 x 120)
+        g.glReadPixels(0, 0, self.width, self.height, GL_RGBA, GL_UNSIGNED_BYTE, self._p_rgba)
         if self._invert:
             g.glPixelStorei(GL_PACK_INVERT_MESA, 0)  # pyrender's reads expect bottom-up rows
         g.glBindVertexArray(0)
@@ -324,6 +328,7 @@ class LeanScene:
         err = g.glGetError()
         if err:
             raise RuntimeError(f"OpenGL error 0x{err:x} in the lean frame path")
+        cv2.cvtColor(self._raw_rgba, cv2.COLOR_RGBA2RGB, dst=self._raw_rgb)
         raw, rgb = self._raw_depth, self._raw_rgb
         if not self._invert:
             raw, rgb = raw[::-1], rgb[::-1]

@@ -119,7 +119,7 @@ def main(argv: list[str] | None = None) -> int:
                 g.glPixelStorei(gl_lean.GL_PACK_INVERT_MESA, 1)
             g.glReadPixels(0, 0, lean.width, lean.height, gl_lean.GL_DEPTH_COMPONENT, gl_lean.GL_FLOAT, lean._p_depth)
             t3 = time.process_time()
-            g.glReadPixels(0, 0, lean.width, lean.height, gl_lean.GL_RGB, gl_lean.GL_UNSIGNED_BYTE, lean._p_rgb)
+            g.glReadPixels(0, 0, lean.width, lean.height, gl_lean.GL_RGBA, gl_lean.GL_UNSIGNED_BYTE, lean._p_rgba)
             if lean._invert:
                 g.glPixelStorei(gl_lean.GL_PACK_INVERT_MESA, 0)
             g.glBindVertexArray(0)
