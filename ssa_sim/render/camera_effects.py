@@ -17,7 +17,7 @@ Pipeline, in the order light meets it (each stage off when its parameter is 0 / 
      analogue gain does. Shot noise is ~constant in gamma-encoded units (the gamma ~1/2 transfer
      stabilises its variance), so shot and read noise are combined in quadrature into one sigma;
   5. exposure gain, veiling flare (a fraction of the mean light added everywhere: lifted blacks, low
-     contrast) and a soft highlight shoulder, one 256-entry look-up table;
+     contrast) and a soft highlight shoulder, one 256-entry look-up table; then the ISP's sharpening;
   6. link: analogue chroma smear, noise bands and dropouts; or JPEG at a chosen quality.
 Every random draw comes from `child_rng(seed, "camera.effects")`; the noise field is a pre-drawn bank
 read at a random offset per frame (drawing 57,600 normals per frame would cost 0.6 ms).
