@@ -64,7 +64,7 @@ def main() -> int:
         X, y, _, _ = T._prepare(cfg, droot, Path(args.config), cfg.sources, "sources")
         for name, (tree, _, acc) in T._fit(cfg, X, y, False, label).items():
             ious = {k: round(v[0], 4) for k, v in T.source_ious(tree, val, [0.0]).items()}
-            rows.append({"variant": label, "tree": name, "leaves": tree.n_leaves_, "used": tree.used_feature_ids(), "iou": ious})
+            rows.append({"variant": label, "tree": name, "leaves": tree.n_leaves_, "holdout_accuracy": acc, "used": tree.used_feature_ids(), "iou": ious})
             print(label, name, tree.n_leaves_, ious, flush=True)
     write_text(args.out, json.dumps(rows, indent=1) + "\n")
     return 0
