@@ -540,9 +540,10 @@ def tree_from_dict(data: Any, source: str | Path = "<model>") -> J48Tree:
         _need(_is_num(s) and s >= 0, source, f"feature_sigma[{i}]", f"expected a finite number >= 0, got {s!r}")
     names = data.get("feature_names", [str(f) for f in feats])
     _need(isinstance(names, list) and len(names) == len(feats), source, "feature_names", "expected one name per feature")
+    known = set(FEATURE_NAMES.values())
     for i, (f, nm) in enumerate(zip(feats, names, strict=True)):
-        # A name that is neither the number nor that feature's name: the file was written for other features.
-        _need(nm in (str(f), FEATURE_NAMES[f]), source, f"feature_names[{i}]", f"{nm!r} is not feature {f} ({FEATURE_NAMES[f]!r})")
+        # Another feature's name for this number: the file was written for a different feature numbering.
+        _need(nm not in known or nm == FEATURE_NAMES[f], source, f"feature_names[{i}]", f"{nm!r} is not feature {f} ({FEATURE_NAMES[f]!r})")
     nodes = data["nodes"]
     _need(isinstance(nodes, list) and len(nodes) > 0, source, "nodes", "expected a non-empty list")
     n = len(nodes)

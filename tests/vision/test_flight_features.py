@@ -175,7 +175,7 @@ def _flight_json():
     "mutate, field",
     [
         (lambda d: d["features"].__setitem__(0, 99), "features[0]"),
-        (lambda d: d["feature_names"].__setitem__(0, "sky_magic"), "feature_names[0]"),
+        (lambda d: d["feature_names"].__setitem__(0, "b_otsu"), "feature_names[0]"),  # feature 35's name for 8
         (lambda d: d["feature_names"].__setitem__(-1, F.FEATURE_NAMES[36]), "feature_names"),
     ],
 )

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from ssa_sim.errors import InputError, ModelFileError
+from ssa_sim.vision.features import FLIGHT_BF_FEATURES, FLIGHT_FEATURES
 from ssa_sim.vision.segmenter import MODEL_NAMES, Segmenter, load_segmenter, model_path
 from ssa_sim.vision.tree import J48Tree, tree_from_dict
 
@@ -51,7 +52,10 @@ def test_segment_rejects_bad_images():
 def test_shipped_models_load_and_run(name):
     assert model_path(name).is_file()
     seg = load_segmenter(name)
-    assert seg.used_ids and all(1 <= i <= 34 for i in seg.used_ids)
+    assert seg.used_ids
+    # the paper's trees use the paper's 34 features; the flight trees their own candidate sets
+    allowed = {"flight_tree": FLIGHT_FEATURES, "flight_bf_tree": FLIGHT_BF_FEATURES}.get(name, range(1, 35))
+    assert set(seg.used_ids) <= set(allowed)
     if name == "hsv_tree":
         assert set(seg.used_ids) <= {4, 5, 6}
     if name == "bf_tree":
