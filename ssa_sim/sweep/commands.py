@@ -113,6 +113,11 @@ def _with_cli_overrides(spec, args):
             raise InputError("--seeds", None, f"expected a comma-separated list of integers, got {args.seeds!r}") from None
         if not update["seeds"] or len(set(update["seeds"])) != len(update["seeds"]):
             raise InputError("--seeds", None, "empty grid: no seeds, or seeds repeat")
+        from ssa_sim.sweep.spec import MAX_SEED
+
+        bad = [k for k in update["seeds"] if not 0 <= k <= MAX_SEED]
+        if bad:
+            raise InputError("--seeds", None, f"seeds must be in [0, 2**63 - 1], got {bad[0]}")
     return spec.model_copy(update=update) if update else spec
 
 

@@ -29,7 +29,7 @@ override (`seed_key`, default `seed`). A cell is a grid point; its runs differ o
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any
 
 from pydantic import Field, model_validator
 
@@ -39,11 +39,15 @@ from ssa_sim.errors import ConfigError
 BASE_KEY = "base"  # reserved key inside a named level: the experiment file of that level
 
 
+MAX_SEED = 2**63 - 1  # numpy's SeedSequence takes non-negative seeds
+MAX_RUNS = 100_000  # runs in one sweep: a larger grid is a typo (and every run is resolved before any starts)
+
+
 class SeedRange(StrictModel):
     """`count` consecutive seeds from `start`."""
 
-    start: int = 0
-    count: int = Field(ge=0)
+    start: int = Field(0, ge=0, le=MAX_SEED)
+    count: int = Field(ge=0, le=MAX_RUNS)
 
     def values(self) -> list[int]:
         return list(range(self.start, self.start + self.count))
@@ -62,7 +66,7 @@ class SweepSpec(StrictModel):
 
     name: str | None = None
     base: str
-    seeds: list[int] | SeedRange = Field(default_factory=lambda: [0])
+    seeds: list[Annotated[int, Field(ge=0, le=MAX_SEED)]] | SeedRange = Field(default_factory=lambda: [0])
     seed_key: str = "seed"
     set: dict[str, Any] = Field(default_factory=dict)
     cells: list[CellSpec] = Field(default_factory=list)
@@ -70,7 +74,7 @@ class SweepSpec(StrictModel):
     exclude: list[dict[str, Any]] = Field(default_factory=list)
     # Resubmissions of a run whose task died with its workers (Dask's KilledWorker), not of a run
     # that raised: that one is a result (recorded as failed) and would fail again.
-    retries: int = Field(default=1, ge=0)
+    retries: int = Field(default=1, ge=0, le=100)
 
     @model_validator(mode="after")
     def _check(self) -> SweepSpec:
@@ -107,6 +111,13 @@ def load_sweep(path: str | Path) -> SweepSpec:
             raise ConfigError(path, f"grid.{axis}", "empty grid: the axis has no levels")
         if isinstance(levels, list) and len({_level_label(v) for v in levels}) != len(levels):
             raise ConfigError(path, f"grid.{axis}", "values repeat")
+    n_runs = len(seeds) * max(1, len(spec.cells))
+    for axis, levels in spec.grid.items():
+        n_runs *= len(levels)
+        if n_runs > MAX_RUNS:
+            raise ConfigError(path, f"grid.{axis}", f"the grid has over {MAX_RUNS} runs; split the sweep")
+    if n_runs > MAX_RUNS:
+        raise ConfigError(path, "seeds", f"the sweep has {n_runs} runs, over {MAX_RUNS}; split it")
     return spec
 
 
