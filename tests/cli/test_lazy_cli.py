@@ -46,8 +46,8 @@ def test_every_commands_module_is_in_a_table():
 
 
 def _imports_after(args: list[str]) -> set[str]:
-    code = ("import sys\nfrom ssa_sim.cli import main\ntry:\n    main(%r)\nexcept SystemExit:\n    pass\n"
-            "print('\\n'.join(m for m in sys.modules if m.startswith('ssa_sim')))" % (args,))
+    code = (f"import sys\nfrom ssa_sim.cli import main\ntry:\n    main({args!r})\nexcept SystemExit:\n    pass\n"
+            "print('\\n'.join(m for m in sys.modules if m.startswith('ssa_sim')))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=60)
     return set(out.stdout.split())
 
@@ -93,7 +93,8 @@ def test_subcommand_help_works(args):
 
 def test_option_before_command_still_dispatches():
     # `-v` before the command: the guessed command is still the real one, with its own arguments.
-    args = cli.build_parser(["-v", "bench", "ssa"]).parse_args(["-v", "bench", "ssa", "--help"][:3])
+    argv = ["-v", "bench", "ssa"]
+    args = cli.build_parser(argv).parse_args(argv)
     assert args.verbose and callable(args.func) and not getattr(args, "_lazy", None)
 
 
