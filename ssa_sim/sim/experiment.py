@@ -18,7 +18,7 @@ from typing import Any, Literal
 import yaml
 from pydantic import Field, field_validator
 
-from ssa_sim.config import StrictModel, load_yaml, parse_model
+from ssa_sim.config import StrictModel, parse_model
 from ssa_sim.errors import ConfigError
 from ssa_sim.estimation.config import EstimatorConfig
 from ssa_sim.rates import ticks_per
@@ -183,43 +183,10 @@ def resolve_path(p: str) -> Path:
 def load_experiment(path: str | Path, overrides: Sequence[str] = ()) -> ExperimentConfig:
     """Read an experiment YAML (and the `base:` experiments it names), apply overrides, resolve the
     mission preset and validate."""
+    from ssa_sim.sim.bases import read_with_bases
+
     path = Path(path)
-    return experiment_from_dict(_read_with_bases(path, ()), path, overrides)
-
-
-def _read_with_bases(path: Path, chain: tuple[Path, ...]) -> dict:
-    """The file's mapping over its base's (`base: other.yaml`, relative to this file), recursively."""
-    from ssa_sim.vehicles.params import deep_merge
-
-    data = load_yaml(path)
-    if not isinstance(data, dict):
-        raise ConfigError(path, None, "expected a mapping")
-    _anchor_world(data, path)
-    base = data.pop("base", None)
-    if base is None:
-        return data
-    if not isinstance(base, str) or not base:
-        raise ConfigError(path, "base", "expected the path of another experiment file")
-    bpath = (path.parent / base).resolve()
-    if not bpath.is_file():
-        raise ConfigError(path, "base", f"base experiment not found: {base}")
-    if bpath in chain or bpath == path.resolve():
-        raise ConfigError(path, "base", f"experiments name each other as base in a cycle ({base})")
-    return deep_merge(_read_with_bases(bpath, (*chain, path.resolve())), data)
-
-
-def _anchor_world(data: dict, path: Path) -> None:
-    """A relative `world:` that exists next to the experiment file is taken from there (written relative
-    to the project root when it lies inside it, so shipped experiments keep their resolved form)."""
-    world = data.get("world")
-    if not isinstance(world, str) or not world or Path(world).is_absolute():
-        return
-    here = (path.parent / world).resolve()
-    if here.is_file():
-        try:
-            data["world"] = here.relative_to(PROJECT_ROOT).as_posix()
-        except ValueError:
-            data["world"] = str(here)
+    return experiment_from_dict(read_with_bases(path), path, overrides)
 
 
 def experiment_from_dict(data: dict, source: str | Path, overrides: Sequence[str] = ()) -> ExperimentConfig:
