@@ -122,9 +122,11 @@ NO_Y_FEATURES: tuple[int, ...] = tuple(i for i in ALL_FEATURES if i != 17)
 BF_FEATURES: tuple[int, ...] = (*range(7, 17), *range(18, 22), *range(25, 30), 33, 34)
 # The flight trees' candidates: all of them, and the subset a DSP would run on its YCbCr frame at 10,000
 # frames/s: Cb, Cr, texture and FD_CbCr of the paper's BF set, and frame-adaptive features from one Otsu
-# threshold on Y (36, 61, 64, 67) and one on Cb (37), the top-row median of Y, p90 of Y, 9x9 windows only.
+# threshold on Y (36, 61, 64, 67) and one on Cb (37), the top-row median of Y, Y against p90, 9x9 windows
+# only. Not the absolute percentiles 41-43: with them the tree called every frame whose p90 grey was
+# below 0.73 dark and its sky ground, which a deep-blue rendered clear sky (low luma) is (docs/segmentation.md).
 FLIGHT_FEATURES: tuple[int, ...] = (*ALL_FEATURES, *FLIGHT_IDS)
-FLIGHT_BF_FEATURES: tuple[int, ...] = (8, 9, 16, 34, 36, 37, 39, 43, 48, 56, 61, 64, 67)
+FLIGHT_BF_FEATURES: tuple[int, ...] = (8, 9, 16, 34, 36, 37, 39, 44, 48, 56, 61, 62, 64, 67, 68)
 assert not set(FLIGHT_BF_FEATURES) & set(RGB_BASED)
 
 # Fisher-discriminant weights of the paper: (channel names, weights, bias). The paper prints "FD_SV" for
