@@ -1,4 +1,4 @@
-"""Commands of the vision package: `eval-seg`, `train-tree`, `export-c`, and `bench segment`."""
+"""Commands of the vision package: `eval-seg`, `train-tree`, `export-c`, and `bench segment` (paper and flight trees)."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ from pathlib import Path
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("eval-seg", help="score sky segmenters (trees and baselines) on a mask folder")
     p.add_argument("--data", required=True, help="mask folder: DIR/images/NAME.jpg|png and DIR/masks/NAME.png")
-    p.add_argument("--methods", nargs="+", default=None, help="methods to score (default: all eight)")
+    p.add_argument("--methods", nargs="+", default=None, help="methods to score (default: all ten: six trees, four baselines)")
     p.add_argument("--trees", default=None, help="folder with <tree>.json models (default: the shipped ones)")
     p.add_argument("--out", required=True, help="output folder (metrics.json, curves, PNG plots)")
     p.add_argument("--size", type=int, default=120, help="LMimresizecrop size (0: score images as stored)")
@@ -32,7 +32,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def register_bench(bench: argparse._SubParsersAction) -> None:
     p = bench.add_parser("segment", help="sky segmentation frames/s at 160x120 (features included)")
-    p.add_argument("--tree", default="bf", help="tree: bf, full, hsv, noy, a shipped name or a JSON path")
+    p.add_argument("--tree", default="bf", help="tree: bf, full, hsv, noy, flight, flight_bf, a shipped name or a JSON path")
     p.add_argument("--backend", choices=("numpy", "c"), default="numpy")
     p.add_argument("--frames", type=int, default=200, help="frames per repeat")
     p.add_argument("--repeats", type=int, default=5)
