@@ -28,7 +28,11 @@ class StrictModel(BaseModel):
 def load_yaml(path: str | Path) -> Any:
     """Read a YAML file; a missing file or a YAML syntax error raises ConfigError."""
     path = Path(path)
-    if not path.is_file():
+    try:
+        found = path.is_file()
+    except (OSError, ValueError) as exc:  # a name too long for the OS, a NUL byte
+        raise ConfigError(str(path)[:200], None, f"not a usable file name ({exc.__class__.__name__})") from None
+    if not found:
         raise ConfigError(path, None, "file not found")
     try:
         with path.open("r", encoding="utf-8") as f:

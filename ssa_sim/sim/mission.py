@@ -19,6 +19,7 @@ The mission is complete when its last waypoint is reached (and settled, when set
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated
@@ -106,8 +107,9 @@ def resolve_mission_data(data: object, source: str | Path) -> dict:
     name = data.get("preset")
     if name is None:
         return dict(data)
-    if not isinstance(name, str) or not name or "/" in name:
-        raise ConfigError(source, "mission.preset", f"invalid preset name {name!r}")
+    # A plain file stem: no path parts, no NUL, not longer than a file name may be (the OS would raise).
+    if not isinstance(name, str) or not re.fullmatch(r"[A-Za-z0-9_.\-]{1,80}", name) or name.startswith("."):
+        raise ConfigError(source, "mission.preset", f"invalid preset name {name!r}"[:200])
     path = preset_path(name)
     if not path.is_file():
         known = sorted(p.stem for p in MISSIONS_DIR.glob("*.yaml"))

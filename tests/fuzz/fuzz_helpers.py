@@ -62,7 +62,7 @@ def wild_values(depth: int = 1) -> st.SearchStrategy:
 def scaled_number(original: float) -> st.SearchStrategy:
     """A number near a field's current value: scaled by powers of ten, negated, or an edge value."""
     base = float(original) if original not in (0, 0.0) else 1.0
-    scaled = st.builds(lambda k, s: s * base * 10.0**k, st.integers(-12, 310), st.sampled_from([1.0, -1.0]))
+    scaled = st.builds(lambda k, s: s * base * 10.0**k, st.integers(-12, 300), st.sampled_from([1.0, -1.0]))
     if isinstance(original, int):
         scaled = st.one_of(scaled, st.integers(-(2**70), 2**70))
     return st.one_of(scaled, st.sampled_from(EDGE_NUMBERS))
@@ -91,8 +91,8 @@ def _get(doc: Any, path: tuple) -> Any:
 
 @st.composite
 def mutated(draw, base: dict, max_mutations: int = 3) -> Any:
-    """`base` with 1..max_mutations edits: a node set to a wild or a scaled value, deleted, an unknown key
-    added, a list emptied or grown; now and then the whole document replaced by a non-mapping."""
+    """`base` with 1..max_mutations edits: a node set to a wild, a scaled or a nudged (x 0.5-2) value,
+    deleted, an unknown key added, a list grown; now and then the whole document replaced by a non-mapping."""
     if draw(st.integers(0, 40)) == 0:
         return draw(wild_values())
     doc = copy.deepcopy(base)
@@ -104,9 +104,14 @@ def mutated(draw, base: dict, max_mutations: int = 3) -> Any:
         parent = _get(doc, path[:-1])
         key = path[-1]
         node = parent[key]
-        op = draw(st.sampled_from(["set", "set", "scale", "scale", "delete", "unknown", "dup"]))
-        if op == "scale" and isinstance(node, (int, float)) and not isinstance(node, bool):
+        op = draw(st.sampled_from(["set", "set", "scale", "scale", "nudge", "nudge", "delete", "unknown", "dup"]))
+        number = isinstance(node, (int, float)) and not isinstance(node, bool)
+        if op == "scale" and number:
             parent[key] = draw(scaled_number(node))
+        elif op == "nudge" and number:  # a plausible neighbour value: mostly loads, exercises what follows
+            f = draw(st.floats(0.5, 2.0))
+            v = node * f
+            parent[key] = v if isinstance(node, float) or not math.isfinite(v) else int(round(v))
         elif op == "delete":
             del parent[key]
         elif op == "unknown" and isinstance(node, dict):
