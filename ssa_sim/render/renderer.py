@@ -128,12 +128,20 @@ def _make_current(offscreen) -> None:
     """Make the process's context current unless it is (pyrender's EGL make_uncurrent is a no-op,
     so it stays current in the thread that created it, as on the pyrender path)."""
     global _CURRENT
+    now = _current_context()
+    if _CURRENT is None or now != _CURRENT:
+        offscreen._platform.make_current()
+        _CURRENT = _current_context()
+
+
+def _current_context():
+    """The current context as a number (EGL gives an int, OSMesa a ctypes pointer); None if none."""
+    import ctypes
+
     from OpenGL import platform
 
     now = platform.PLATFORM.GetCurrentContext()
-    if _CURRENT is None or now != _CURRENT:
-        offscreen._platform.make_current()
-        _CURRENT = platform.PLATFORM.GetCurrentContext()
+    return now if isinstance(now, int) or now is None else ctypes.cast(now, ctypes.c_void_p).value
 
 
 def _free_lean(lean) -> None:
