@@ -542,6 +542,7 @@ def tree_from_dict(data: Any, source: str | Path = "<model>") -> J48Tree:
     _need(isinstance(names, list) and len(names) == len(feats), source, "feature_names", "expected one name per feature")
     known = set(FEATURE_NAMES.values())
     for i, (f, nm) in enumerate(zip(feats, names, strict=True)):
+        _need(isinstance(nm, str), source, f"feature_names[{i}]", f"expected a string, got {nm!r}")
         # Another feature's name for this number: the file was written for a different feature numbering.
         _need(nm not in known or nm == FEATURE_NAMES[f], source, f"feature_names[{i}]", f"{nm!r} is not feature {f} ({FEATURE_NAMES[f]!r})")
     nodes = data["nodes"]

@@ -177,6 +177,8 @@ def _flight_json():
         (lambda d: d["features"].__setitem__(0, 99), "features[0]"),
         (lambda d: d["feature_names"].__setitem__(0, "b_otsu"), "feature_names[0]"),  # feature 35's name for 8
         (lambda d: d["feature_names"].__setitem__(-1, F.FEATURE_NAMES[36]), "feature_names"),
+        (lambda d: d["feature_names"].__setitem__(1, []), "feature_names[1]"),  # not a string (was a TypeError)
+        (lambda d: d["feature_names"].__setitem__(2, {"a": 1}), "feature_names[2]"),
     ],
 )
 def test_model_naming_unknown_feature_is_rejected(tmp_path, mutate, field):
