@@ -9,6 +9,14 @@ from ssa_sim.errors import ConfigError
 from ssa_sim.sim.experiment import PROJECT_ROOT
 
 
+def is_file(p: Path, source, field: str) -> bool:
+    """p.is_file(), with a path the OS refuses (too long, a NUL byte) as one ConfigError line."""
+    try:
+        return p.resolve().is_file()
+    except (OSError, ValueError) as exc:
+        raise ConfigError(source, field, f"unusable path ({exc.__class__.__name__}: {exc})") from None
+
+
 def read_with_bases(path: Path, chain: tuple[Path, ...] = ()) -> dict:
     """The file's mapping over its base's (`base: other.yaml`, relative to this file), recursively."""
     from ssa_sim.vehicles.params import deep_merge
@@ -22,9 +30,9 @@ def read_with_bases(path: Path, chain: tuple[Path, ...] = ()) -> dict:
         return data
     if not isinstance(base, str) or not base:
         raise ConfigError(path, "base", "expected the path of another experiment file")
-    bpath = (path.parent / base).resolve()
-    if not bpath.is_file():
+    if not is_file(path.parent / base, path, "base"):
         raise ConfigError(path, "base", f"base experiment not found: {base}")
+    bpath = (path.parent / base).resolve()
     if bpath in chain or bpath == path.resolve():
         raise ConfigError(path, "base", f"experiments name each other as base in a cycle ({base})")
     return deep_merge(read_with_bases(bpath, (*chain, path.resolve())), data)
@@ -36,8 +44,8 @@ def _anchor_world(data: dict, path: Path) -> None:
     world = data.get("world")
     if not isinstance(world, str) or not world or Path(world).is_absolute():
         return
-    here = (path.parent / world).resolve()
-    if here.is_file():
+    if is_file(path.parent / world, path, "world"):
+        here = (path.parent / world).resolve()
         try:
             data["world"] = here.relative_to(PROJECT_ROOT).as_posix()
         except ValueError:

@@ -205,7 +205,13 @@ def experiment_from_dict(data: dict, source: str | Path, overrides: Sequence[str
         data["sky"] = resolve_sky("random", seed if isinstance(seed, int) and seed >= 0 else 0)
     _sync_sky(data, source)
     cfg = parse_model(ExperimentConfig, data, source)
-    if not cfg.world_path().is_file():
+    from ssa_sim.sim.bases import is_file
+
+    try:
+        world = cfg.world_path()
+    except (OSError, ValueError) as exc:
+        raise ConfigError(source, "world", f"unusable path ({exc.__class__.__name__}: {exc})") from None
+    if not is_file(world, source, "world"):
         raise ConfigError(source, "world", f"world file not found: {cfg.world}")
     _check_parts(cfg, source)
     return cfg

@@ -11,9 +11,9 @@ from pathlib import Path
 
 import yaml
 from fuzz_helpers import COUNTS, ROOT, dump_yaml, examples, listing, mutated
-from hypothesis import assume, given, settings
+from hypothesis import given, settings
 from hypothesis import strategies as st
-from test_fuzz_experiment import INLINE, lead_known_bad
+from test_fuzz_experiment import INLINE
 from test_fuzz_sweep import BASE_SWEEP
 
 ENV = {**os.environ, "LP_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "PYOPENGL_PLATFORM": "egl"}
@@ -42,7 +42,6 @@ def _expect(boundary: str, res: subprocess.CompletedProcess, f: Path, d: Path, b
 @settings(max_examples=examples(10))
 @given(doc=mutated(INLINE))
 def test_run_command(tmp_path_factory, doc):
-    assume(not lead_known_bad(doc))
     d = tmp_path_factory.mktemp("c")
     f = d / "exp.yaml"
     f.write_text(dump_yaml(doc), encoding="utf-8")

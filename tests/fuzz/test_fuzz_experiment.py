@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 import yaml
 from fuzz_helpers import ROOT, check_boundary, dump_yaml, examples, mutated, raw_texts, wild_values
-from hypothesis import assume, given, settings
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ssa_sim.sim.experiment import load_experiment
@@ -36,16 +36,6 @@ INLINE = {
 SOURCES = (str(MISSIONS_DIR),)
 
 
-def unusable_path(v) -> bool:
-    """A file name the OS refuses (too long, NUL byte): sim/bases.py does not catch that yet (see
-    test_unusable_world_or_base_path, xfail strict)."""
-    return isinstance(v, str) and (len(v) > 255 or "\x00" in v)
-
-
-def lead_known_bad(doc) -> bool:
-    return isinstance(doc, dict) and any(unusable_path(doc.get(k)) for k in ("world", "base"))
-
-
 def _check(workdir: Path, text: str, overrides: list[str] = ()) -> str:
     f = workdir / "exp.yaml"
     f.write_text(text, encoding="utf-8", errors="surrogatepass")
@@ -61,7 +51,6 @@ def test_bases_load(tmp_path):
 @settings(max_examples=examples(250))
 @given(doc=mutated(INLINE))
 def test_mutated_inline_experiment(tmp_path_factory, doc):
-    assume(not lead_known_bad(doc))
     _check(tmp_path_factory.mktemp("e"), dump_yaml(doc))
 
 
@@ -69,7 +58,6 @@ def test_mutated_inline_experiment(tmp_path_factory, doc):
 @given(data=st.data(), name=st.sampled_from(SHIPPED))
 def test_mutated_shipped_experiment(tmp_path_factory, data, name):
     doc = data.draw(mutated(BASES[name]))
-    assume(not lead_known_bad(doc))
     _check(tmp_path_factory.mktemp("e"), dump_yaml(doc))
 
 
@@ -103,7 +91,6 @@ def test_set_overrides(tmp_path_factory, pairs, sep):
     d = tmp_path_factory.mktemp("e")
     f = d / "exp.yaml"
     f.write_text(dump_yaml(INLINE), encoding="utf-8")
-    assume(not any(k in ("world", "base") and unusable_path(yaml.safe_load(v) if v else v) for k, v in pairs))
     overrides = [f"{k}{sep}{v}" for k, v in pairs]
     check_boundary("--set", lambda: load_experiment(f, overrides), f, workdir=d,
                    sources=(*SOURCES, "--set"))  # fmt: skip
@@ -203,8 +190,6 @@ def test_issue16_named_inputs(tmp_path, override):
     assert not (tmp_path / "out").exists() and [p.name for p in tmp_path.iterdir()] == ["exp.yaml"]
 
 
-@pytest.mark.xfail(strict=True, raises=(OSError, ValueError), reason="sim/bases.py: Path.is_file()/resolve() on world/base raise OSError "
-                   "(name too long) / ValueError (NUL) instead of ConfigError naming the field")
 @pytest.mark.parametrize("key", ["world", "base"])
 @pytest.mark.parametrize("value", ["a" * 300, "x\x00y"])
 def test_unusable_world_or_base_path(tmp_path, key, value):
