@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import yaml
 from fuzz_helpers import ROOT, check_boundary, dump_json, dump_yaml, examples, mutated, raw_texts
-from hypothesis import assume, given, settings
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ssa_sim.vision.datasets import list_mask_folder, read_pair
@@ -21,21 +21,6 @@ from ssa_sim.vision.tree import load_tree
 MODELS = ROOT / "ssa_sim" / "vision" / "models"
 TREES = {n: json.loads((MODELS / f"{n}.json").read_text()) for n in ("hsv_tree", "bf_tree")}
 TRAIN_CFG = yaml.safe_load((ROOT / "experiments" / "segmentation" / "train_trees.yaml").read_text())
-
-
-def vision_known_bad(doc) -> bool:
-    """feature_names holding a non-string: vision/tree.py tests `name in set` and raises TypeError (since
-    5dff6fa); test_non_string_feature_name holds it, xfail strict, until vision/ fixes it."""
-    names = doc.get("feature_names") if isinstance(doc, dict) else None
-    return isinstance(names, list) and any(not isinstance(n, str) and not _hashable(n) for n in names)
-
-
-def _hashable(v) -> bool:
-    try:
-        hash(v)
-    except TypeError:
-        return False
-    return True
 
 
 def _tree(d: Path, text: str) -> str:
@@ -53,12 +38,9 @@ def test_shipped_trees_load(tmp_path):
 @given(data=st.data(), name=st.sampled_from(sorted(TREES)))
 def test_mutated_tree_json(tmp_path_factory, data, name):
     doc = data.draw(mutated(TREES[name], max_mutations=2))
-    assume(not vision_known_bad(doc))
     _tree(tmp_path_factory.mktemp("t"), dump_json(doc))
 
 
-@pytest.mark.xfail(strict=True, raises=TypeError, reason="vision/tree.py tree_from_dict: feature_names entries "
-                   "are looked up in a set before checking they are strings")
 @pytest.mark.parametrize("bad", [[], {"a": 1}])
 def test_non_string_feature_name(tmp_path, bad):
     doc = json.loads(json.dumps(TREES["hsv_tree"]))
