@@ -44,7 +44,9 @@ def main() -> None:
                           [f"ssa.policy={CautiousAscend.name}", f"duration_s={args.duration}"])  # fmt: skip
     with tempfile.TemporaryDirectory() as d:
         s = run_experiment(cfg, Path(d) / "run", progress=False)
-    print(f"policy {s['policy']}: {s['crashes']} crashes, height {s['height_mean_m']:.1f} m, {s['climbs']} climbs")
+    print(
+        f"policy {s['policy']}: {s['crashes']} crashes, height {s['height_mean_m']:.1f} m, {s['climbs']} climbs"
+    )
 
 
 if __name__ == "__main__":

@@ -43,8 +43,10 @@ def main() -> None:
                           [f"segmenter={OtsuBlue.name}", f"duration_s={args.duration}"])  # fmt: skip
     with tempfile.TemporaryDirectory() as d:
         s = run_experiment(cfg, Path(d) / "run", progress=False)
-    print(f"segmenter {s['segmenter']}: {s['crashes']} crashes, height {s['height_mean_m']:.1f} m, "
-          f"{s['camera_frames']} frames")
+    print(
+        f"segmenter {s['segmenter']}: {s['crashes']} crashes, height {s['height_mean_m']:.1f} m, "
+        f"{s['camera_frames']} frames"
+    )
 
 
 if __name__ == "__main__":

@@ -131,7 +131,8 @@ def main(argv: list[str] | None = None) -> int:
             if getattr(args, "_lazy", None):
                 raise RuntimeError(f"cli table names {args._lazy!r} but no module registers it")
         logging.basicConfig(
-            level=logging.DEBUG if args.verbose else logging.INFO, format="%(levelname)s %(name)s: %(message)s"
+            level=logging.DEBUG if args.verbose else logging.INFO,
+            format="%(levelname)s %(name)s: %(message)s",
         )
         if not getattr(args, "func", None):
             parser.print_help()

@@ -31,7 +31,9 @@ def load_yaml(path: str | Path) -> Any:
     try:
         found = path.is_file()
     except (OSError, ValueError) as exc:  # a name too long for the OS, a NUL byte
-        raise ConfigError(str(path)[:200], None, f"not a usable file name ({exc.__class__.__name__})") from None
+        raise ConfigError(
+            str(path)[:200], None, f"not a usable file name ({exc.__class__.__name__})"
+        ) from None
     if not found:
         raise ConfigError(path, None, "file not found")
     try:

@@ -43,8 +43,10 @@ def rad(degrees: float | np.ndarray) -> float | np.ndarray:
 
 def wrap_pi(angle: float | np.ndarray) -> float | np.ndarray:
     """Wrap an angle to [-pi, pi)."""
-    return (np.asarray(angle) + np.pi) % (2 * np.pi) - np.pi if isinstance(angle, np.ndarray) else (
-        (angle + math.pi) % (2 * math.pi) - math.pi
+    return (
+        (np.asarray(angle) + np.pi) % (2 * np.pi) - np.pi
+        if isinstance(angle, np.ndarray)
+        else ((angle + math.pi) % (2 * math.pi) - math.pi)
     )
 
 

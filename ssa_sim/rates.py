@@ -17,7 +17,9 @@ _DELAY_TOL_TICKS = 1e-6  # latencies are written in seconds with few digits
 def ticks_per(rate_hz: float, physics_hz: float, field: str, source: str = "experiment") -> int:
     """Physics ticks per sample of `rate_hz`; ConfigError unless the rate divides the physics rate."""
     if not (math.isfinite(rate_hz) and rate_hz > 0 and math.isfinite(physics_hz) and physics_hz > 0):
-        raise ConfigError(source, field, f"rate must be positive and finite (got {rate_hz} Hz at physics {physics_hz} Hz)")
+        raise ConfigError(
+            source, field, f"rate must be positive and finite (got {rate_hz} Hz at physics {physics_hz} Hz)"
+        )
     ratio = physics_hz / rate_hz
     n = round(ratio)
     if n < 1 or abs(ratio - n) > _REL_TOL * max(1.0, ratio):
@@ -30,7 +32,9 @@ def delay_ticks(delay_s: float, physics_hz: float, field: str, source: str = "ex
     ticks = delay_s * physics_hz
     n = round(ticks) if math.isfinite(ticks) else -1
     if delay_s < 0 or n < 0 or abs(ticks - n) > _DELAY_TOL_TICKS:
-        raise ConfigError(source, field, f"latency {delay_s:g} s is not a whole number of ticks at {physics_hz:g} Hz")
+        raise ConfigError(
+            source, field, f"latency {delay_s:g} s is not a whole number of ticks at {physics_hz:g} Hz"
+        )
     return int(n)
 
 

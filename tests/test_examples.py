@@ -10,8 +10,13 @@ ROOT = Path(__file__).resolve().parents[1]
 pytestmark = pytest.mark.slow
 
 
-@pytest.mark.parametrize(("script", "expect"), [("custom_segmenter.py", "segmenter otsu_blue_example: 0 crashes"),
-                                                ("custom_policy.py", "policy cautious_ascend: 0 crashes")])
+@pytest.mark.parametrize(
+    ("script", "expect"),
+    [
+        ("custom_segmenter.py", "segmenter otsu_blue_example: 0 crashes"),
+        ("custom_policy.py", "policy cautious_ascend: 0 crashes"),
+    ],
+)
 def test_example_runs(script, expect, tmp_path):
     out = subprocess.run([sys.executable, str(ROOT / "examples" / script), "--duration", "8"], cwd=tmp_path,
                          capture_output=True, text=True, timeout=300)  # fmt: skip

@@ -21,9 +21,13 @@ ENV_IDS = ("ssa_sim/SkyAvoid-v0", "ssa_sim/SkyAvoidSteer-v0")
 
 def _register() -> None:
     if ENV_IDS[0] not in gym.registry:
-        gym.register(ENV_IDS[0], entry_point="ssa_sim.envs.sky_avoid:SkyAvoidEnv", kwargs={"action": "decision"})
+        gym.register(
+            ENV_IDS[0], entry_point="ssa_sim.envs.sky_avoid:SkyAvoidEnv", kwargs={"action": "decision"}
+        )
     if ENV_IDS[1] not in gym.registry:
-        gym.register(ENV_IDS[1], entry_point="ssa_sim.envs.sky_avoid:SkyAvoidEnv", kwargs={"action": "heading_climb"})
+        gym.register(
+            ENV_IDS[1], entry_point="ssa_sim.envs.sky_avoid:SkyAvoidEnv", kwargs={"action": "heading_climb"}
+        )
 
 
 _register()

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-HELP = "Gymnasium env steps/s (SSA baseline agent) beside run's frames/s; ends with 'env_steps_per_s <median>'"
+HELP = (
+    "Gymnasium env steps/s (SSA baseline agent) beside run's frames/s; ends with 'env_steps_per_s <median>'"
+)
 
 
 def register_bench(bench_sub) -> None:
@@ -26,7 +28,9 @@ def _bench(args) -> int:
     from ssa_sim.sim.core import Simulation
 
     if not args.duration > 0 or args.repeats < 1:
-        raise ConfigError("bench env", "--duration" if not args.duration > 0 else "--repeats", "must be positive")
+        raise ConfigError(
+            "bench env", "--duration" if not args.duration > 0 else "--repeats", "must be positive"
+        )
     ov = [f"duration_s={args.duration}", "stop.on_complete=false"]
     env = gym.make("ssa_sim/SkyAvoid-v0", experiment=str(args.experiment), overrides=ov)
     sps, fps = [], []
@@ -41,7 +45,9 @@ def _bench(args) -> int:
         t0 = time.perf_counter()
         res = sim.run()
         fps.append(res.camera_frames / (time.perf_counter() - t0))
-        print(f"repeat {i + 1}: env {steps} steps at {sps[-1]:.1f} steps/s; run {res.camera_frames} frames at {fps[-1]:.1f} frames/s")
+        print(
+            f"repeat {i + 1}: env {steps} steps at {sps[-1]:.1f} steps/s; run {res.camera_frames} frames at {fps[-1]:.1f} frames/s"
+        )
     env.close()
     m_env, m_run = statistics.median(sps), statistics.median(fps)
     print(f"run_frames_per_s {m_run:.1f}")

@@ -57,9 +57,13 @@ class SkyAvoidEnv(gym.Env):
             raise ConfigError("SkyAvoid", "observation", f"unknown observation key {bad[0] if bad else None!r} "
                               f"(known: {', '.join(OBSERVATIONS)})")  # fmt: skip
         if action not in ACTIONS:
-            raise ConfigError("SkyAvoid", "action", f"unknown action space {action!r} (known: {', '.join(ACTIONS)})")
+            raise ConfigError(
+                "SkyAvoid", "action", f"unknown action space {action!r} (known: {', '.join(ACTIONS)})"
+            )
         if render_mode not in (None, *self.metadata["render_modes"]):
-            raise ConfigError("SkyAvoid", "render_mode", f"unknown render mode {render_mode!r} (known: rgb_array)")
+            raise ConfigError(
+                "SkyAvoid", "render_mode", f"unknown render mode {render_mode!r} (known: rgb_array)"
+            )
         ov = list(overrides)
         if vehicle is not None:
             ov.append(f"vehicle={vehicle}")
@@ -76,7 +80,12 @@ class SkyAvoidEnv(gym.Env):
         self._crashes = _CrashCounter()
         self.sim = Simulation(self.cfg, observers=[self._crashes])
         self.sim.reset()  # builds the policy now: a policy that does not fit the vehicle fails here
-        self.keys, self.action_kind, self.crash_penalty, self.render_mode = keys, action, float(crash_penalty), render_mode
+        self.keys, self.action_kind, self.crash_penalty, self.render_mode = (
+            keys,
+            action,
+            float(crash_penalty),
+            render_mode,
+        )
         cam = self.cfg.camera
         h, w, b = cam.height, cam.width, self.cfg.ssa.n_bins
         spaces = {
@@ -160,7 +169,10 @@ class SkyAvoidEnv(gym.Env):
             elif k == "s_all":
                 out[k] = np.array([max(det.s_all, 0.0)], np.float32)
             else:
-                v = np.array([*est.position_enu_m, *est.velocity_enu_mps, est.roll_rad, est.pitch_rad, est.yaw_rad], np.float32)
+                v = np.array(
+                    [*est.position_enu_m, *est.velocity_enu_mps, est.roll_rad, est.pitch_rad, est.yaw_rad],
+                    np.float32,
+                )
                 out[k] = np.clip(v, -STATE_BOUND, STATE_BOUND)
         return out
 

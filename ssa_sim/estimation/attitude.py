@@ -51,8 +51,8 @@ class AttitudeFilter:
         self._decay = math.exp(-self.dt / cfg.gyro_bias_tau_s)
         dt = self.dt
         q = np.zeros(7)
-        q[ROLL:YAW + 1] = (cfg.gyro_noise_std_radps * dt) ** 2 + cfg.attitude_process_std_radps**2 * dt
-        q[BP:BR + 1] = cfg.gyro_bias_std_radps**2 * (1.0 - self._decay**2)
+        q[ROLL : YAW + 1] = (cfg.gyro_noise_std_radps * dt) ** 2 + cfg.attitude_process_std_radps**2 * dt
+        q[BP : BR + 1] = cfg.gyro_bias_std_radps**2 * (1.0 - self._decay**2)
         q[CONTRAST] = (cfg.contrast_rate_std * cfg.ir_nominal_contrast) ** 2 * dt
         self.ekf.Q = np.diag(q)
         self._F = np.eye(7)
@@ -80,7 +80,7 @@ class AttitudeFilter:
         p = np.zeros(7)
         p[ROLL] = p[PITCH] = math.radians(10.0) ** 2
         p[YAW] = (cfg.initial_yaw_std_rad if yaw is None else math.radians(5.0)) ** 2
-        p[BP:BR + 1] = cfg.gyro_bias_std_radps**2
+        p[BP : BR + 1] = cfg.gyro_bias_std_radps**2
         p[CONTRAST] = (0.5 * cfg.ir_nominal_contrast) ** 2
         self.ekf.x = x
         self.ekf.P = np.diag(p)

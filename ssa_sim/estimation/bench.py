@@ -81,9 +81,16 @@ class BenchResult:
     estimator_us_per_tick: float
 
 
-def fly_pattern(kind: str, seed: int, settle_s: float = 5.0, vehicle_factory=None,
-                sensors_cfg: SensorsConfig | None = None, est_cfg: EstimatorConfig | None = None,
-                progress=None, max_s: float | None = None) -> BenchResult:
+def fly_pattern(
+    kind: str,
+    seed: int,
+    settle_s: float = 5.0,
+    vehicle_factory=None,
+    sensors_cfg: SensorsConfig | None = None,
+    est_cfg: EstimatorConfig | None = None,
+    progress=None,
+    max_s: float | None = None,
+) -> BenchResult:
     """Fly PATTERNS[kind] once with the real vehicle model, closed loop on the estimate.
 
     vehicle_factory(kind, seed) -> vehicle (default: vehicles.make_vehicle with the shipped parameter
@@ -125,12 +132,14 @@ def fly_pattern(kind: str, seed: int, settle_s: float = 5.0, vehicle_factory=Non
             t_sens += t1 - t0
             t_est += t2 - t1
             if tick * dt >= settle_s:
-                errs.append((
-                    nav.roll_rad - state.roll_rad,
-                    nav.pitch_rad - state.pitch_rad,
-                    (nav.yaw_rad - state.yaw_rad + math.pi) % (2 * math.pi) - math.pi,
-                    *(nav.position_enu_m - state.position_enu_m),
-                ))
+                errs.append(
+                    (
+                        nav.roll_rad - state.roll_rad,
+                        nav.pitch_rad - state.pitch_rad,
+                        (nav.yaw_rad - state.yaw_rad + math.pi) % (2 * math.pi) - math.pi,
+                        *(nav.position_enu_m - state.position_enu_m),
+                    )
+                )
             state = vehicle.step(cmd, nav, dt)
             tick += 1
             if progress is not None and tick % 120 == 0:

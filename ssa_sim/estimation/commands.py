@@ -34,27 +34,37 @@ def _bench_estimator(args: argparse.Namespace) -> int:
     with tqdm(total=total, desc=f"bench estimator {args.vehicle}", unit="tick", leave=False) as bar:
         for i in range(args.repeats):
             results.append(fly_pattern(args.vehicle, args.seed + i, progress=bar))
-    print(f"vehicle {args.vehicle}  seeds {args.seed}..{args.seed + args.repeats - 1}  "
-          f"duration {results[0].duration_s:.0f} s each")
-    print(f"{'seed':>5} {'roll':>6} {'pitch':>6} {'att':>6} {'yaw':>6} {'h_mean':>7} {'h_std':>6} {'h_rms':>6} "
-          f"{'xy_rms':>6} {'sens_us':>7} {'est_us':>7}")
+    print(
+        f"vehicle {args.vehicle}  seeds {args.seed}..{args.seed + args.repeats - 1}  "
+        f"duration {results[0].duration_s:.0f} s each"
+    )
+    print(
+        f"{'seed':>5} {'roll':>6} {'pitch':>6} {'att':>6} {'yaw':>6} {'h_mean':>7} {'h_std':>6} {'h_rms':>6} "
+        f"{'xy_rms':>6} {'sens_us':>7} {'est_us':>7}"
+    )
     for r in results:
-        print(f"{r.seed:>5} {r.roll_rms_deg:6.2f} {r.pitch_rms_deg:6.2f} {r.attitude_rms_deg:6.2f} "
-              f"{r.yaw_rms_deg:6.2f} {r.height_err_mean_m:7.2f} {r.height_err_std_m:6.2f} "
-              f"{r.height_err_rms_m:6.2f} {r.horiz_err_rms_m:6.2f} {r.sensors_us_per_tick:7.1f} "
-              f"{r.estimator_us_per_tick:7.1f}")
+        print(
+            f"{r.seed:>5} {r.roll_rms_deg:6.2f} {r.pitch_rms_deg:6.2f} {r.attitude_rms_deg:6.2f} "
+            f"{r.yaw_rms_deg:6.2f} {r.height_err_mean_m:7.2f} {r.height_err_std_m:6.2f} "
+            f"{r.height_err_rms_m:6.2f} {r.horiz_err_rms_m:6.2f} {r.sensors_us_per_tick:7.1f} "
+            f"{r.estimator_us_per_tick:7.1f}"
+        )
 
     def med(name):
         return float(np.median([getattr(r, name) for r in results]))
 
-    print("(angles: deg RMS of estimate - truth; heights: m, estimate - truth; cost: CPU microseconds per "
-          "physics tick, including ~1 us of timer overhead)")
+    print(
+        "(angles: deg RMS of estimate - truth; heights: m, estimate - truth; cost: CPU microseconds per "
+        "physics tick, including ~1 us of timer overhead)"
+    )
     print(f"height_error_mean_m {med('height_err_mean_m'):.3f}")
     print(f"height_error_std_m {med('height_err_std_m'):.3f}")
     print(f"height_error_rms_m {med('height_err_rms_m'):.3f}")
     print(f"roll_rms_deg {med('roll_rms_deg'):.3f}")
     print(f"pitch_rms_deg {med('pitch_rms_deg'):.3f}")
     print(f"yaw_rms_deg {med('yaw_rms_deg'):.3f}")
-    print(f"sensors_plus_estimator_us_per_tick {med('sensors_us_per_tick') + med('estimator_us_per_tick'):.1f}")
+    print(
+        f"sensors_plus_estimator_us_per_tick {med('sensors_us_per_tick') + med('estimator_us_per_tick'):.1f}"
+    )
     print(f"attitude_rms_deg {med('attitude_rms_deg'):.3f}")
     return 0

@@ -32,8 +32,12 @@ class EstimatorConfig(StrictModel):
     ir_noise_std_counts: float = Field(2.5, gt=0, description="white noise plus offsets, as one std")
     ir_nominal_contrast: float = Field(150.0, gt=0)
     contrast_rate_std: float = Field(0.05, ge=0, description="relative contrast random walk per sqrt(s)")
-    ir_offset_std_rad: float = Field(1.0 * _DEG, gt=0, description="prior std of the IR neutral offsets (ins)")
-    ir_offset_rate_std_rad: float = Field(0.01 * _DEG, ge=0, description="their random walk per sqrt(s) (ins)")
+    ir_offset_std_rad: float = Field(
+        1.0 * _DEG, gt=0, description="prior std of the IR neutral offsets (ins)"
+    )
+    ir_offset_rate_std_rad: float = Field(
+        0.01 * _DEG, ge=0, description="their random walk per sqrt(s) (ins)"
+    )
     accel_noise_std_mps2: float = Field(0.2, ge=0, description="accelerometer white noise per sample (ins)")
     ins_accel_psd_mps2: float = Field(0.1, gt=0, description="velocity random walk, accel bias etc. (ins)")
     use_accel_gravity: bool = Field(True, description="gravity updates of the decoupled attitude EKF")
@@ -46,7 +50,9 @@ class EstimatorConfig(StrictModel):
     initial_yaw_std_rad: float = Field(math.pi, gt=0)
     # --- navigation KF: state [position ENU (3), velocity ENU (3)], accelerometers as input
     accel_psd_mps2: float = Field(
-        0.3, gt=0, description="decoupled nav KF: velocity random walk from accel/attitude errors, m/s/sqrt(s)"
+        0.3,
+        gt=0,
+        description="decoupled nav KF: velocity random walk from accel/attitude errors, m/s/sqrt(s)",
     )
     gps_latency_s: float = Field(0.2, ge=0)
     gps_position_std_horizontal_m: float = Field(2.2, gt=0)

@@ -79,8 +79,14 @@ class Estimator:
             if initial is None:
                 self.ins.reset(0.0, 0.0, None, None, None, keep_calibration)
             else:
-                self.ins.reset(initial.roll_rad, initial.pitch_rad, initial.yaw_rad, initial.position_enu_m,
-                               initial.velocity_enu_mps, keep_calibration)
+                self.ins.reset(
+                    initial.roll_rad,
+                    initial.pitch_rad,
+                    initial.yaw_rad,
+                    initial.position_enu_m,
+                    initial.velocity_enu_mps,
+                    keep_calibration,
+                )
         if initial is None:
             self.att.reset(0.0, 0.0, None, None)
             self.nav.reset(None, None)
@@ -117,12 +123,12 @@ class Estimator:
             roll_rad=float(x[ROLL]),
             pitch_rad=float(x[PITCH]),
             yaw_rad=float(x[YAW]),
-            position_enu_m=x[POS:POS + 3].copy(),
-            velocity_enu_mps=x[VEL:VEL + 3].copy(),
+            position_enu_m=x[POS : POS + 3].copy(),
+            velocity_enu_mps=x[VEL : VEL + 3].copy(),
             body_rates_radps=ins.rates.copy(),
             attitude_std_rad=np.sqrt(pd[:3]),
-            position_std_m=np.sqrt(pd[POS:POS + 3]),
-            velocity_std_mps=np.sqrt(pd[VEL:VEL + 3]),
+            position_std_m=np.sqrt(pd[POS : POS + 3]),
+            velocity_std_mps=np.sqrt(pd[VEL : VEL + 3]),
         )
 
     def _step_decoupled(self, meas: Measurements) -> EstimatedState:
@@ -149,7 +155,8 @@ class Estimator:
                 # yaw at the tick the fix was valid (stored at index tick + 1)
                 yaw_then = (
                     self._yaw_hist[(self._n + 1 - self.latency_ticks) % self._yaw_hist.shape[0]]
-                    if self.latency_ticks > 0 else x[YAW]
+                    if self.latency_ticks > 0
+                    else x[YAW]
                 )
                 att.update_course(math.atan2(ve, vn), std, float(yaw_then))
             x = att.ekf.x

@@ -60,26 +60,28 @@ class InsFilter:
         self.ekf = _InsEKF(self)
         self._decay = math.exp(-dt / cfg.gyro_bias_tau_s)
         q = np.zeros(NX)
-        q[ROLL:YAW + 1] = (cfg.gyro_noise_std_radps * dt) ** 2 + cfg.attitude_process_std_radps**2 * dt
-        q[BP:BR + 1] = cfg.gyro_bias_std_radps**2 * (1.0 - self._decay**2)
+        q[ROLL : YAW + 1] = (cfg.gyro_noise_std_radps * dt) ** 2 + cfg.attitude_process_std_radps**2 * dt
+        q[BP : BR + 1] = cfg.gyro_bias_std_radps**2 * (1.0 - self._decay**2)
         q[CONTRAST] = (cfg.contrast_rate_std * cfg.ir_nominal_contrast) ** 2 * dt
-        q[OFF_R:OFF_P + 1] = cfg.ir_offset_rate_std_rad**2 * dt
-        q[POS:POS + 3] = 1e-8
-        q[VEL:VEL + 3] = (cfg.accel_noise_std_mps2 * dt) ** 2 + cfg.ins_accel_psd_mps2**2 * dt
+        q[OFF_R : OFF_P + 1] = cfg.ir_offset_rate_std_rad**2 * dt
+        q[POS : POS + 3] = 1e-8
+        q[VEL : VEL + 3] = (cfg.accel_noise_std_mps2 * dt) ** 2 + cfg.ins_accel_psd_mps2**2 * dt
         self.ekf.Q = np.diag(q)
         F = np.eye(NX)
         F[BP, BP] = F[BQ, BQ] = F[BR, BR] = self._decay
-        F[POS:POS + 3, VEL:VEL + 3] = np.eye(3) * dt
+        F[POS : POS + 3, VEL : VEL + 3] = np.eye(3) * dt
         self._F = F
         self.ekf.F = F
         self._r_ir = np.eye(3) * cfg.ir_noise_std_counts**2
         self._r_gps = np.diag(
-            [cfg.gps_position_std_horizontal_m**2] * 2 + [cfg.gps_position_std_vertical_m**2]
-            + [cfg.gps_velocity_std_horizontal_mps**2] * 2 + [cfg.gps_velocity_std_vertical_mps**2]
+            [cfg.gps_position_std_horizontal_m**2] * 2
+            + [cfg.gps_position_std_vertical_m**2]
+            + [cfg.gps_velocity_std_horizontal_mps**2] * 2
+            + [cfg.gps_velocity_std_vertical_mps**2]
         )
         self._h_ir = np.zeros((3, NX))
         self._h_gps = np.zeros((6, NX))
-        self._h_gps[:, POS:POS + 6] = np.eye(6)
+        self._h_gps[:, POS : POS + 6] = np.eye(6)
         self._h_yaw = np.zeros((1, NX))
         self._h_yaw[0, YAW] = 1.0
         # ring buffer of [position, velocity, yaw] of the last latency_ticks + 1 ticks
@@ -90,8 +92,15 @@ class InsFilter:
         self.reset(0.0, 0.0, None, None, None)
 
     # ---- life cycle ----------------------------------------------------------------------------
-    def reset(self, roll: float, pitch: float, yaw: float | None, position: np.ndarray | None,
-              velocity: np.ndarray | None, keep_calibration: bool = False) -> None:
+    def reset(
+        self,
+        roll: float,
+        pitch: float,
+        yaw: float | None,
+        position: np.ndarray | None,
+        velocity: np.ndarray | None,
+        keep_calibration: bool = False,
+    ) -> None:
         """Start at the given attitude/position/velocity (None = unknown). keep_calibration keeps the
         learnt gyro biases, IR contrast and IR offsets with their covariance (e.g. a respawn)."""
         cfg = self.cfg
@@ -104,15 +113,15 @@ class InsFilter:
         p = np.zeros(NX)
         p[ROLL] = p[PITCH] = math.radians(10.0) ** 2
         p[YAW] = (cfg.initial_yaw_std_rad if yaw is None else math.radians(5.0)) ** 2
-        p[BP:BR + 1] = cfg.gyro_bias_std_radps**2
+        p[BP : BR + 1] = cfg.gyro_bias_std_radps**2
         p[CONTRAST] = (0.5 * cfg.ir_nominal_contrast) ** 2
-        p[OFF_R:OFF_P + 1] = cfg.ir_offset_std_rad**2
-        p[POS:POS + 3] = 1.0 if position is not None else 1e4
-        p[VEL:VEL + 3] = 0.25 if velocity is not None else 1e4
+        p[OFF_R : OFF_P + 1] = cfg.ir_offset_std_rad**2
+        p[POS : POS + 3] = 1.0 if position is not None else 1e4
+        p[VEL : VEL + 3] = 0.25 if velocity is not None else 1e4
         if position is not None:
-            x[POS:POS + 3] = position
+            x[POS : POS + 3] = position
         if velocity is not None:
-            x[VEL:VEL + 3] = velocity
+            x[VEL : VEL + 3] = velocity
         P = np.diag(p)
         if keep:
             cal = slice(BP, OFF_P + 1)
@@ -124,7 +133,7 @@ class InsFilter:
         self.yaw_initialised = yaw is not None
         self.nav_initialised = position is not None
         self._tick = 0
-        self._hist[:, :6] = x[POS:POS + 6]
+        self._hist[:, :6] = x[POS : POS + 6]
         self._hist[:, 6] = x[YAW]
 
     # ---- prediction ----------------------------------------------------------------------------
@@ -147,8 +156,8 @@ class InsFilter:
         # one vectorised write of the time-varying Jacobian entries (see _JAC_FLAT)
         self._F.put(_JAC_FLAT, jac)
         a_e, a_n, a_u = ae, an, -ad - G0
-        vx, vy, vz = x[VEL:VEL + 3].tolist()
-        x[POS:POS + 6] = (
+        vx, vy, vz = x[VEL : VEL + 3].tolist()
+        x[POS : POS + 6] = (
             x[POS] + dt * (vx + 0.5 * dt * a_e),
             x[POS + 1] + dt * (vy + 0.5 * dt * a_n),
             x[POS + 2] + dt * (vz + 0.5 * dt * a_u),
@@ -162,7 +171,7 @@ class InsFilter:
         self._tick += 1
         row = self._hist[self._tick % self._hist.shape[0]]
         x = self.ekf.x
-        row[:6] = x[POS:POS + 6]
+        row[:6] = x[POS : POS + 6]
         row[6] = x[YAW]
 
     def _ago(self, ticks: int) -> np.ndarray:
@@ -205,18 +214,18 @@ class InsFilter:
         z[3:] = velocity
         if not self.nav_initialised:
             # first fix: start there, moved forward by the latency at the fix velocity
-            ekf.x[POS:POS + 6] = z
-            ekf.x[POS:POS + 3] += velocity * self.latency_ticks * self.dt
-            ekf.P[POS:POS + 6, :] = 0.0
-            ekf.P[:, POS:POS + 6] = 0.0
-            ekf.P[POS:POS + 6, POS:POS + 6] = self._r_gps
-            self._hist[:, :6] = ekf.x[POS:POS + 6]
+            ekf.x[POS : POS + 6] = z
+            ekf.x[POS : POS + 3] += velocity * self.latency_ticks * self.dt
+            ekf.P[POS : POS + 6, :] = 0.0
+            ekf.P[:, POS : POS + 6] = 0.0
+            ekf.P[POS : POS + 6, POS : POS + 6] = self._r_gps
+            self._hist[:, :6] = ekf.x[POS : POS + 6]
             self.nav_initialised = True
             return
         then = self._ago(self.latency_ticks)
-        zs = z + (ekf.x[POS:POS + 6] - then[:6])
-        ekf.update(zs, lambda _x: self._h_gps, lambda _x: _x[POS:POS + 6], R=self._r_gps)
-        self._hist[self._tick % self._hist.shape[0], :6] = ekf.x[POS:POS + 6]
+        zs = z + (ekf.x[POS : POS + 6] - then[:6])
+        ekf.update(zs, lambda _x: self._h_gps, lambda _x: _x[POS : POS + 6], R=self._r_gps)
+        self._hist[self._tick % self._hist.shape[0], :6] = ekf.x[POS : POS + 6]
 
     def update_course(self, course: float, std: float) -> bool:
         """Yaw update from the course of a fix valid `latency_ticks` ago; returns whether it was used."""

@@ -37,8 +37,10 @@ class NavigationFilter:
             kf.Q[i, i + 3] = kf.Q[i + 3, i] = qv * dt / 2.0
             kf.Q[i + 3, i + 3] = qv
         kf.R = np.diag(
-            [cfg.gps_position_std_horizontal_m**2] * 2 + [cfg.gps_position_std_vertical_m**2]
-            + [cfg.gps_velocity_std_horizontal_mps**2] * 2 + [cfg.gps_velocity_std_vertical_mps**2]
+            [cfg.gps_position_std_horizontal_m**2] * 2
+            + [cfg.gps_position_std_vertical_m**2]
+            + [cfg.gps_velocity_std_horizontal_mps**2] * 2
+            + [cfg.gps_velocity_std_vertical_mps**2]
         )
         self.kf = kf
         self.latency_ticks = latency_ticks

@@ -58,22 +58,37 @@ def _assemble(t, roll, pitch, yaw, vel, start) -> list[VehicleState]:
     return out
 
 
-def fixed_wing_trajectory(duration_s: float, physics_hz: float, speed_knots, bank_knots_deg,
-                          gamma_knots_deg=((0.0, 0.0),), alpha_deg: float = 3.0, yaw0: float = 0.0,
-                          start=(0.0, 0.0, 50.0)) -> list[VehicleState]:
+def fixed_wing_trajectory(
+    duration_s: float,
+    physics_hz: float,
+    speed_knots,
+    bank_knots_deg,
+    gamma_knots_deg=((0.0, 0.0),),
+    alpha_deg: float = 3.0,
+    yaw0: float = 0.0,
+    start=(0.0, 0.0, 50.0),
+) -> list[VehicleState]:
     t = np.arange(int(round(duration_s * physics_hz))) / physics_hz
     v = _knots(t, list(speed_knots))
     roll = _knots(t, [(a, b * _D) for a, b in bank_knots_deg])
     gamma = _knots(t, [(a, b * _D) for a, b in gamma_knots_deg])
     yaw = yaw0 + np.concatenate([[0.0], np.cumsum(G0 * np.tan(roll[:-1]) / v[:-1])]) / physics_hz
     pitch = gamma + alpha_deg * _D
-    vel = np.stack([v * np.cos(gamma) * np.sin(yaw), v * np.cos(gamma) * np.cos(yaw), v * np.sin(gamma)], axis=1)
+    vel = np.stack(
+        [v * np.cos(gamma) * np.sin(yaw), v * np.cos(gamma) * np.cos(yaw), v * np.sin(gamma)], axis=1
+    )
     return _assemble(t, roll, pitch, yaw, vel, start)
 
 
-def helicopter_trajectory(duration_s: float, physics_hz: float, pitch_knots_deg, yaw_knots_deg=((0.0, 0.0),),
-                          climb_knots=((0.0, 0.0),), roll_knots_deg=((0.0, 0.0),),
-                          start=(0.0, 0.0, 20.0)) -> list[VehicleState]:
+def helicopter_trajectory(
+    duration_s: float,
+    physics_hz: float,
+    pitch_knots_deg,
+    yaw_knots_deg=((0.0, 0.0),),
+    climb_knots=((0.0, 0.0),),
+    roll_knots_deg=((0.0, 0.0),),
+    start=(0.0, 0.0, 20.0),
+) -> list[VehicleState]:
     t = np.arange(int(round(duration_s * physics_hz))) / physics_hz
     pitch = _knots(t, [(a, b * _D) for a, b in pitch_knots_deg])
     roll = _knots(t, [(a, b * _D) for a, b in roll_knots_deg])
@@ -94,20 +109,49 @@ def scenario(name: str, physics_hz: float = 120.0) -> list[VehicleState]:
         return fixed_wing_trajectory(60.0, physics_hz, [(0, 12.0)], [(0, 0.0)])
     if name == "banked_turn":
         return fixed_wing_trajectory(
-            90.0, physics_hz, [(0, 12.0)], [(0, 0.0), (10, 0.0), (13, 25.0), (50, 25.0), (53, -20.0), (80, -20.0),
-                                            (83, 0.0)]
+            90.0,
+            physics_hz,
+            [(0, 12.0)],
+            [(0, 0.0), (10, 0.0), (13, 25.0), (50, 25.0), (53, -20.0), (80, -20.0), (83, 0.0)],
         )
     if name == "acceleration":
         return helicopter_trajectory(
-            90.0, physics_hz, [(0, 0.0), (10, 0.0), (11, -10.0), (16, -10.0), (17, 0.0), (40, 0.0), (41, 12.0),
-                               (46, 12.0), (47, 0.0), (60, 0.0), (61, -8.0), (65, -8.0), (66, 0.0)],
-            yaw_knots_deg=[(0, 30.0), (50, 30.0), (55, 90.0)], climb_knots=[(0, 0.0), (20, 0.0), (22, 2.0),
-                                                                            (30, 2.0), (32, 0.0)],
+            90.0,
+            physics_hz,
+            [
+                (0, 0.0),
+                (10, 0.0),
+                (11, -10.0),
+                (16, -10.0),
+                (17, 0.0),
+                (40, 0.0),
+                (41, 12.0),
+                (46, 12.0),
+                (47, 0.0),
+                (60, 0.0),
+                (61, -8.0),
+                (65, -8.0),
+                (66, 0.0),
+            ],
+            yaw_knots_deg=[(0, 30.0), (50, 30.0), (55, 90.0)],
+            climb_knots=[(0, 0.0), (20, 0.0), (22, 2.0), (30, 2.0), (32, 0.0)],
         )
     if name == "pattern":
         return fixed_wing_trajectory(
-            120.0, physics_hz, [(0, 12.0), (20, 12.0), (25, 15.0), (60, 15.0), (65, 11.0)],
-            [(0, 0.0), (10, 0.0), (12, 20.0), (30, 20.0), (32, 0.0), (70, 0.0), (72, -25.0), (90, -25.0), (92, 0.0)],
+            120.0,
+            physics_hz,
+            [(0, 12.0), (20, 12.0), (25, 15.0), (60, 15.0), (65, 11.0)],
+            [
+                (0, 0.0),
+                (10, 0.0),
+                (12, 20.0),
+                (30, 20.0),
+                (32, 0.0),
+                (70, 0.0),
+                (72, -25.0),
+                (90, -25.0),
+                (92, 0.0),
+            ],
             gamma_knots_deg=[(0, 0.0), (40, 0.0), (42, 8.0), (55, 8.0), (57, -5.0), (65, -5.0), (67, 0.0)],
         )
     raise ValueError(f"unknown scenario {name!r}")

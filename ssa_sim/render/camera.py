@@ -63,7 +63,9 @@ class CameraModel:
     def project(self, points_cam: np.ndarray) -> np.ndarray:
         """(N,3) points in the camera frame (z forward) -> (N,2) pixel coordinates (u, v)."""
         p = np.atleast_2d(np.asarray(points_cam, dtype=float))
-        return np.stack([self.fx * p[:, 0] / p[:, 2] + self.cx, self.fy * p[:, 1] / p[:, 2] + self.cy], axis=1)
+        return np.stack(
+            [self.fx * p[:, 0] / p[:, 2] + self.cx, self.fy * p[:, 1] / p[:, 2] + self.cy], axis=1
+        )
 
     @cached_property
     def pixel_rays(self) -> np.ndarray:

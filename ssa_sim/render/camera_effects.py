@@ -52,20 +52,41 @@ class CameraEffectsConfig(StrictModel):
     ev_bias: float | None = Field(None, ge=-4.0, le=4.0, description="exposure compensation, stops")
     # tone
     flare: float | None = Field(None, ge=0.0, le=0.5, description="veiling glare: fraction of the mean light")
-    highlight_knee: float | None = Field(None, ge=0.3, le=1.0, description="start of the soft shoulder (linear)")
+    highlight_knee: float | None = Field(
+        None, ge=0.3, le=1.0, description="start of the soft shoulder (linear)"
+    )
     saturation: float | None = Field(None, ge=0.0, le=2.0, description="1 = unchanged")
-    contrast: float | None = Field(None, ge=0.5, le=2.0, description="tone-curve exponent on encoded values (> 1: darker mid-tones, white stays white)")
-    sharpen: float | None = Field(None, ge=0.0, le=3.0, description="unsharp-mask amount of the ISP (0 = off)")
+    contrast: float | None = Field(
+        None,
+        ge=0.5,
+        le=2.0,
+        description="tone-curve exponent on encoded values (> 1: darker mid-tones, white stays white)",
+    )
+    sharpen: float | None = Field(
+        None, ge=0.0, le=3.0, description="unsharp-mask amount of the ISP (0 = off)"
+    )
     # noise
     shot_noise_dn: float | None = Field(None, ge=0.0, le=40.0, description="shot noise std, 8-bit units")
     read_noise_dn: float | None = Field(None, ge=0.0, le=40.0, description="read noise std, 8-bit units")
-    noise_grain_px: float | None = Field(None, ge=0.0, le=3.0, description="spatial correlation of the noise (demosaicing, denoising), Gaussian sigma in px")
-    noise_chroma: float | None = Field(None, ge=0.0, le=1.0, description="share of the noise variance that is per-channel (the rest is common to R, G, B)")
+    noise_grain_px: float | None = Field(
+        None,
+        ge=0.0,
+        le=3.0,
+        description="spatial correlation of the noise (demosaicing, denoising), Gaussian sigma in px",
+    )
+    noise_chroma: float | None = Field(
+        None,
+        ge=0.0,
+        le=1.0,
+        description="share of the noise variance that is per-channel (the rest is common to R, G, B)",
+    )
     # lens
     distortion_k1: float | None = Field(None, ge=-0.5, le=0.5, description="radial k1 (< 0 barrel)")
     vignetting: float | None = Field(None, ge=0.0, lt=1.0, description="light lost in the corners (linear)")
     # white balance
-    wb_warmth: float | None = Field(None, ge=-0.5, le=0.5, description="mean log-gain +R / -B of the auto white balance")
+    wb_warmth: float | None = Field(
+        None, ge=-0.5, le=0.5, description="mean log-gain +R / -B of the auto white balance"
+    )
     wb_drift: float | None = Field(None, ge=0.0, le=0.5, description="std of the R, B log-gains")
     wb_tau_s: float | None = Field(None, gt=0.0, le=600.0, description="correlation time of the drift, s")
     # link
@@ -80,10 +101,31 @@ class CameraEffectsConfig(StrictModel):
 _FIELDS = tuple(k for k in CameraEffectsConfig.model_fields if k != "preset")
 
 _IDEAL = dict(
-    exposure_time_s=0.0, ae_target=0.45, ae_tau_s=0.0, ae_max_gain=1.0, ev_bias=0.0, flare=0.0,
-    highlight_knee=1.0, saturation=1.0, contrast=1.0, sharpen=0.0, wb_warmth=0.0, shot_noise_dn=0.0, read_noise_dn=0.0, noise_grain_px=0.0, noise_chroma=1.0, distortion_k1=0.0,
-    vignetting=0.0, wb_drift=0.0, wb_tau_s=60.0, compression="none", jpeg_quality=100, line_jitter_px=0.0,
-    chroma_smear_px=0.0, noise_band_rate=0.0, dropout_prob=0.0,
+    exposure_time_s=0.0,
+    ae_target=0.45,
+    ae_tau_s=0.0,
+    ae_max_gain=1.0,
+    ev_bias=0.0,
+    flare=0.0,
+    highlight_knee=1.0,
+    saturation=1.0,
+    contrast=1.0,
+    sharpen=0.0,
+    wb_warmth=0.0,
+    shot_noise_dn=0.0,
+    read_noise_dn=0.0,
+    noise_grain_px=0.0,
+    noise_chroma=1.0,
+    distortion_k1=0.0,
+    vignetting=0.0,
+    wb_drift=0.0,
+    wb_tau_s=60.0,
+    compression="none",
+    jpeg_quality=100,
+    line_jitter_px=0.0,
+    chroma_smear_px=0.0,
+    noise_band_rate=0.0,
+    dropout_prob=0.0,
 )
 
 # The values of uav_cmos and analog_link were chosen on horizon_uav/train (see docs/rendering.md);
@@ -91,16 +133,50 @@ _IDEAL = dict(
 PRESETS: dict[str, dict] = {
     "ideal": dict(_IDEAL),
     "uav_cmos": dict(
-        _IDEAL, exposure_time_s=0.004, ae_target=0.85, ae_tau_s=0.25, ae_max_gain=8.0, flare=0.15,
-        highlight_knee=0.45, saturation=1.4, contrast=2.0, sharpen=0.8, shot_noise_dn=2.5, read_noise_dn=2.0,
-        noise_grain_px=0.0, noise_chroma=0.2, vignetting=0.55, wb_warmth=0.15, wb_drift=0.05, wb_tau_s=20.0,
-        compression="jpeg", jpeg_quality=45,
+        _IDEAL,
+        exposure_time_s=0.004,
+        ae_target=0.85,
+        ae_tau_s=0.25,
+        ae_max_gain=8.0,
+        flare=0.15,
+        highlight_knee=0.45,
+        saturation=1.4,
+        contrast=2.0,
+        sharpen=0.8,
+        shot_noise_dn=2.5,
+        read_noise_dn=2.0,
+        noise_grain_px=0.0,
+        noise_chroma=0.2,
+        vignetting=0.55,
+        wb_warmth=0.15,
+        wb_drift=0.05,
+        wb_tau_s=20.0,
+        compression="jpeg",
+        jpeg_quality=45,
     ),
     "analog_link": dict(
-        _IDEAL, exposure_time_s=0.012, ae_target=0.8, ae_tau_s=0.4, ae_max_gain=8.0, flare=0.2,
-        highlight_knee=0.45, saturation=1.3, contrast=1.8, sharpen=0.5, shot_noise_dn=6.0, read_noise_dn=5.0,
-        noise_grain_px=0.8, noise_chroma=0.3, distortion_k1=-0.12, vignetting=0.5, wb_warmth=0.05,
-        wb_drift=0.08, wb_tau_s=10.0, line_jitter_px=0.6, chroma_smear_px=2.5, noise_band_rate=0.3,
+        _IDEAL,
+        exposure_time_s=0.012,
+        ae_target=0.8,
+        ae_tau_s=0.4,
+        ae_max_gain=8.0,
+        flare=0.2,
+        highlight_knee=0.45,
+        saturation=1.3,
+        contrast=1.8,
+        sharpen=0.5,
+        shot_noise_dn=6.0,
+        read_noise_dn=5.0,
+        noise_grain_px=0.8,
+        noise_chroma=0.3,
+        distortion_k1=-0.12,
+        vignetting=0.5,
+        wb_warmth=0.05,
+        wb_drift=0.08,
+        wb_tau_s=10.0,
+        line_jitter_px=0.6,
+        chroma_smear_px=2.5,
+        noise_band_rate=0.3,
         dropout_prob=0.02,
     ),
 }
@@ -134,7 +210,9 @@ def parse_effects(value, source: str = "camera.effects") -> CameraEffectsConfig:
         return value
     if isinstance(value, str):
         if value not in PRESETS:
-            raise InputError(source, "preset", f"unknown camera preset {value!r} (choose from {', '.join(PRESETS)})")
+            raise InputError(
+                source, "preset", f"unknown camera preset {value!r} (choose from {', '.join(PRESETS)})"
+            )
         return CameraEffectsConfig(preset=value)
     return parse_model(CameraEffectsConfig, value, source)
 
@@ -245,8 +323,15 @@ class CameraEffects:
         self._fx_override = float(fx_px)
 
     # ---- per frame --------------------------------------------------------------------------------
-    def apply(self, rgb: np.ndarray, *, dt_s: float, body_rates_radps=(0.0, 0.0, 0.0),
-              velocity_body_mps=(0.0, 0.0, 0.0), depth_m: np.ndarray | None = None) -> np.ndarray:
+    def apply(
+        self,
+        rgb: np.ndarray,
+        *,
+        dt_s: float,
+        body_rates_radps=(0.0, 0.0, 0.0),
+        velocity_body_mps=(0.0, 0.0, 0.0),
+        depth_m: np.ndarray | None = None,
+    ) -> np.ndarray:
         """The camera's output for the rendered frame `rgb` (uint8 HxWx3), `dt_s` after the last one.
 
         body_rates_radps: (p, q, r) about body forward-right-down; velocity_body_mps: (u, v, w) in the
@@ -292,9 +377,11 @@ class CameraEffects:
         # 4. noise, before the gain
         if self._bank is not None:
             n = h * w * 3
-            o = int(rng.integers(0, n * (_NOISE_BANK_FRAMES - 1) // 3)) * 3  # whole pixels: channels stay apart
-            img = cv2.add(img, self._bank_pos[o:o + n].reshape(h, w, 3))
-            cv2.subtract(img, self._bank_neg[o:o + n].reshape(h, w, 3), dst=img)  # img is ours by now
+            o = (
+                int(rng.integers(0, n * (_NOISE_BANK_FRAMES - 1) // 3)) * 3
+            )  # whole pixels: channels stay apart
+            img = cv2.add(img, self._bank_pos[o : o + n].reshape(h, w, 3))
+            cv2.subtract(img, self._bank_neg[o : o + n].reshape(h, w, 3), dst=img)  # img is ours by now
         # 5. exposure gain, flare, shoulder
         flare_add = p["flare"] * (luma**_GAMMA) * self.gain
         # tables for gain steps of 1/100 in log-gain (0.014 stop) and flare steps of 0.002 are cached
@@ -303,7 +390,9 @@ class CameraEffects:
         if lut is None:
             if len(self._luts) > 4096:
                 self._luts.clear()
-            lut = self._luts[key] = _tone_lut(math.exp(key[0] / 100.0), key[1] / 500.0, p["highlight_knee"], p["contrast"])
+            lut = self._luts[key] = _tone_lut(
+                math.exp(key[0] / 100.0), key[1] / 500.0, p["highlight_knee"], p["contrast"]
+            )
         img = cv2.LUT(img, lut)
         if p["sharpen"] > 0:
             # the ISP's unsharp mask img + a (img - blur3x3), saturating (2x faster than one filter2D)
@@ -386,9 +475,9 @@ class CameraEffects:
             # a band of interference: strong noise, brightened, a few rows high
             r0 = int(rng.integers(0, h))
             hh = int(rng.integers(2, max(h // 12, 3)))
-            band = img[r0:r0 + hh].astype(np.int16)
+            band = img[r0 : r0 + hh].astype(np.int16)
             band += rng.normal(25.0, 35.0, band.shape[:2])[..., None].astype(np.int16)
-            img[r0:r0 + hh] = np.clip(band, 0, 255).astype(np.uint8)
+            img[r0 : r0 + hh] = np.clip(band, 0, 255).astype(np.uint8)
         if rng.random() < p["dropout_prob"]:
             # loss of sync: the lower part of the frame is snow
             r0 = int(rng.integers(0, h))

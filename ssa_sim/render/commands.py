@@ -15,9 +15,13 @@ DEFAULT_WORLD = REPO / "worlds" / "tudelft_campus.yaml"
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("view", help="render one onboard-camera frame of a world (and its sky mask)")
     p.add_argument("world", help="world YAML file")
-    p.add_argument("--pose", required=True, metavar="X,Y,Z,ROLL,PITCH,YAW",
-                   help="body position (ENU, m) and attitude (degrees; yaw from north, clockwise); "
-                        "write --pose=-100,... when X is negative")
+    p.add_argument(
+        "--pose",
+        required=True,
+        metavar="X,Y,Z,ROLL,PITCH,YAW",
+        help="body position (ENU, m) and attitude (degrees; yaw from north, clockwise); "
+        "write --pose=-100,... when X is negative",
+    )
     p.add_argument("--out", required=True, help="output PNG of the camera image")
     p.add_argument("--mask", help="also write the ground-truth sky mask (PNG, 255 = sky)")
     p.add_argument("--sky", default="clear", help="sky preset: clear, scattered, overcast, low_sun")
@@ -26,14 +30,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=_view)
 
     f = sub.add_parser("flythrough", help="render a short fly-through of a world to an MP4 and a few PNGs")
-    f.add_argument("world", nargs="?", default=str(DEFAULT_WORLD), help="world YAML file (default: the campus)")
+    f.add_argument(
+        "world", nargs="?", default=str(DEFAULT_WORLD), help="world YAML file (default: the campus)"
+    )
     f.add_argument("--out", default="results/flythrough", help="output folder (written atomically)")
     f.add_argument("--seconds", type=float, default=8.0, help="length of the video at 30 frames/s")
     f.add_argument("--sky", default="scattered", help="sky preset")
     f.add_argument("--seed", type=int, default=0)
     f.set_defaults(func=_flythrough)
 
-    r = sub.add_parser("render-set", help="labelled frames from random flyable poses, as a mask folder (images/, masks/)")
+    r = sub.add_parser(
+        "render-set", help="labelled frames from random flyable poses, as a mask folder (images/, masks/)"
+    )
     r.add_argument("world", help="world YAML file")
     r.add_argument("--frames", type=int, required=True, help="number of frames (1..100000)")
     r.add_argument("--out", required=True, help="output mask folder (written atomically)")
@@ -63,7 +71,9 @@ def register_bench(bench_sub: argparse._SubParsersAction) -> None:
     c.add_argument("--repeats", type=int, default=5)
     c.set_defaults(func=_bench_collide)
 
-    e = bench_sub.add_parser("camera", help="post-render camera model: ms per 160x120 frame (rendered frames)")
+    e = bench_sub.add_parser(
+        "camera", help="post-render camera model: ms per 160x120 frame (rendered frames)"
+    )
     e.add_argument("--camera", default="uav_cmos", help="camera-effects preset")
     e.add_argument("--frames", type=int, default=300, help="frames per repeat (rendered once, before timing)")
     e.add_argument("--repeats", type=int, default=5, help="repeats; the median is reported")
@@ -111,8 +121,21 @@ def flight_path(seconds: float, rate_hz: float = 30.0):
 
     from ssa_sim.frames import G0
 
-    wp = np.array([[-620, 100, 22], [-420, 140, 30], [-260, 105, 45], [-120, 150, 58], [60, 120, 50],
-                   [200, 150, 60], [260, 40, 70], [120, -120, 55], [-60, -150, 45], [-250, -60, 40]], float)
+    wp = np.array(
+        [
+            [-620, 100, 22],
+            [-420, 140, 30],
+            [-260, 105, 45],
+            [-120, 150, 58],
+            [60, 120, 50],
+            [200, 150, 60],
+            [260, 40, 70],
+            [120, -120, 55],
+            [-60, -150, 45],
+            [-250, -60, 40],
+        ],
+        float,
+    )
     seg = np.r_[0, np.cumsum(np.linalg.norm(np.diff(wp, axis=0), axis=1))]
     spl = CubicSpline(seg, wp, axis=0)
     speed = 25.0
@@ -194,7 +217,9 @@ def _flythrough(args: argparse.Namespace) -> int:
                     cv2.imwrite(str(tmp / f"frame_{i:04d}_mask.png"), f.sky_mask.astype("uint8") * 255)
         finally:
             vw.release()
-    print(f"{args.out}/flythrough.mp4: {len(poses)} frames of {world.name} ({args.sky} sky) and {len(stills)} stills")
+    print(
+        f"{args.out}/flythrough.mp4: {len(poses)} frames of {world.name} ({args.sky} sky) and {len(stills)} stills"
+    )
     return 0
 
 
@@ -212,8 +237,10 @@ def _bench(args: argparse.Namespace) -> int:
     poses = flight_path(args.frames / 30.0)
     for p in poses[:30]:  # warm-up: shader compilation, buffer upload
         r.render(p[0], *p[1:])
-    print(f"world {world.name}: {len(world.obstacles)} obstacles, {r.n_triangles} triangles; "
-          f"{r.camera.width}x{r.camera.height}, sky {args.sky}; {args.frames} frames x {args.repeats}")
+    print(
+        f"world {world.name}: {len(world.obstacles)} obstacles, {r.n_triangles} triangles; "
+        f"{r.camera.width}x{r.camera.height}, sky {args.sky}; {args.frames} frames x {args.repeats}"
+    )
     fps = []
     for k in range(args.repeats):
         t0, c0 = time.perf_counter(), time.process_time()
@@ -236,20 +263,28 @@ def _bench_collide(args: argparse.Namespace) -> int:
     if args.queries < 100 or args.repeats < 1:
         raise InputError("--queries", None, "need at least 100 queries and 1 repeat")
     world = load_world(args.world)
-    bb = np.array([o.primitive.bbox_xy for o in world.obstacles]) if world.obstacles else np.array([[-500, -500, 500, 500]])
+    bb = (
+        np.array([o.primitive.bbox_xy for o in world.obstacles])
+        if world.obstacles
+        else np.array([[-500, -500, 500, 500]])
+    )
     x0, x1 = float(bb[:, 0].min()), float(bb[:, 2].max())
     yc = float((bb[:, 1].min() + bb[:, 3].max()) / 2)
     n = args.queries + 1
     x = x0 + np.arange(n) * 0.25
     x = x0 + (x - x0) % max(x1 - x0, 1.0)
-    pts = np.stack([x, yc + 60 * np.sin(np.arange(n) / 400.0), 5 + 55 * (0.5 + 0.5 * np.sin(np.arange(n) / 900.0))], 1)
+    pts = np.stack(
+        [x, yc + 60 * np.sin(np.arange(n) / 400.0), 5 + 55 * (0.5 + 0.5 * np.sin(np.arange(n) / 900.0))], 1
+    )
     seg = [(tuple(a), tuple(b)) for a, b in zip(pts[:-1], pts[1:], strict=True)]
     us, hits = [], 0
     for _ in range(args.repeats):
         t0 = time.perf_counter()
         hits = sum(1 for a, b in seg if world.collide_segment(a, b, 0.3) is not None)
         us.append(1e6 * (time.perf_counter() - t0) / len(seg))
-    print(f"world {world.name}: {len(world.obstacles)} obstacles; {len(seg)} queries x {args.repeats}, {hits} hits per repeat")
+    print(
+        f"world {world.name}: {len(world.obstacles)} obstacles; {len(seg)} queries x {args.repeats}, {hits} hits per repeat"
+    )
     print(f"collide_us {statistics.median(us):.2f}")
     return 0
 
@@ -287,12 +322,15 @@ def _compare_sets(args: argparse.Namespace) -> int:
         table = distance_table(a, b)
     except ValueError as exc:
         raise InputError(args.a, None, str(exc)) from None
-    pairs = sorted(((float(table[c][j]), c, FEATURE_IDS[j]) for c in CLASSES for j in range(len(FEATURE_IDS))), reverse=True)
+    pairs = sorted(
+        ((float(table[c][j]), c, FEATURE_IDS[j]) for c in CLASSES for j in range(len(FEATURE_IDS))),
+        reverse=True,
+    )
     print(f"A {args.a}: {a.n_images} images ({len(a.sky)} sky / {len(a.non_sky)} non-sky pixels sampled)")
     print(f"B {args.b}: {b.n_images} images ({len(b.sky)} sky / {len(b.non_sky)} non-sky pixels sampled)")
     for c in CLASSES:
         print(f"{c}: mean {float(table[c].mean()):.4f}")
-    for d, c, fid in pairs[:max(args.top, 0)]:
+    for d, c, fid in pairs[: max(args.top, 0)]:
         print(f"  {c:8s} {fid:2d} {FEATURE_NAMES[fid]:14s} {d:.4f}")
     print(f"feature_distance {float(sum(table[c].mean() for c in CLASSES) / len(CLASSES)):.4f}")
     return 0
@@ -321,18 +359,27 @@ def _bench_camera(args: argparse.Namespace) -> int:
     poses = flight_path(args.frames / 30.0)
     frames = [r.render(p, roll, pitch, yaw) for p, roll, pitch, yaw in poses]
     att = np.array([[roll, pitch, yaw] for _, roll, pitch, yaw in poses])
-    rates = np.gradient(np.unwrap(att, axis=0), 1.0 / 30.0, axis=0)  # Euler rates ~ body rates at small angles
+    rates = np.gradient(
+        np.unwrap(att, axis=0), 1.0 / 30.0, axis=0
+    )  # Euler rates ~ body rates at small angles
     fx = CameraEffects(cfg, seed=0)
     fx.set_focal(r.camera.fx)
-    print(f"camera {args.camera}: {len(frames)} frames {r.camera.width}x{r.camera.height} of {world.name} "
-          f"({args.sky}) x {args.repeats}")
+    print(
+        f"camera {args.camera}: {len(frames)} frames {r.camera.width}x{r.camera.height} of {world.name} "
+        f"({args.sky}) x {args.repeats}"
+    )
     ms, cpu_ms = [], []
     for k in range(args.repeats):
         fx.reset(k)
         t0, c0 = time.perf_counter(), time.thread_time()
         for f, w in zip(frames, rates, strict=True):
-            fx.apply(f.rgb, dt_s=1.0 / 30.0, body_rates_radps=(w[0], w[1], w[2]),
-                     velocity_body_mps=(25.0, 0.0, 0.0), depth_m=f.depth_m)
+            fx.apply(
+                f.rgb,
+                dt_s=1.0 / 30.0,
+                body_rates_radps=(w[0], w[1], w[2]),
+                velocity_body_mps=(25.0, 0.0, 0.0),
+                depth_m=f.depth_m,
+            )
         ms.append(1e3 * (time.perf_counter() - t0) / len(frames))
         cpu_ms.append(1e3 * (time.thread_time() - c0) / len(frames))
         print(f"repeat {k + 1}: {ms[-1]:.4f} ms per frame ({cpu_ms[-1]:.4f} ms CPU)")

@@ -68,7 +68,14 @@ GL_STATIC_DRAW = 0x88E4
 GL_TRUE = 1
 
 
-_u, _i, _f, _d, _p, _b = ctypes.c_uint, ctypes.c_int, ctypes.c_float, ctypes.c_double, ctypes.c_void_p, ctypes.c_ubyte
+_u, _i, _f, _d, _p, _b = (
+    ctypes.c_uint,
+    ctypes.c_int,
+    ctypes.c_float,
+    ctypes.c_double,
+    ctypes.c_void_p,
+    ctypes.c_ubyte,
+)
 # name -> (restype, argtypes) of the functions called every frame
 _SIGNATURES = {
     "glBindFramebuffer": (None, (_u, _u)),
@@ -140,8 +147,16 @@ class LeanScene:
     in the rare view where its far corner nears the far plane, it is drawn first as pyrender does.
     """
 
-    def __init__(self, primitives, projection: np.ndarray, znear: float, zfar: float, width: int, height: int,
-                 draw_last: int | None = None):
+    def __init__(
+        self,
+        primitives,
+        projection: np.ndarray,
+        znear: float,
+        zfar: float,
+        width: int,
+        height: int,
+        draw_last: int | None = None,
+    ):
         import pyrender
         from OpenGL import GL
         from pyrender.shader_program import ShaderProgram
@@ -157,14 +172,25 @@ class LeanScene:
         verts, idx, draws, n_vert, n_idx = [], [], [], 0, 0
         tex_by_source: dict[int, int] = {}
         for prim in primitives:
-            if prim.mode != GL_TRIANGLES or prim.texcoord_0 is None or prim.color_0 is None or prim.indices is None:
+            if (
+                prim.mode != GL_TRIANGLES
+                or prim.texcoord_0 is None
+                or prim.color_0 is None
+                or prim.indices is None
+            ):
                 raise ValueError("the lean path draws indexed, textured, vertex-coloured triangles only")
             if prim.normals is not None or prim.tangents is not None or prim.texcoord_1 is not None:
                 raise ValueError("the lean path's vertex layout has no normals, tangents or second uv set")
             mat = prim.material
             tex = mat.baseColorTexture
-            if tex is None or not isinstance(mat, pyrender.MetallicRoughnessMaterial) or mat.alphaMode == "BLEND":
-                raise ValueError("the lean path draws opaque, base-colour-textured metallic-roughness materials only")
+            if (
+                tex is None
+                or not isinstance(mat, pyrender.MetallicRoughnessMaterial)
+                or mat.alphaMode == "BLEND"
+            ):
+                raise ValueError(
+                    "the lean path draws opaque, base-colour-textured metallic-roughness materials only"
+                )
             if not np.array_equal(np.asarray(mat.baseColorFactor, np.float32), np.ones(4, np.float32)):
                 raise ValueError("the lean path draws base colour factor (1, 1, 1, 1) only")
             # pyrender's layout: position(3), texcoord_0(2), color_0(4), float32, interleaved
@@ -175,7 +201,9 @@ class LeanScene:
             if key not in tex_by_source:
                 # pyrender's own upload (same format, mipmaps and sampler) of our own copy: pyrender
                 # deletes the textures it uploaded when it draws another scene
-                own = pyrender.Texture(source=tex.source, source_channels=tex.source_channels, sampler=tex.sampler)
+                own = pyrender.Texture(
+                    source=tex.source, source_channels=tex.source_channels, sampler=tex.sampler
+                )
                 own._add_to_context()
                 self._textures.append(own)
                 tex_by_source[key] = own._texid
@@ -192,8 +220,9 @@ class LeanScene:
             del order[draw_last]
         self._draw_order = order
         self._order_first = [(*d, GL_LESS) for d in draws]  # pyrender's order, when deferring is unsafe
-        self._last_vertices = (np.asarray(primitives[draw_last].positions, np.float64)
-                               if draw_last is not None else None)
+        self._last_vertices = (
+            np.asarray(primitives[draw_last].positions, np.float64) if draw_last is not None else None
+        )
         self.deferred_frames = 0  # frames drawn with the deferred order (for tests and profiles)
         vdata = np.ascontiguousarray(np.concatenate(verts).reshape(-1))
         idata = np.ascontiguousarray(np.concatenate(idx))
@@ -224,11 +253,19 @@ class LeanScene:
         import os
 
         shader_dir = os.path.join(os.path.dirname(pyrender.__file__), "shaders")
-        defines = {"TEXCOORD_0_LOC": 1, "COLOR_0_LOC": 2, "INST_M_LOC": 3, "MAX_DIRECTIONAL_LIGHTS": 0,
-                   "MAX_SPOT_LIGHTS": 0, "MAX_POINT_LIGHTS": 0, "HAS_BASE_COLOR_TEX": 1,
-                   "USE_METALLIC_MATERIAL": 1}
-        self._program = ShaderProgram(os.path.join(shader_dir, "flat.vert"), os.path.join(shader_dir, "flat.frag"),
-                                      None, defines)
+        defines = {
+            "TEXCOORD_0_LOC": 1,
+            "COLOR_0_LOC": 2,
+            "INST_M_LOC": 3,
+            "MAX_DIRECTIONAL_LIGHTS": 0,
+            "MAX_SPOT_LIGHTS": 0,
+            "MAX_POINT_LIGHTS": 0,
+            "HAS_BASE_COLOR_TEX": 1,
+            "USE_METALLIC_MATERIAL": 1,
+        }
+        self._program = ShaderProgram(
+            os.path.join(shader_dir, "flat.vert"), os.path.join(shader_dir, "flat.frag"), None, defines
+        )
         self._program._add_to_context()
         pid = self._program._program_id
         GL.glUseProgram(pid)
@@ -276,8 +313,13 @@ class LeanScene:
         # pyrender's expression 2 n f / (f + n - d (f - n)) with its Python-float constants, each
         # rounded to float32 as numpy does when it meets a float32 array
         self._k_num, self._k_sum, self._k_diff = np.float32(2.0 * n * f), np.float32(f + n), np.float32(f - n)
-        log.debug("lean scene: %d vertices, %d indices, %d draws, pack_invert %s", n_vert, n_idx,
-                  self.n_draws, self._invert)
+        log.debug(
+            "lean scene: %d vertices, %d indices, %d draws, pack_invert %s",
+            n_vert,
+            n_idx,
+            self.n_draws,
+            self._invert,
+        )
 
     def draw(self, view: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Draw with the 4x4 world-to-camera matrix `view` (GL convention, float64, row-major).

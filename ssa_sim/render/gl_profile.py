@@ -49,8 +49,10 @@ def main(argv: list[str] | None = None) -> int:
     r = Renderer(world, sky="scattered", seed=0)
     c = r.camera
     poses = flight_path(args.frames / 30.0)
-    cv = [camera_pose_enu(np.asarray(p, float), a, b, y, np.asarray(c.offset_body_m, float), c.tilt_rad)
-          for p, a, b, y in poses]
+    cv = [
+        camera_pose_enu(np.asarray(p, float), a, b, y, np.asarray(c.offset_body_m, float), c.tilt_rad)
+        for p, a, b, y in poses
+    ]
     gl_poses = [gl_pose_from_cv(rw, pos) for rw, pos in cv]
     n = len(poses)
     for backend in ("lean", "pyrender"):  # warm-up: shaders, uploads
@@ -79,6 +81,7 @@ def main(argv: list[str] | None = None) -> int:
             r.backend = backend
             for p, a, b, y in poses:
                 r.render(p, a, b, y)
+
         return run
 
     rows = {
@@ -117,9 +120,13 @@ def main(argv: list[str] | None = None) -> int:
             t2 = time.process_time()
             if lean._invert:
                 g.glPixelStorei(gl_lean.GL_PACK_INVERT_MESA, 1)
-            g.glReadPixels(0, 0, lean.width, lean.height, gl_lean.GL_DEPTH_COMPONENT, gl_lean.GL_FLOAT, lean._p_depth)
+            g.glReadPixels(
+                0, 0, lean.width, lean.height, gl_lean.GL_DEPTH_COMPONENT, gl_lean.GL_FLOAT, lean._p_depth
+            )
             t3 = time.process_time()
-            g.glReadPixels(0, 0, lean.width, lean.height, gl_lean.GL_RGBA, gl_lean.GL_UNSIGNED_BYTE, lean._p_rgba)
+            g.glReadPixels(
+                0, 0, lean.width, lean.height, gl_lean.GL_RGBA, gl_lean.GL_UNSIGNED_BYTE, lean._p_rgba
+            )
             if lean._invert:
                 g.glPixelStorei(gl_lean.GL_PACK_INVERT_MESA, 0)
             g.glBindVertexArray(0)
@@ -135,8 +142,10 @@ def main(argv: list[str] | None = None) -> int:
         "  lean: read depth (waits for rasterisation, shading)": groups[2],
         "  lean: read colour": groups[3],
     }
-    print(f"{n} frames of bench render's path, {c.width}x{c.height}, sky scattered; "
-          f"LP_NUM_THREADS={os.environ.get('LP_NUM_THREADS', '(unset)')}; load {os.getloadavg()[0]:.2f}")
+    print(
+        f"{n} frames of bench render's path, {c.width}x{c.height}, sky scattered; "
+        f"LP_NUM_THREADS={os.environ.get('LP_NUM_THREADS', '(unset)')}; load {os.getloadavg()[0]:.2f}"
+    )
     for k, v in rows.items():
         print(f"{k:58s} {v:7.3f} ms CPU per frame")
     for k, v in split.items():

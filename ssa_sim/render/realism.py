@@ -65,8 +65,9 @@ def sample_folder(folder: str | Path, progress: bool = False) -> SetSample:
                 idx = np.sort(rng.choice(idx, PIXELS_PER_CLASS, replace=False))
             acc.append(f[idx].copy())
     empty = np.empty((0, len(FEATURE_IDS)), np.float32)
-    return SetSample(str(folder), len(items), np.concatenate(sky) if sky else empty,
-                     np.concatenate(non) if non else empty)
+    return SetSample(
+        str(folder), len(items), np.concatenate(sky) if sky else empty, np.concatenate(non) if non else empty
+    )
 
 
 def _quantiles(x: np.ndarray) -> np.ndarray:

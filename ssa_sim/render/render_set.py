@@ -44,8 +44,12 @@ def world_extent(world) -> tuple[float, float, float, float]:
     if not world.obstacles:
         return (-500.0, -500.0, 500.0, 500.0)
     bb = np.array([o.primitive.bbox_xy for o in world.obstacles])
-    return (float(bb[:, 0].min()) - MARGIN_M, float(bb[:, 1].min()) - MARGIN_M,
-            float(bb[:, 2].max()) + MARGIN_M, float(bb[:, 3].max()) + MARGIN_M)
+    return (
+        float(bb[:, 0].min()) - MARGIN_M,
+        float(bb[:, 1].min()) - MARGIN_M,
+        float(bb[:, 2].max()) + MARGIN_M,
+        float(bb[:, 3].max()) + MARGIN_M,
+    )
 
 
 def sample_poses(world, n: int, seed: int) -> list[Pose]:
@@ -74,7 +78,9 @@ def sample_poses(world, n: int, seed: int) -> list[Pose]:
     return out
 
 
-def render_set(world, out: str | Path, n: int, camera_effects, sky: str, seed: int, progress: bool = True) -> dict:
+def render_set(
+    world, out: str | Path, n: int, camera_effects, sky: str, seed: int, progress: bool = True
+) -> dict:
     """Render n frames into `out` (atomically): images/frame_NNNN.png, masks/frame_NNNN.png, poses.csv."""
     import cv2
     from tqdm import tqdm
@@ -100,15 +106,22 @@ def render_set(world, out: str | Path, n: int, camera_effects, sky: str, seed: i
             fx.set_focal(r.camera.fx)
             frame = r.render(p.position_enu, p.roll, p.pitch, p.yaw)
             fx.reset(int(child_rng(seed, f"render_set.frame.{i}").integers(2**31)))
-            rgb = fx.apply(frame.rgb, dt_s=1.0 / 30.0, body_rates_radps=p.body_rates_radps,
-                           velocity_body_mps=p.velocity_body_mps, depth_m=frame.depth_m)
+            rgb = fx.apply(
+                frame.rgb,
+                dt_s=1.0 / 30.0,
+                body_rates_radps=p.body_rates_radps,
+                velocity_body_mps=p.velocity_body_mps,
+                depth_m=frame.depth_m,
+            )
             mask = fx.warp_mask(frame.sky_mask)
             name = f"frame_{i:04d}"
             if not cv2.imwrite(str(tmp / "images" / f"{name}.png"), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR)):
                 raise InputError(str(out), None, "could not write an image")
             cv2.imwrite(str(tmp / "masks" / f"{name}.png"), mask.astype(np.uint8) * 255)
             x, y, z = p.position_enu
-            rows_by_i[i] = f"{name},{x:.3f},{y:.3f},{z:.3f},{p.roll:.5f},{p.pitch:.5f},{p.yaw:.5f},{skies[i]},{float(mask.mean()):.4f}"
+            rows_by_i[i] = (
+                f"{name},{x:.3f},{y:.3f},{z:.3f},{p.roll:.5f},{p.pitch:.5f},{p.yaw:.5f},{skies[i]},{float(mask.mean()):.4f}"
+            )
         rows += [rows_by_i[i] for i in range(n)]
         (tmp / "poses.csv").write_text("\n".join(rows) + "\n", encoding="utf-8")
     counts: dict[str, int] = {}

@@ -66,9 +66,15 @@ def _import_pyrender():
         if "OpenGL" not in str(exc) and "EGL" not in str(exc) and "OSMesa" not in str(exc):
             raise
         platform = os.environ.get("PYOPENGL_PLATFORM")
-        hint = {"osmesa": "install Mesa's OSMesa (Debian: libosmesa6) or unset it to use EGL",
-                "egl": "install Mesa's EGL (Debian: libegl1 libgl1-mesa-dri)"}.get(platform, "use egl or osmesa")
-        raise InputError("PYOPENGL_PLATFORM", None, f"OpenGL platform {platform!r} is not available ({exc.args[0]}); {hint}") from None
+        hint = {
+            "osmesa": "install Mesa's OSMesa (Debian: libosmesa6) or unset it to use EGL",
+            "egl": "install Mesa's EGL (Debian: libegl1 libgl1-mesa-dri)",
+        }.get(platform, "use egl or osmesa")
+        raise InputError(
+            "PYOPENGL_PLATFORM",
+            None,
+            f"OpenGL platform {platform!r} is not available ({exc.args[0]}); {hint}",
+        ) from None
     return pyrender
 
 
@@ -99,7 +105,9 @@ def _offscreen(width: int, height: int):
 
     if _OFFSCREEN is None:
         _single_sample_framebuffers()
-        log.debug("creating OffscreenRenderer %dx%d on %s", width, height, os.environ.get("PYOPENGL_PLATFORM"))
+        log.debug(
+            "creating OffscreenRenderer %dx%d on %s", width, height, os.environ.get("PYOPENGL_PLATFORM")
+        )
         _OFFSCREEN = pyrender.OffscreenRenderer(width, height)
     elif (_OFFSCREEN.viewport_width, _OFFSCREEN.viewport_height) != (width, height):
         _OFFSCREEN.viewport_width, _OFFSCREEN.viewport_height = width, height
@@ -159,10 +167,18 @@ class Renderer:
     renderer, the bit-identical reference.
     """
 
-    def __init__(self, world, camera: CameraModel | None = None, sky: str = "clear", seed: int = 0,
-                 backend: str = "lean"):
+    def __init__(
+        self,
+        world,
+        camera: CameraModel | None = None,
+        sky: str = "clear",
+        seed: int = 0,
+        backend: str = "lean",
+    ):
         if backend not in BACKENDS:
-            raise InputError("backend", None, f"unknown renderer backend {backend!r} (choose from {', '.join(BACKENDS)})")
+            raise InputError(
+                "backend", None, f"unknown renderer backend {backend!r} (choose from {', '.join(BACKENDS)})"
+            )
         pyrender = _import_pyrender()
 
         self.world = world
@@ -185,19 +201,32 @@ class Renderer:
             tex = None
             if name == "ground":
                 self._ground_prim = len(prims)
-                tex = bake_shadows(geom.ground_map, geom.ground_region, world, sun,
-                                   shadow_factor(sun, p.sun_light, p.sky_light))
+                tex = bake_shadows(
+                    geom.ground_map,
+                    geom.ground_region,
+                    world,
+                    sun,
+                    shadow_factor(sun, p.sun_light, p.sky_light),
+                )
             else:
                 tex = atlas
             mat = pyrender.MetallicRoughnessMaterial(
                 baseColorFactor=[1.0, 1.0, 1.0, 1.0],
-                baseColorTexture=pyrender.Texture(source=tex, source_channels="RGB") if tex is not None else None,
+                baseColorTexture=pyrender.Texture(source=tex, source_channels="RGB")
+                if tex is not None
+                else None,
                 doubleSided=(name == "double"),
             )
-            prims.append(pyrender.Primitive(
-                positions=batch.positions, color_0=colours, indices=batch.indices,
-                texcoord_0=batch.uv if tex is not None else None, material=mat, mode=4,  # GL_TRIANGLES
-            ))
+            prims.append(
+                pyrender.Primitive(
+                    positions=batch.positions,
+                    color_0=colours,
+                    indices=batch.indices,
+                    texcoord_0=batch.uv if tex is not None else None,
+                    material=mat,
+                    mode=4,  # GL_TRIANGLES
+                )
+            )
         self.scene = pyrender.Scene(bg_color=[0.0, 0.0, 0.0, 0.0], ambient_light=[1.0, 1.0, 1.0])
         self.scene.add(pyrender.Mesh(prims))
         c = self.camera
@@ -215,8 +244,9 @@ class Renderer:
     def render(self, position_enu, roll: float, pitch: float, yaw: float) -> Frame:
         """Frame seen from the body pose (ENU position, radians), through the camera's mount offset/tilt."""
         c = self.camera
-        r_wc, pos = camera_pose_enu(np.asarray(position_enu, float), roll, pitch, yaw,
-                                    np.asarray(c.offset_body_m, float), c.tilt_rad)
+        r_wc, pos = camera_pose_enu(
+            np.asarray(position_enu, float), roll, pitch, yaw, np.asarray(c.offset_body_m, float), c.tilt_rad
+        )
         return self.render_cv_pose(r_wc, pos)
 
     def render_cv_pose(self, r_world_from_cam: np.ndarray, position) -> Frame:
@@ -244,8 +274,9 @@ class Renderer:
             proj = self._pr_cam.get_projection_matrix(width=c.width, height=c.height)
             # the ground may go last only if pyrender draws it first (see LeanScene)
             last = 0 if self._ground_prim == 0 else None
-            self._lean = LeanScene(self._prims, proj, self._pr_cam.znear, self._pr_cam.zfar, c.width, c.height,
-                                   draw_last=last)
+            self._lean = LeanScene(
+                self._prims, proj, self._pr_cam.znear, self._pr_cam.zfar, c.width, c.height, draw_last=last
+            )
             self._lean_finalizer = weakref.finalize(self, _free_lean, self._lean)
             self._lean_finalizer.atexit = False
         # V exactly as pyrender computes it: inv(world pose of the camera node)
@@ -271,8 +302,18 @@ def get_renderer(world, camera: CameraModel | None = None, sky: str = "clear", s
     """
     camera = camera or CameraModel()
     wkey = ("file", str(world.source)) if world.source != "<memory>" else ("obj", id(world))
-    key = (wkey, camera.width, camera.height, camera.hfov_rad, camera.tilt_rad, camera.offset_body_m,
-           camera.near_m, camera.far_m, sky, int(seed))
+    key = (
+        wkey,
+        camera.width,
+        camera.height,
+        camera.hfov_rad,
+        camera.tilt_rad,
+        camera.offset_body_m,
+        camera.near_m,
+        camera.far_m,
+        sky,
+        int(seed),
+    )
     r = _CACHE.get(key)
     if r is None or (wkey[0] == "obj" and r.world is not world):
         r = Renderer(world, camera, sky, seed)

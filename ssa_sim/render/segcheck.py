@@ -17,7 +17,9 @@ from ssa_sim.render.commands import DEFAULT_WORLD, flight_path
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m ssa_sim.render.segcheck", description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(
+        prog="python -m ssa_sim.render.segcheck", description=__doc__.splitlines()[0]
+    )
     ap.add_argument("--world", default=str(DEFAULT_WORLD))
     ap.add_argument("--trees", default="bf_tree,full_tree")
     ap.add_argument("--every", type=int, default=12)
@@ -41,8 +43,10 @@ def main(argv: list[str] | None = None) -> int:
                 m, _ = seg.segment(f.rgb)
                 counts[n] += (np.sum(m & f.sky_mask), np.sum(m & ~f.sky_mask), np.sum(~m & f.sky_mask))
         for n, (tp, fp, fn) in counts.items():
-            print(f"{sky:10s} {n:14s} precision {tp / max(tp + fp, 1):.3f} recall {tp / max(tp + fn, 1):.3f}"
-                  f"  ({len(poses)} frames)")
+            print(
+                f"{sky:10s} {n:14s} precision {tp / max(tp + fp, 1):.3f} recall {tp / max(tp + fn, 1):.3f}"
+                f"  ({len(poses)} frames)"
+            )
     return 0
 
 

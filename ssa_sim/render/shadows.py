@@ -21,8 +21,13 @@ def shadow_factor(sun_dir: np.ndarray, sun_light: float, sky_light: float) -> fl
     return sky_light / lit if lit > 0 else 1.0
 
 
-def bake_shadows(ground_map: np.ndarray, region: tuple[float, float, float, float], world,
-                 sun_dir: np.ndarray, factor: float) -> np.ndarray:
+def bake_shadows(
+    ground_map: np.ndarray,
+    region: tuple[float, float, float, float],
+    world,
+    sun_dir: np.ndarray,
+    factor: float,
+) -> np.ndarray:
     """A copy of `ground_map` (S, S, 3 uint8, row 0 north) darkened where the obstacles' shadows fall."""
     sun = np.asarray(sun_dir, float)
     if factor >= 0.999 or sun[2] <= 0.02:
@@ -41,7 +46,9 @@ def bake_shadows(ground_map: np.ndarray, region: tuple[float, float, float, floa
             pts = poly + shift * e.cz
         else:
             pts = np.concatenate([poly, poly + shift * top])
-        hull = cv2.convexHull(np.stack([(pts[:, 0] - x0) * px, (y1 - pts[:, 1]) * px], axis=1).astype(np.float32))
+        hull = cv2.convexHull(
+            np.stack([(pts[:, 0] - x0) * px, (y1 - pts[:, 1]) * px], axis=1).astype(np.float32)
+        )
         cv2.fillPoly(mask, [np.round(hull).astype(np.int32)], 255)
     soft = cv2.GaussianBlur(mask, (0, 0), max(0.6, 0.4 * px)).astype(np.float32) / 255.0
     gain = 1.0 - (1.0 - factor) * soft

@@ -62,88 +62,244 @@ class SkyPreset:
 PRESETS: dict[str, SkyPreset] = {
     "clear": SkyPreset("clear", zenith=(0.24, 0.43, 0.76), horizon=(0.74, 0.82, 0.92)),
     "scattered": SkyPreset(
-        "scattered", zenith=(0.28, 0.48, 0.80), horizon=(0.78, 0.84, 0.92), sun_azimuth_deg=140.0,
-        sun_elevation_deg=38.0, cloud_cover=0.42, cloud_bright=(1.0, 1.0, 1.0), cloud_dark=(0.84, 0.86, 0.92), visibility_m=16000.0, sun_light=0.55, sky_light=0.72,
+        "scattered",
+        zenith=(0.28, 0.48, 0.80),
+        horizon=(0.78, 0.84, 0.92),
+        sun_azimuth_deg=140.0,
+        sun_elevation_deg=38.0,
+        cloud_cover=0.42,
+        cloud_bright=(1.0, 1.0, 1.0),
+        cloud_dark=(0.84, 0.86, 0.92),
+        visibility_m=16000.0,
+        sun_light=0.55,
+        sky_light=0.72,
     ),
     "overcast": SkyPreset(
-        "overcast", zenith=(0.96, 0.965, 0.975), horizon=(0.985, 0.985, 0.99), horizon_power=1.5,
-        sun_elevation_deg=50.0, sun_disc_deg=0.0, glow_near=0.04, glow_wide=0.05, cloud_cover=1.0,
-        cloud_soft=0.6, cloud_bright=(1.0, 1.0, 1.0), cloud_dark=(0.88, 0.885, 0.90), cloud_scale_m=5000.0,
-        visibility_m=7000.0, sun_light=0.1, sky_light=1.0, sun_tint=(1, 1, 1), sky_tint=(1, 1, 1.02),
+        "overcast",
+        zenith=(0.96, 0.965, 0.975),
+        horizon=(0.985, 0.985, 0.99),
+        horizon_power=1.5,
+        sun_elevation_deg=50.0,
+        sun_disc_deg=0.0,
+        glow_near=0.04,
+        glow_wide=0.05,
+        cloud_cover=1.0,
+        cloud_soft=0.6,
+        cloud_bright=(1.0, 1.0, 1.0),
+        cloud_dark=(0.88, 0.885, 0.90),
+        cloud_scale_m=5000.0,
+        visibility_m=7000.0,
+        sun_light=0.1,
+        sky_light=1.0,
+        sun_tint=(1, 1, 1),
+        sky_tint=(1, 1, 1.02),
     ),
     "low_sun": SkyPreset(
-        "low_sun", zenith=(0.44, 0.58, 0.82), horizon=(0.97, 0.90, 0.80), horizon_power=4.0,
-        sun_azimuth_deg=250.0, sun_elevation_deg=7.0, sun_disc_deg=1.6, glow=(1.0, 0.80, 0.55),
-        glow_near=0.6, glow_wide=0.35, cloud_cover=0.18, cloud_bright=(1.0, 0.92, 0.84),
-        cloud_dark=(0.74, 0.68, 0.72), visibility_m=4500.0, sun_light=0.75, sky_light=0.5,
-        sun_tint=(1.0, 0.80, 0.58), sky_tint=(0.85, 0.92, 1.08),
+        "low_sun",
+        zenith=(0.44, 0.58, 0.82),
+        horizon=(0.97, 0.90, 0.80),
+        horizon_power=4.0,
+        sun_azimuth_deg=250.0,
+        sun_elevation_deg=7.0,
+        sun_disc_deg=1.6,
+        glow=(1.0, 0.80, 0.55),
+        glow_near=0.6,
+        glow_wide=0.35,
+        cloud_cover=0.18,
+        cloud_bright=(1.0, 0.92, 0.84),
+        cloud_dark=(0.74, 0.68, 0.72),
+        visibility_m=4500.0,
+        sun_light=0.75,
+        sky_light=0.5,
+        sun_tint=(1.0, 0.80, 0.58),
+        sky_tint=(0.85, 0.92, 1.08),
     ),
     # ---- flight-footage skies (issue 12) ----
     "hazy": SkyPreset(  # pale, milky summer haze: the horizon melts into a near-white sky
-        "hazy", zenith=(0.68, 0.73, 0.84), horizon=(0.93, 0.93, 0.93), horizon_power=1.6,
-        sun_azimuth_deg=160.0, sun_elevation_deg=40.0, glow_near=0.25, glow_wide=0.18, cloud_cover=0.12,
-        cloud_bright=(1.0, 1.0, 1.0), cloud_dark=(0.86, 0.86, 0.90), visibility_m=6000.0,
-        haze_scale_height_m=800.0, sun_light=0.5, sky_light=0.8, sky_tint=(0.97, 0.98, 1.02),
+        "hazy",
+        zenith=(0.68, 0.73, 0.84),
+        horizon=(0.93, 0.93, 0.93),
+        horizon_power=1.6,
+        sun_azimuth_deg=160.0,
+        sun_elevation_deg=40.0,
+        glow_near=0.25,
+        glow_wide=0.18,
+        cloud_cover=0.12,
+        cloud_bright=(1.0, 1.0, 1.0),
+        cloud_dark=(0.86, 0.86, 0.90),
+        visibility_m=6000.0,
+        haze_scale_height_m=800.0,
+        sun_light=0.5,
+        sky_light=0.8,
+        sky_tint=(0.97, 0.98, 1.02),
     ),
     "grey_overcast": SkyPreset(  # uniform mid-grey deck, flat light
-        "grey_overcast", zenith=(0.72, 0.73, 0.76), horizon=(0.82, 0.83, 0.85), horizon_power=1.2,
-        sun_disc_deg=0.0, glow_near=0.0, glow_wide=0.03, cloud_cover=1.0, cloud_soft=0.7,
-        cloud_bright=(0.84, 0.85, 0.87), cloud_dark=(0.66, 0.67, 0.70), cloud_height_m=900.0,
-        cloud_scale_m=4000.0, cloud_fade_start=0.0, cloud_fade_width=0.05, visibility_m=5000.0,
-        haze_scale_height_m=1000.0, sun_light=0.05, sky_light=0.85, sun_tint=(1, 1, 1), sky_tint=(1, 1, 1.02),
+        "grey_overcast",
+        zenith=(0.72, 0.73, 0.76),
+        horizon=(0.82, 0.83, 0.85),
+        horizon_power=1.2,
+        sun_disc_deg=0.0,
+        glow_near=0.0,
+        glow_wide=0.03,
+        cloud_cover=1.0,
+        cloud_soft=0.7,
+        cloud_bright=(0.84, 0.85, 0.87),
+        cloud_dark=(0.66, 0.67, 0.70),
+        cloud_height_m=900.0,
+        cloud_scale_m=4000.0,
+        cloud_fade_start=0.0,
+        cloud_fade_width=0.05,
+        visibility_m=5000.0,
+        haze_scale_height_m=1000.0,
+        sun_light=0.05,
+        sky_light=0.85,
+        sun_tint=(1, 1, 1),
+        sky_tint=(1, 1, 1.02),
     ),
     "dark_overcast": SkyPreset(  # low, dark rain clouds
-        "dark_overcast", zenith=(0.42, 0.44, 0.48), horizon=(0.60, 0.61, 0.64), horizon_power=1.2,
-        sun_disc_deg=0.0, glow_near=0.0, glow_wide=0.02, cloud_cover=1.0, cloud_soft=0.5,
-        cloud_bright=(0.58, 0.59, 0.62), cloud_dark=(0.36, 0.37, 0.40), cloud_height_m=600.0,
-        cloud_scale_m=3000.0, cloud_fade_start=0.0, cloud_fade_width=0.04, visibility_m=4000.0,
-        haze_scale_height_m=600.0, sun_light=0.0, sky_light=0.55, sun_tint=(1, 1, 1), sky_tint=(0.98, 1, 1.03),
+        "dark_overcast",
+        zenith=(0.42, 0.44, 0.48),
+        horizon=(0.60, 0.61, 0.64),
+        horizon_power=1.2,
+        sun_disc_deg=0.0,
+        glow_near=0.0,
+        glow_wide=0.02,
+        cloud_cover=1.0,
+        cloud_soft=0.5,
+        cloud_bright=(0.58, 0.59, 0.62),
+        cloud_dark=(0.36, 0.37, 0.40),
+        cloud_height_m=600.0,
+        cloud_scale_m=3000.0,
+        cloud_fade_start=0.0,
+        cloud_fade_width=0.04,
+        visibility_m=4000.0,
+        haze_scale_height_m=600.0,
+        sun_light=0.0,
+        sky_light=0.55,
+        sun_tint=(1, 1, 1),
+        sky_tint=(0.98, 1, 1.03),
     ),
     "dusk": SkyPreset(  # sun just above the horizon behind haze: orange band, dark zenith, dim ground
-        "dusk", zenith=(0.20, 0.26, 0.42), horizon=(0.92, 0.62, 0.40), horizon_power=6.0,
-        sun_azimuth_deg=290.0, sun_elevation_deg=3.0, sun_disc_deg=1.4, glow=(1.0, 0.62, 0.35),
-        glow_near=0.55, glow_wide=0.45, cloud_cover=0.25, cloud_bright=(0.95, 0.66, 0.55),
-        cloud_dark=(0.42, 0.36, 0.45), visibility_m=5000.0, haze_scale_height_m=500.0, sun_light=0.35,
-        sky_light=0.30, sun_tint=(1.0, 0.62, 0.38), sky_tint=(0.80, 0.85, 1.05), glare=0.10, veil=0.05,
+        "dusk",
+        zenith=(0.20, 0.26, 0.42),
+        horizon=(0.92, 0.62, 0.40),
+        horizon_power=6.0,
+        sun_azimuth_deg=290.0,
+        sun_elevation_deg=3.0,
+        sun_disc_deg=1.4,
+        glow=(1.0, 0.62, 0.35),
+        glow_near=0.55,
+        glow_wide=0.45,
+        cloud_cover=0.25,
+        cloud_bright=(0.95, 0.66, 0.55),
+        cloud_dark=(0.42, 0.36, 0.45),
+        visibility_m=5000.0,
+        haze_scale_height_m=500.0,
+        sun_light=0.35,
+        sky_light=0.30,
+        sun_tint=(1.0, 0.62, 0.38),
+        sky_tint=(0.80, 0.85, 1.05),
+        glare=0.10,
+        veil=0.05,
     ),
     "sun_glare": SkyPreset(  # sun low in front: a bright bloom over sky and buildings, veiling glare
-        "sun_glare", zenith=(0.38, 0.52, 0.78), horizon=(0.92, 0.90, 0.86), horizon_power=3.0,
-        sun_azimuth_deg=90.0, sun_elevation_deg=14.0, sun_disc_deg=2.0, glow=(1.0, 0.93, 0.80),
-        glow_near=0.8, glow_wide=0.4, cloud_cover=0.2, visibility_m=8000.0, haze_scale_height_m=800.0,
-        sun_light=0.7, sky_light=0.55, sun_tint=(1.0, 0.90, 0.78), glare=0.35, veil=0.12,
+        "sun_glare",
+        zenith=(0.38, 0.52, 0.78),
+        horizon=(0.92, 0.90, 0.86),
+        horizon_power=3.0,
+        sun_azimuth_deg=90.0,
+        sun_elevation_deg=14.0,
+        sun_disc_deg=2.0,
+        glow=(1.0, 0.93, 0.80),
+        glow_near=0.8,
+        glow_wide=0.4,
+        cloud_cover=0.2,
+        visibility_m=8000.0,
+        haze_scale_height_m=800.0,
+        sun_light=0.7,
+        sky_light=0.55,
+        sun_tint=(1.0, 0.90, 0.78),
+        glare=0.35,
+        veil=0.12,
     ),
     "fog_1km": SkyPreset(  # radiation fog: grey-white sky, ground gone within a kilometre
-        "fog_1km", zenith=(0.80, 0.81, 0.82), horizon=(0.86, 0.86, 0.86), horizon_power=1.0,
-        sun_disc_deg=0.0, glow_near=0.05, glow_wide=0.08, visibility_m=1000.0, haze_scale_height_m=300.0,
-        sun_light=0.08, sky_light=0.85, sun_tint=(1, 1, 1), sky_tint=(1, 1, 1),
+        "fog_1km",
+        zenith=(0.80, 0.81, 0.82),
+        horizon=(0.86, 0.86, 0.86),
+        horizon_power=1.0,
+        sun_disc_deg=0.0,
+        glow_near=0.05,
+        glow_wide=0.08,
+        visibility_m=1000.0,
+        haze_scale_height_m=300.0,
+        sun_light=0.08,
+        sky_light=0.85,
+        sun_tint=(1, 1, 1),
+        sky_tint=(1, 1, 1),
     ),
     "fog_3km": SkyPreset(  # mist / thick haze, 3 km
-        "fog_3km", zenith=(0.70, 0.74, 0.80), horizon=(0.86, 0.87, 0.88), horizon_power=1.5,
-        sun_elevation_deg=30.0, sun_disc_deg=0.8, glow_near=0.15, glow_wide=0.15, cloud_cover=0.3,
-        cloud_soft=0.5, visibility_m=3000.0, haze_scale_height_m=400.0, sun_light=0.3, sky_light=0.8,
+        "fog_3km",
+        zenith=(0.70, 0.74, 0.80),
+        horizon=(0.86, 0.87, 0.88),
+        horizon_power=1.5,
+        sun_elevation_deg=30.0,
+        sun_disc_deg=0.8,
+        glow_near=0.15,
+        glow_wide=0.15,
+        cloud_cover=0.3,
+        cloud_soft=0.5,
+        visibility_m=3000.0,
+        haze_scale_height_m=400.0,
+        sun_light=0.3,
+        sky_light=0.8,
         sky_tint=(1, 1, 1.02),
     ),
     "low_clouds": SkyPreset(  # broken cumulus on a low layer, reaching down to the horizon
-        "low_clouds", zenith=(0.52, 0.62, 0.80), horizon=(0.88, 0.89, 0.91), horizon_power=2.0,
-        sun_azimuth_deg=120.0, sun_elevation_deg=35.0, cloud_cover=0.62, cloud_soft=0.18,
-        cloud_bright=(1.0, 1.0, 1.0), cloud_dark=(0.70, 0.72, 0.78), cloud_height_m=700.0,
-        cloud_scale_m=2500.0, cloud_fade_start=0.0, cloud_fade_width=0.015, visibility_m=10000.0,
-        haze_scale_height_m=1000.0, sun_light=0.5, sky_light=0.75,
+        "low_clouds",
+        zenith=(0.52, 0.62, 0.80),
+        horizon=(0.88, 0.89, 0.91),
+        horizon_power=2.0,
+        sun_azimuth_deg=120.0,
+        sun_elevation_deg=35.0,
+        cloud_cover=0.62,
+        cloud_soft=0.18,
+        cloud_bright=(1.0, 1.0, 1.0),
+        cloud_dark=(0.70, 0.72, 0.78),
+        cloud_height_m=700.0,
+        cloud_scale_m=2500.0,
+        cloud_fade_start=0.0,
+        cloud_fade_width=0.015,
+        visibility_m=10000.0,
+        haze_scale_height_m=1000.0,
+        sun_light=0.5,
+        sky_light=0.75,
     ),
 }
 
 #: the presets `sky: random` draws from and their weights: every preset can occur, in proportions chosen
 #: on horizon_uav/train (flight footage is mostly pale, hazy or grey; deep-blue and dusk skies are rarer)
 RANDOM_WEIGHTS: dict[str, float] = {
-    "clear": 0.5, "scattered": 0.5, "overcast": 1.5, "low_sun": 1.0, "hazy": 3.0, "grey_overcast": 1.5,
-    "dark_overcast": 1.0, "dusk": 0.5, "sun_glare": 1.0, "fog_1km": 0.5, "fog_3km": 2.0, "low_clouds": 1.0,
+    "clear": 0.5,
+    "scattered": 0.5,
+    "overcast": 1.5,
+    "low_sun": 1.0,
+    "hazy": 3.0,
+    "grey_overcast": 1.5,
+    "dark_overcast": 1.0,
+    "dusk": 0.5,
+    "sun_glare": 1.0,
+    "fog_1km": 0.5,
+    "fog_3km": 2.0,
+    "low_clouds": 1.0,
 }
 RANDOM_POOL: tuple[str, ...] = tuple(RANDOM_WEIGHTS)
 
 
 def get_preset(name: str) -> SkyPreset:
     if name not in PRESETS:
-        raise InputError("--sky", None, f"unknown sky preset {name!r} (choose from {', '.join(PRESETS)}, or random)")
+        raise InputError(
+            "--sky", None, f"unknown sky preset {name!r} (choose from {', '.join(PRESETS)}, or random)"
+        )
     return PRESETS[name]
 
 
@@ -173,7 +329,7 @@ def _fbm_tiling(rng: np.random.Generator, size: int, octaves: int = 6, base: int
         g = np.pad(rng.random((n, n)).astype(np.float32), 2, mode="wrap")
         cell = size // n
         up = cv2.resize(g, ((n + 4) * cell, (n + 4) * cell), interpolation=cv2.INTER_CUBIC)
-        acc += amp * up[2 * cell:2 * cell + size, 2 * cell:2 * cell + size]
+        acc += amp * up[2 * cell : 2 * cell + size, 2 * cell : 2 * cell + size]
         amp *= 0.55
     return acc
 
@@ -203,7 +359,11 @@ class SkyModel:
         rank[np.argsort(n, axis=None)] = np.linspace(0, 1, n.size, dtype=np.float32)
         rank = rank.reshape(n.shape)
         thr = 1.0 - p.cloud_cover
-        alpha = np.clip((rank - thr) / max(p.cloud_soft, 1e-3), 0, 1) if p.cloud_cover > 0 else np.zeros_like(rank)
+        alpha = (
+            np.clip((rank - thr) / max(p.cloud_soft, 1e-3), 0, 1)
+            if p.cloud_cover > 0
+            else np.zeros_like(rank)
+        )
         core = np.clip((rank - thr) / max(p.cloud_cover, 1e-3), 0, 1) ** 0.8
         cb, cd = np.asarray(p.cloud_bright, np.float32), np.asarray(p.cloud_dark, np.float32)
         ccol = cb[None, None] * (1 - core[..., None]) + cd[None, None] * core[..., None]
@@ -220,9 +380,15 @@ class SkyModel:
             if sigma == 0.0:
                 al, co = alpha, ccol
             elif math.isinf(sigma):
-                al, co = np.full_like(alpha, alpha.mean()), np.broadcast_to(ccol.mean(axis=(0, 1)), ccol.shape)
+                al, co = (
+                    np.full_like(alpha, alpha.mean()),
+                    np.broadcast_to(ccol.mean(axis=(0, 1)), ccol.shape),
+                )
             else:
-                al, co = _blur_wrap(alpha.astype(np.float32), sigma), _blur_wrap(ccol.astype(np.float32), sigma)
+                al, co = (
+                    _blur_wrap(alpha.astype(np.float32), sigma),
+                    _blur_wrap(ccol.astype(np.float32), sigma),
+                )
             alphas.append(al.reshape(-1))
             cols.append(co.reshape(-1, 3))
         # packed RGBA (alpha = coverage) in one uint32 per texel: one gather per pixel
@@ -231,7 +397,9 @@ class SkyModel:
         self.has_clouds = p.cloud_cover > 0
         # clouds fade out towards the horizon (foreshortened, behind haze); table over the LUT rows
         dz = np.linspace(-1, 1, N_ELEV, dtype=np.float32)
-        self._cloud_fade_255 = (np.clip((dz - p.cloud_fade_start) / p.cloud_fade_width, 0, 1) / 255.0).astype(np.float32)
+        self._cloud_fade_255 = (np.clip((dz - p.cloud_fade_start) / p.cloud_fade_width, 0, 1) / 255.0).astype(
+            np.float32
+        )
         # blur level by elevation: a pixel's footprint on the layer grows ~ H / dz^2 (radially)
         texel_m = p.cloud_scale_m / CLOUD_TEX
         pix_rad = camera.hfov_rad / camera.width
@@ -270,8 +438,9 @@ class SkyModel:
             col = col * (1 - disc) + np.array([1.0, 0.99, 0.96]) * disc
         return np.clip(col, 0, 1).astype(np.float32)
 
-    def composite(self, rgb: np.ndarray, depth: np.ndarray, r_world_from_cam: np.ndarray,
-                  cam_pos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def composite(
+        self, rgb: np.ndarray, depth: np.ndarray, r_world_from_cam: np.ndarray, cam_pos: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
         """(rgb uint8 HxWx3 with sky and haze, sky mask HxW bool) from the raw FLAT render and its depth.
 
         One blend does it all: out = vignette * (rgb * (1 - f) + bg * f), where bg is the sky colour
@@ -290,7 +459,9 @@ class SkyModel:
         ia = (np.sqrt(np.clip(1.0 - d4[:, 3], 0.0, 2.0) * 0.5) * (N_SUN - 1) + 0.5).astype(np.intp)
         row = np.where(hit, self._horizon_row, ie)
         # gathered as packed RGBA; cvtColor drops alpha much faster than a strided numpy copy
-        bg = cv2.cvtColor(np.take(self._lut_rgba, row * N_SUN + ia).view(np.uint8).reshape(h, w, 4), cv2.COLOR_RGBA2RGB)
+        bg = cv2.cvtColor(
+            np.take(self._lut_rgba, row * N_SUN + ia).view(np.uint8).reshape(h, w, 4), cv2.COLOR_RGBA2RGB
+        )
         sky_rows = np.flatnonzero(~hit.reshape(h, w).all(axis=1)) if self.has_clouds else ()
         if len(sky_rows):
             # clouds only on the band of rows that contains sky (often half the image)

@@ -33,7 +33,7 @@ def facade_texture(style: str, seed: int) -> np.ndarray:
         img[::3, :, :] *= 0.93
     if style == "industrial":
         # vertical cladding panels with seams
-        seams = (np.arange(size) % 8 == 0)
+        seams = np.arange(size) % 8 == 0
         img[:, seams, :] *= 0.82
         img *= (1.0 + 0.04 * rng.uniform(-1, 1, (1, size // 8)).repeat(8, axis=1))[..., None]
     for i in range(TILE):  # storeys (rows, from the top)
@@ -52,12 +52,12 @@ def facade_texture(style: str, seed: int) -> np.ndarray:
             glass = g * np.array([0.78, 0.86, 1.0], np.float32) * rng.uniform(0.7, 1.25)
             if rng.random() < 0.25:  # drawn blinds: a lighter pane
                 glass = glass * 0 + np.array([0.62, 0.6, 0.56], np.float32) * rng.uniform(0.8, 1.1)
-            img[y0 + wy0:y0 + wy1, x0 + wx0:x0 + wx1] = glass
+            img[y0 + wy0 : y0 + wy1, x0 + wx0 : x0 + wx1] = glass
             # frame / mullion
-            img[y0 + wy0:y0 + wy1, x0 + (wx0 + wx1) // 2] *= 0.6
-            img[y0 + wy0, x0 + wx0:x0 + wx1] *= 0.75
+            img[y0 + wy0 : y0 + wy1, x0 + (wx0 + wx1) // 2] *= 0.6
+            img[y0 + wy0, x0 + wx0 : x0 + wx1] *= 0.75
             if style == "residential":
-                img[y0 + wy1:y0 + wy1 + 2, x0 + wx0 - 1:x0 + wx1 + 1] = 0.9  # sill
+                img[y0 + wy1 : y0 + wy1 + 2, x0 + wx0 - 1 : x0 + wx1 + 1] = 0.9  # sill
     return (np.clip(img, 0, 1) * 255 + 0.5).astype(np.uint8)
 
 
@@ -66,6 +66,8 @@ def facade_atlas(seed: int) -> np.ndarray:
     each CELL * TILE texels square; the last band ("plain") is white. (len * 128, 128, 3) uint8."""
     from ssa_sim.world.geometry import FACADE_BANDS
 
-    bands = [facade_texture(s, seed) if s != "plain" else np.full((CELL * TILE, CELL * TILE, 3), 255, np.uint8)
-             for s in FACADE_BANDS]
+    bands = [
+        facade_texture(s, seed) if s != "plain" else np.full((CELL * TILE, CELL * TILE, 3), 255, np.uint8)
+        for s in FACADE_BANDS
+    ]
     return np.concatenate(bands, axis=0)

@@ -62,8 +62,15 @@ class GaussMarkovBlock:
     recursion runs in C.
     """
 
-    def __init__(self, rng: np.random.Generator, width: int, std: np.ndarray | float, tau_s: float,
-                 dt_s: float, rows: int = BLOCK_ROWS):
+    def __init__(
+        self,
+        rng: np.random.Generator,
+        width: int,
+        std: np.ndarray | float,
+        tau_s: float,
+        dt_s: float,
+        rows: int = BLOCK_ROWS,
+    ):
         self._gauss = GaussianBlock(rng, width, rows)
         std = np.broadcast_to(np.asarray(std, dtype=float), (width,)).copy()
         self._a = math.exp(-dt_s / tau_s)

@@ -53,15 +53,27 @@ class Gps:
 
     def __init__(self, cfg: GpsConfig, seed: int, noise_scale: float = 1.0):
         s = noise_scale
-        self._std = np.array(
-            [cfg.position_std_horizontal_m, cfg.position_std_horizontal_m, cfg.position_std_vertical_m,
-             cfg.velocity_std_horizontal_mps, cfg.velocity_std_horizontal_mps, cfg.velocity_std_vertical_mps]
-        ) * s
-        bias_std = np.array([cfg.bias_std_horizontal_m, cfg.bias_std_horizontal_m, cfg.bias_std_vertical_m]) * s
+        self._std = (
+            np.array(
+                [
+                    cfg.position_std_horizontal_m,
+                    cfg.position_std_horizontal_m,
+                    cfg.position_std_vertical_m,
+                    cfg.velocity_std_horizontal_mps,
+                    cfg.velocity_std_horizontal_mps,
+                    cfg.velocity_std_vertical_mps,
+                ]
+            )
+            * s
+        )
+        bias_std = (
+            np.array([cfg.bias_std_horizontal_m, cfg.bias_std_horizontal_m, cfg.bias_std_vertical_m]) * s
+        )
         self._white = GaussianBlock(child_rng(seed, "sensors.gps"), 6, rows=256)
         # The bias advances once per fix.
-        self._bias = GaussMarkovBlock(child_rng(seed, "sensors.gps.bias"), 3, bias_std, cfg.bias_tau_s,
-                                      1.0 / cfg.rate_hz, rows=256)
+        self._bias = GaussMarkovBlock(
+            child_rng(seed, "sensors.gps.bias"), 3, bias_std, cfg.bias_tau_s, 1.0 / cfg.rate_hz, rows=256
+        )
         self._bias_blk = np.empty((0, 3))
         self._j = 0
         self.bias_m = np.zeros(3)

@@ -47,8 +47,9 @@ class AccelConfig(StrictModel):
 class _TriadSensor:
     """Shared machinery: true value + Gauss-Markov bias + white noise, one sample per physics tick."""
 
-    def __init__(self, noise_std: float, bias_std: float, bias_tau_s: float, rng: np.random.Generator,
-                 dt_s: float):
+    def __init__(
+        self, noise_std: float, bias_std: float, bias_tau_s: float, rng: np.random.Generator, dt_s: float
+    ):
         self._noise_std = noise_std
         self._white = GaussianBlock(rng, 3)
         self._bias = GaussMarkovBlock(rng, 3, bias_std, bias_tau_s, dt_s)
@@ -80,13 +81,23 @@ class Gyro(_TriadSensor):
     """Body-rate gyros reading VehicleState.body_rates_radps (rad/s, FRD)."""
 
     def __init__(self, cfg: GyroConfig, seed: int, dt_s: float, noise_scale: float = 1.0):
-        super().__init__(cfg.noise_std_radps * noise_scale, cfg.bias_std_radps * noise_scale, cfg.bias_tau_s,
-                         child_rng(seed, "sensors.gyro"), dt_s)
+        super().__init__(
+            cfg.noise_std_radps * noise_scale,
+            cfg.bias_std_radps * noise_scale,
+            cfg.bias_tau_s,
+            child_rng(seed, "sensors.gyro"),
+            dt_s,
+        )
 
 
 class Accelerometer(_TriadSensor):
     """Accelerometers reading VehicleState.specific_force_body_mps2 (m/s^2, FRD; -g on z when level)."""
 
     def __init__(self, cfg: AccelConfig, seed: int, dt_s: float, noise_scale: float = 1.0):
-        super().__init__(cfg.noise_std_mps2 * noise_scale, cfg.bias_std_mps2 * noise_scale, cfg.bias_tau_s,
-                         child_rng(seed, "sensors.accel"), dt_s)
+        super().__init__(
+            cfg.noise_std_mps2 * noise_scale,
+            cfg.bias_std_mps2 * noise_scale,
+            cfg.bias_tau_s,
+            child_rng(seed, "sensors.accel"),
+            dt_s,
+        )

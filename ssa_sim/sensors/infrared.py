@@ -34,8 +34,20 @@ from ssa_sim.sensors._noise import GaussianBlock, GaussMarkovBlock
 
 _DEG = math.pi / 180.0
 
-SkyPreset = Literal["clear", "scattered", "overcast", "low_sun", "hazy", "grey_overcast", "dark_overcast", "dusk",
-                    "sun_glare", "fog_1km", "fog_3km", "low_clouds"]
+SkyPreset = Literal[
+    "clear",
+    "scattered",
+    "overcast",
+    "low_sun",
+    "hazy",
+    "grey_overcast",
+    "dark_overcast",
+    "dusk",
+    "sun_glare",
+    "fog_1km",
+    "fog_3km",
+    "low_clouds",
+]
 
 #: preset -> (nominal contrast C in counts, relative std of its slow variation)
 SKY_CONTRAST: dict[str, tuple[float, float]] = {
@@ -93,7 +105,10 @@ class Infrared:
         self.offset_counts = rng.standard_normal(3) * cfg.offset_std_counts * s
         self._white = GaussianBlock(rng, 3)
         self._delta = GaussMarkovBlock(
-            child_rng(seed, "sensors.ir.contrast"), 1, rel_std * s, cfg.contrast_variation_tau_s,
+            child_rng(seed, "sensors.ir.contrast"),
+            1,
+            rel_std * s,
+            cfg.contrast_variation_tau_s,
             1.0 / cfg.rate_hz,
         )
         self._delta_blk = np.empty((0, 1))

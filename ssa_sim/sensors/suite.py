@@ -85,7 +85,9 @@ class SensorSuite:
         self.decls = {d.name: d for d in declarations(cfg)}
         self.every = {n: 1 if d.rate_hz is None else ticks_per(d.rate_hz, physics_hz, f"{n}.rate_hz", source)
                       for n, d in self.decls.items()}  # fmt: skip
-        self.delay = {n: delay_ticks(d.latency_s, physics_hz, f"{n}.latency_s", source) for n, d in self.decls.items()}
+        self.delay = {
+            n: delay_ticks(d.latency_s, physics_hz, f"{n}.latency_s", source) for n, d in self.decls.items()
+        }
         self.ir_every, self.gps_every, self.gps_delay = self.every["ir"], self.every["gps"], self.delay["gps"]
         s = cfg.noise_scale
         self.gyro = Gyro(cfg.gyro, seed, self.dt_s, s)

@@ -9,8 +9,14 @@ from pathlib import Path
 def _add_experiment_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("experiment", type=Path, help="experiment YAML (e.g. experiments/simple_path.yaml)")
     p.add_argument("--seed", type=int, default=None, help="override the experiment's seed")
-    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
-                   help="override a field, e.g. --set condition=no_state --set ssa.tau_b_px=40 (repeatable)")
+    p.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a field, e.g. --set condition=no_state --set ssa.tau_b_px=40 (repeatable)",
+    )
     p.add_argument("--duration", type=float, default=None, metavar="S", help="simulated seconds (duration_s)")
 
 
@@ -18,7 +24,9 @@ def register(sub) -> None:
     p = sub.add_parser("run", help="run one experiment; writes results/<name>/ (or --out)")
     _add_experiment_args(p)
     p.add_argument("--out", type=Path, default=None, help="results folder (default results/<name>)")
-    p.add_argument("--video", action="store_true", help="also write onboard.mp4 (camera | segmentation | bins)")
+    p.add_argument(
+        "--video", action="store_true", help="also write onboard.mp4 (camera | segmentation | bins)"
+    )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=_run)
 
@@ -84,7 +92,9 @@ def _bench(args) -> int:
             res = Simulation(cfg).run()
             prof.disable()
             pstats.Stats(prof).sort_stats("tottime").print_stats(25)
-            print(f"profiled run: {res.sim_time_s:.1f} s simulated in {res.wall_time_s:.2f} s wall (not counted)")
+            print(
+                f"profiled run: {res.sim_time_s:.1f} s simulated in {res.wall_time_s:.2f} s wall (not counted)"
+            )
             continue
         timer = StageTimer()
         res = Simulation(cfg, timer=timer).run()  # renderer and segmenter are cached after the first

@@ -71,7 +71,9 @@ class Simulation:
         self.recorder_observer = TrajectoryRecorder()
         self.observers: list[Observer] = [self.recorder_observer, *observers]
         rules = default_stop_rules(cfg, self.n_ticks) if stop_rules is None else list(stop_rules)
-        self._rules = {ph: [r for r in rules if r.phase == ph] for ph in ("before_command", "crash", "after_tick")}
+        self._rules = {
+            ph: [r for r in rules if r.phase == ph] for ph in ("before_command", "crash", "after_tick")
+        }
         self.timer = timer
         self.loop: LoopState | None = None
         self.tick_end_s = 0.0
@@ -95,7 +97,10 @@ class Simulation:
     # ---- set-up ------------------------------------------------------------------------------------
     def initial_state(self) -> VehicleState:
         cfg, m = self.cfg, self.mission
-        pos = np.array(cfg.start.position_enu_m if cfg.start.position_enu_m is not None else m.start_position(), dtype=float)
+        pos = np.array(
+            cfg.start.position_enu_m if cfg.start.position_enu_m is not None else m.start_position(),
+            dtype=float,
+        )
         yaw = cfg.start.yaw_rad if cfg.start.yaw_rad is not None else m.start_heading()
         speed = cfg.start.speed_mps if cfg.start.speed_mps is not None else cfg.cruise_speed_mps
         return self.vehicle.initial_state(pos, float(yaw), speed)
@@ -116,7 +121,9 @@ class Simulation:
         self.estimator = Estimator(cfg.estimator, self.physics_hz)
         self.perception.reset()
         self.effects.reset(cfg.seed)
-        ctx = PolicyContext(cfg, self.vehicle, self.mission, self.world, self.perception, self.camera_dt_s, self.emit)
+        ctx = PolicyContext(
+            cfg, self.vehicle, self.mission, self.world, self.perception, self.camera_dt_s, self.emit
+        )
         self.policy = make_policy(cfg.ssa.policy, ctx, "experiment")
         self.vehicle.reset(self.initial_state())
         state = self.vehicle.state
@@ -186,7 +193,9 @@ class Simulation:
         """The pending frame as the policy sees it."""
         L, cfg = self.loop, self.cfg
         t = L.pending.time_s
-        return FrameInput(t, L.state, L.est, L.pending.detection, cfg.avoidance and t >= cfg.avoidance_after_s, action)
+        return FrameInput(
+            t, L.state, L.est, L.pending.detection, cfg.avoidance and t >= cfg.avoidance_after_s, action
+        )
 
     def _decide(self, action: Any) -> None:
         L, tm = self.loop, self.timer

@@ -228,12 +228,17 @@ def _check_parts(cfg: ExperimentConfig, source: str | Path) -> None:
     policy_class(cfg.ssa.policy, cfg.vehicle.kind, source)  # fit to the vehicle is checked when it is built
     kind = cfg.vehicle.kind
     try:
-        params = load_vehicle_params(VEHICLES[kind].default_file, overrides=cfg.vehicle.params or None, kind=kind)
+        params = load_vehicle_params(
+            VEHICLES[kind].default_file, overrides=cfg.vehicle.params or None, kind=kind
+        )
     except ConfigError as exc:
         field = f"vehicle.params.{exc.field}" if exc.field else "vehicle.params"
         raise ConfigError(source, field, exc.message) from None
     physics_hz = cfg.rates.physics_hz or float(params.physics_hz)
-    for field, rate in (("rates.camera_hz", cfg.rates.camera_hz), ("output.trajectory_hz", cfg.output.trajectory_hz)):
+    for field, rate in (
+        ("rates.camera_hz", cfg.rates.camera_hz),
+        ("output.trajectory_hz", cfg.output.trajectory_hz),
+    ):
         ticks_per(rate, physics_hz, field, str(source))
 
 

@@ -83,7 +83,10 @@ class MissionConfig(StrictModel):
         if self.all_heights_m is None:
             return list(self.waypoints)
         # Control runs: every waypoint a star at that height, and no leg orders anything lower.
-        return [w.model_copy(update={"height_m": self.all_heights_m, "leg_height_m": None}) for w in self.waypoints]
+        return [
+            w.model_copy(update={"height_m": self.all_heights_m, "leg_height_m": None})
+            for w in self.waypoints
+        ]
 
     def start_height_m(self) -> float:
         """Height at the start: the first star's forced height (10 m, or 250 m in control runs)."""
@@ -199,7 +202,9 @@ class Mission:
             timeout = time_s - self._settle_start_s >= self.cfg.settle_timeout_s
             if reached or timeout:
                 self._settling = False
-                events.append(MissionEvent("settled", i, w.label if reached else f"{w.label} timeout".strip()))
+                events.append(
+                    MissionEvent("settled", i, w.label if reached else f"{w.label} timeout".strip())
+                )
                 self._advance(events)
             return events
         dx = float(position_enu[0]) - w.x_m
@@ -209,7 +214,10 @@ class Mission:
             events.append(MissionEvent("waypoint", i, w.label))
             if w.height_m is not None:
                 self.height_ref_m = float(w.height_m)
-                if self.cfg.settle and abs(float(position_enu[2]) - self.height_ref_m) > self.cfg.settle_tolerance_m:
+                if (
+                    self.cfg.settle
+                    and abs(float(position_enu[2]) - self.height_ref_m) > self.cfg.settle_tolerance_m
+                ):
                     self._settling = True
                     self._settle_start_s = float(time_s)
                     return events

@@ -116,7 +116,9 @@ class ProgressBar(Observer):
         from tqdm import tqdm
 
         self.close()
-        self._bar = tqdm(total=round(self.total_s), unit="sim s", desc=self.desc, leave=False, mininterval=0.5)
+        self._bar = tqdm(
+            total=round(self.total_s), unit="sim s", desc=self.desc, leave=False, mininterval=0.5
+        )
 
     def on_frame(self, sim, frame: CameraFrame) -> None:
         n = int(frame.time_s)

@@ -73,5 +73,3 @@ def apply_overrides(data: dict, overrides: Sequence[str]) -> dict:
             node = node[part]
         node[parts[-1]] = value
     return data
-
-

@@ -120,4 +120,9 @@ def write_run_files(
     plot_track(folder / "track.png", traj, polys, crash_xy, wp_xy, stars, title=title)
     plot_height(folder / "height.png", traj, crash_t, title=title)
     if signal_threshold is not None and np.any(np.isfinite(traj["adc_s_b"])):
-        plot_signal(folder / cfg.output.signal_plot, traj, signal_threshold, title=f"{cfg.name}: camera signal and waypoint height")
+        plot_signal(
+            folder / cfg.output.signal_plot,
+            traj,
+            signal_threshold,
+            title=f"{cfg.name}: camera signal and waypoint height",
+        )

@@ -19,7 +19,9 @@ from ssa_sim.sim.results import build_summary, write_run_files
 log = logging.getLogger(__name__)
 
 
-def run_experiment(cfg: ExperimentConfig, out_dir: Path, *, video: bool = False, progress: bool = True) -> dict:
+def run_experiment(
+    cfg: ExperimentConfig, out_dir: Path, *, video: bool = False, progress: bool = True
+) -> dict:
     """Simulate `cfg`, write `out_dir` (config.yaml, trajectory.csv, events.csv, summary.json, plots,
     onboard.mp4 with video) in one rename, and return the summary."""
     with atomic_dir(Path(out_dir)) as tmp:
@@ -29,7 +31,9 @@ def run_experiment(cfg: ExperimentConfig, out_dir: Path, *, video: bool = False,
         if video:
             from ssa_sim.sim.video import OnboardVideo
 
-            sink = OnboardVideo(tmp / "onboard.mp4", cfg.rates.camera_hz, cfg.ssa.tau_b_px, every=cfg.output.video_every)
+            sink = OnboardVideo(
+                tmp / "onboard.mp4", cfg.rates.camera_hz, cfg.ssa.tau_b_px, every=cfg.output.video_every
+            )
             observers.append(VideoObserver(sink))
         sim = Simulation(cfg, observers=observers)
         try:

@@ -73,7 +73,9 @@ class OnboardVideo:
             label += f"  adc {tick.adc[0]}"
         cv2.putText(out, label, (4, 14), cv2.FONT_HERSHEY_SIMPLEX, 0.4, (0, 0, 255), 1, cv2.LINE_AA)
         if tick.ascend:
-            cv2.putText(out, "ASCEND", (4, h * s - 8), cv2.FONT_HERSHEY_SIMPLEX, 0.6, (0, 0, 255), 2, cv2.LINE_AA)
+            cv2.putText(
+                out, "ASCEND", (4, h * s - 8), cv2.FONT_HERSHEY_SIMPLEX, 0.6, (0, 0, 255), 2, cv2.LINE_AA
+            )
         return out
 
     @staticmethod

@@ -55,10 +55,17 @@ class AscendPolicy(AvoidancePolicy):
 
     def preview(self, frame: FrameInput) -> bool:
         """Whether the rule would climb on this frame, leaving the policy as it is."""
-        return frame.armed and copy.deepcopy(self.rule).decide(frame.detection, frame.est.roll_rad, frame.est.pitch_rad).ascend
+        return (
+            frame.armed
+            and copy.deepcopy(self.rule)
+            .decide(frame.detection, frame.est.roll_rad, frame.est.pitch_rad)
+            .ascend
+        )
 
     def command(self, target_enu_m: np.ndarray, est, cruise_speed_mps: float) -> NavCommand:
-        return self.rule.nav_command(self._decision, target_enu_m, float(est.position_enu_m[2]), cruise_speed_mps)
+        return self.rule.nav_command(
+            self._decision, target_enu_m, float(est.position_enu_m[2]), cruise_speed_mps
+        )
 
     def height_ref_m(self, cmd: NavCommand | None) -> float:
         return math.nan if cmd is None else float(cmd.target_enu_m[2])

@@ -65,7 +65,9 @@ class RaiseWaypointPolicy(AvoidancePolicy):
         theta_r, flag = NAN, False
         if det.theta_r_centre_rad is not None:
             # the obstacle top's elevation above the world horizontal as the autopilot knows it
-            theta_r = det.theta_r_centre_rad + self._tilt_unknown_rad + (0.0 if self._use_state else est.pitch_rad)
+            theta_r = (
+                det.theta_r_centre_rad + self._tilt_unknown_rad + (0.0 if self._use_state else est.pitch_rad)
+            )
             flag = rule.theta_r_exceeded(theta_r, alpha_f)
         if flag and not self._flag:
             self.ctx.emit(frame.time_s, "theta_r_exceeds_max", state.position_enu_m,
@@ -73,7 +75,9 @@ class RaiseWaypointPolicy(AvoidancePolicy):
         self._flag = flag
         triggered = rule.triggered(*adc)
         self._hist.append(
-            _FrameRecord(frame.time_s, state.position_enu_m.copy(), triggered, flag, theta_max, state.airspeed_mps)
+            _FrameRecord(
+                frame.time_s, state.position_enu_m.copy(), triggered, flag, theta_max, state.airspeed_mps
+            )
         )
         if not frame.armed:
             return FrameOutcome(adc=adc, theta_r_rad=theta_r)
@@ -107,7 +111,12 @@ class RaiseWaypointPolicy(AvoidancePolicy):
             lead = t - flagged[0].time_s
             text += f", flagged from {lead:.1f} s before"
             self._explained += 1
-            self.ctx.emit(t, "crash_explained", flagged[0].position_enu_m, f"{obstacle} flagged from {lead:.1f} s before")
+            self.ctx.emit(
+                t,
+                "crash_explained",
+                flagged[0].position_enu_m,
+                f"{obstacle} flagged from {lead:.1f} s before",
+            )
         if obstacle == "ground":
             return text + ")"
         ob = self.ctx.world.obstacle(obstacle)

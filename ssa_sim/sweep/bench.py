@@ -34,8 +34,16 @@ def _measure(plan, warm_plan, backend, n_workers: int, repeats: int, tmp: Path) 
         t1 = time.perf_counter()
         workers = list(client.scheduler_info()["workers"])
         futs = [
-            client.submit(execute_run, backend.run, r.cfg, str(tmp / f"warm{n_workers}" / r.dir_name), None,
-                          workers=[w], allow_other_workers=False, pure=False)  # fmt: skip
+            client.submit(
+                execute_run,
+                backend.run,
+                r.cfg,
+                str(tmp / f"warm{n_workers}" / r.dir_name),
+                None,
+                workers=[w],
+                allow_other_workers=False,
+                pure=False,
+            )  # fmt: skip
             for w, r in zip(workers, warm_plan.runs, strict=False)
         ]
         warm_res = client.gather(futs)
@@ -57,7 +65,9 @@ def _measure(plan, warm_plan, backend, n_workers: int, repeats: int, tmp: Path) 
             "cpu_share": statistics.median(cpu)}  # fmt: skip
 
 
-def bench_sweep(sweep_file: Path, *, runs: int, repeats: int, backend_name: str, duration_s: float | None) -> int:
+def bench_sweep(
+    sweep_file: Path, *, runs: int, repeats: int, backend_name: str, duration_s: float | None
+) -> int:
     backend = resolve_backend(backend_name)
     spec = load_sweep(sweep_file)
     if duration_s is not None:  # longer runs: the per-run set-up and Dask's overhead matter less
@@ -130,7 +140,9 @@ def bench_soak(experiment: Path, *, runs: int, warmup: int, overrides: list[str]
     import gc
 
     backend = resolve_backend(backend_name)
-    cfgs = [backend.load(experiment, [*overrides, f"seed={k}"]) for k in range(warmup + runs)]  # all checked first
+    cfgs = [
+        backend.load(experiment, [*overrides, f"seed={k}"]) for k in range(warmup + runs)
+    ]  # all checked first
     print(f"bench soak: {experiment}, {warmup} warm-up + {runs} counted runs in process {os.getpid()}"
           + (f", {' '.join(overrides)}" if overrides else ""))  # fmt: skip
     rss: list[float] = []
@@ -151,8 +163,10 @@ def bench_soak(experiment: Path, *, runs: int, warmup: int, overrides: list[str]
             print(f"run {k + 1:3d}{'' if counted else ' (warm-up)'}: {res['elapsed_s']:.2f} s, "
                   f"rss {mb:.1f} MB, gl_contexts {ctx}")  # fmt: skip
     if rss:
-        print(f"rss first {rss[0]:.1f} MB, last {rss[-1]:.1f} MB, "
-              f"(last - first) / (runs - 1) = {(rss[-1] - rss[0]) / max(1, len(rss) - 1):.3f} MB")
+        print(
+            f"rss first {rss[0]:.1f} MB, last {rss[-1]:.1f} MB, "
+            f"(last - first) / (runs - 1) = {(rss[-1] - rss[0]) / max(1, len(rss) - 1):.3f} MB"
+        )
         print(f"gl_contexts min {min(contexts)} max {max(contexts)} (one per process expected)")
     print(f"gl_contexts_open {contexts[-1] if contexts else open_gl_contexts()}")
     print(f"rss_growth_mb_per_run {growth_per_run(rss):.3f}")

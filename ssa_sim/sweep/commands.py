@@ -110,7 +110,9 @@ def _with_cli_overrides(spec, args):
         try:
             update["seeds"] = [int(x) for x in args.seeds.split(",") if x.strip()]
         except ValueError:
-            raise InputError("--seeds", None, f"expected a comma-separated list of integers, got {args.seeds!r}") from None
+            raise InputError(
+                "--seeds", None, f"expected a comma-separated list of integers, got {args.seeds!r}"
+            ) from None
         if not update["seeds"] or len(set(update["seeds"])) != len(update["seeds"]):
             raise InputError("--seeds", None, "empty grid: no seeds, or seeds repeat")
         from ssa_sim.sweep.spec import MAX_SEED

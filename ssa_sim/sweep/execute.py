@@ -120,7 +120,9 @@ def _record(run: RunSpec, status: str) -> dict:
 
 
 def write_manifest(out_dir: Path, plan: SweepPlan, records: list[dict], **extra: Any) -> None:
-    counts = {s: sum(r["status"] == s for r in records) for s in ("ok", "skipped", "failed", "pending", "cancelled")}
+    counts = {
+        s: sum(r["status"] == s for r in records) for s in ("ok", "skipped", "failed", "pending", "cancelled")
+    }
     doc = {
         "sweep": plan.name,
         "source": str(plan.source),
@@ -128,8 +130,11 @@ def write_manifest(out_dir: Path, plan: SweepPlan, records: list[dict], **extra:
         "n_runs": len(records),
         "counts": counts,
         **extra,
-        "failures": [{"name": r["name"], "dir": r["dir"], "error": r.get("error", "")} for r in records
-                     if r["status"] == "failed"],
+        "failures": [
+            {"name": r["name"], "dir": r["dir"], "error": r.get("error", "")}
+            for r in records
+            if r["status"] == "failed"
+        ],
         "runs": records,
     }
     write_text(Path(out_dir) / "manifest.json", json.dumps(doc, indent=1, default=str) + "\n")
@@ -187,7 +192,9 @@ def run_plan(
 
     for i in todo:
         submit(i)
-    bar = tqdm(total=len(todo), unit="run", desc=f"sweep {plan.name}", disable=not progress, dynamic_ncols=True)
+    bar = tqdm(
+        total=len(todo), unit="run", desc=f"sweep {plan.name}", disable=not progress, dynamic_ncols=True
+    )
     n_failed = 0
     last_write = time.perf_counter()
     try:

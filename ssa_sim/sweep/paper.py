@@ -23,15 +23,21 @@ PAPER: dict[tuple[str, str, str], PaperFigure] = {
     # 4.2.2: "No crashes occurred"; control: h = 249.3 m, sigma(h) = 0.38.
     ("helicopter", "with_state", "simple"): PaperFigure(crashes=0, where="4.2.2, Fig. 10"),
     ("helicopter", "with_state", "complex"): PaperFigure(crashes=0, where="4.2.2, Fig. 10"),
-    ("helicopter", "with_state", "control_250m"): PaperFigure(height_mean_m=249.3, height_std_m=0.38, where="4.2.2"),
+    ("helicopter", "with_state", "control_250m"): PaperFigure(
+        height_mean_m=249.3, height_std_m=0.38, where="4.2.2"
+    ),
     # 4.2.2: "does not crash into any obstacles in either waypoint configuration"; control 305.6 m, 29.7.
     ("helicopter", "no_state", "simple"): PaperFigure(crashes=0, where="4.2.2, Fig. 11"),
     ("helicopter", "no_state", "complex"): PaperFigure(crashes=0, where="4.2.2, Fig. 11"),
-    ("helicopter", "no_state", "control_250m"): PaperFigure(height_mean_m=305.6, height_std_m=29.7, where="4.2.2"),
+    ("helicopter", "no_state", "control_250m"): PaperFigure(
+        height_mean_m=305.6, height_std_m=29.7, where="4.2.2"
+    ),
     # 4.3.2: two crashes on the simple path, one on the complex path; control 252.3 m, 0.70.
     ("fixed_wing", "no_state", "simple"): PaperFigure(crashes=2, where="4.3.2, Fig. 12"),
     ("fixed_wing", "no_state", "complex"): PaperFigure(crashes=1, where="4.3.2, Fig. 12"),
-    ("fixed_wing", "no_state", "control_250m"): PaperFigure(height_mean_m=252.3, height_std_m=0.70, where="4.3.2"),
+    ("fixed_wing", "no_state", "control_250m"): PaperFigure(
+        height_mean_m=252.3, height_std_m=0.70, where="4.3.2"
+    ),
 }
 
 

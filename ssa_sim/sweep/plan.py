@@ -166,8 +166,13 @@ def expand(spec: SweepSpec, source: str | Path, backend: Backend) -> SweepPlan:
     if len(set(hashes)) != len(hashes):
         dup = next(r for r in runs if hashes.count(r.config_hash) > 1)
         raise ConfigError(source, "grid", f"several runs resolve to the same experiment (e.g. {dup.name})")
-    log.debug("sweep %s: %d cells x %d seeds = %d runs", spec.name or source.stem, len(runs) // len(seeds),
-             len(seeds), len(runs))
+    log.debug(
+        "sweep %s: %d cells x %d seeds = %d runs",
+        spec.name or source.stem,
+        len(runs) // len(seeds),
+        len(seeds),
+        len(runs),
+    )
     return SweepPlan(spec.name or source.stem, source, tuple(axes), tuple(runs), spec.retries, spec)
 
 
@@ -179,7 +184,9 @@ def _check_labels(levels: dict[str, str], cfg: dict, source: Path, cell: str) ->
         if isinstance(value, dict):
             value = value.get("kind")
         if isinstance(value, str) and value != name:
-            raise ConfigError(source, f"cell {cell}", f"labelled {axis}={name} but the experiment has {axis}: {value}")
+            raise ConfigError(
+                source, f"cell {cell}", f"labelled {axis}={name} but the experiment has {axis}: {value}"
+            )
 
 
 def _cells(listed, per_axis, spec: SweepSpec, source: Path, default_base: Path, common: list[str]):

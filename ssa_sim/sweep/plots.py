@@ -33,7 +33,9 @@ def _save(fig, path: Path) -> None:
     plt.close(fig)
 
 
-def read_trajectory(folder: Path, columns=("time_s", "x_m", "y_m", "z_m", "obstacle_top_m")) -> dict[str, np.ndarray]:
+def read_trajectory(
+    folder: Path, columns=("time_s", "x_m", "y_m", "z_m", "obstacle_top_m")
+) -> dict[str, np.ndarray]:
     """Column -> (N,) float array of the run's trajectory.csv (empty cells are NaN; absent columns left out)."""
     with open(folder / "trajectory.csv", newline="", encoding="utf-8") as f:
         rows = list(csv.reader(f))
@@ -52,7 +54,11 @@ def read_crashes(folder: Path) -> np.ndarray:
     if not p.exists():
         return np.zeros((0, 3))
     with open(p, newline="", encoding="utf-8") as f:
-        pts = [[float(r["x_m"]), float(r["y_m"]), float(r["z_m"])] for r in csv.DictReader(f) if r["kind"] == "crash"]
+        pts = [
+            [float(r["x_m"]), float(r["y_m"]), float(r["z_m"])]
+            for r in csv.DictReader(f)
+            if r["kind"] == "crash"
+        ]
     return np.array(pts, dtype=float).reshape(-1, 3)
 
 

@@ -81,7 +81,9 @@ class SweepSpec(StrictModel):
         cell_axes = self.cell_axes()
         for c in self.cells:
             if list(c.levels) != cell_axes:
-                raise ValueError(f"every cell must name the same axes in the same order ({cell_axes}), got {list(c.levels)}")
+                raise ValueError(
+                    f"every cell must name the same axes in the same order ({cell_axes}), got {list(c.levels)}"
+                )
         for axis in cell_axes:
             if axis in self.grid:
                 raise ValueError(f"axis {axis!r} is both in cells and in the grid")

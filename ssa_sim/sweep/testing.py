@@ -116,7 +116,9 @@ def _fake_flight(cfg: ToyExperiment, t_start: float) -> tuple[dict, list[str]]:
         "waypoints_reached": 2,
         "completed": True,
     }
-    rows = ["time_s,x_m,y_m,z_m"] + [f"{a:.3f},{b:.4f},{c:.4f},{d:.4f}" for a, b, c, d in zip(t, x, y, z, strict=True)]
+    rows = ["time_s,x_m,y_m,z_m"] + [
+        f"{a:.3f},{b:.4f},{c:.4f},{d:.4f}" for a, b, c, d in zip(t, x, y, z, strict=True)
+    ]
     return summary, rows
 
 

@@ -108,7 +108,10 @@ class FixedWing:
         s = self.state
         stall = self.params.autopilot.stall
         speed = float(np.linalg.norm(s.velocity_enu_mps))
-        speed = min(max(speed, stall.v_min_mps + RESPAWN_STALL_MARGIN_MPS), RESPAWN_MAX_TRIM_FACTOR * self.params.trim_airspeed_mps)
+        speed = min(
+            max(speed, stall.v_min_mps + RESPAWN_STALL_MARGIN_MPS),
+            RESPAWN_MAX_TRIM_FACTOR * self.params.trim_airspeed_mps,
+        )
         new = self.trimmed_state(position_enu, s.yaw_rad, speed)
         new.time_s = s.time_s  # time goes on: reset() restarts the tick count from here
         return self.reset(new)

@@ -98,7 +98,9 @@ def register_vehicle(spec: VehicleSpec) -> VehicleSpec:
     return spec
 
 
-register_vehicle(VehicleSpec("helicopter", _helicopter, HelicopterParams, AIRCRAFT_DIR / "helicopter.yaml", "ascend"))
+register_vehicle(
+    VehicleSpec("helicopter", _helicopter, HelicopterParams, AIRCRAFT_DIR / "helicopter.yaml", "ascend")
+)
 register_vehicle(
     VehicleSpec("fixed_wing", _fixed_wing, FixedWingParams, AIRCRAFT_DIR / "easystar" / "params.yaml",
                 "raise_waypoint", check_fixed_wing_fields)
@@ -113,7 +115,9 @@ def vehicle_spec(kind: object, source: Any = None, field: str | None = "vehicle.
     return spec
 
 
-def make_vehicle(kind: str, params: str | Path | dict[str, Any] | StrictModel | None = None, seed: int = 0) -> Vehicle:
+def make_vehicle(
+    kind: str, params: str | Path | dict[str, Any] | StrictModel | None = None, seed: int = 0
+) -> Vehicle:
     """Build a vehicle.
 
     params: None (the kind's shipped file), a path to a parameter file, a dict of overrides merged onto

@@ -24,7 +24,9 @@ class VehicleState:
     pitch_rad: float = 0.0
     yaw_rad: float = 0.0  # heading, from north, clockwise
     body_rates_radps: np.ndarray = field(default_factory=_vec3)  # p, q, r about FRD axes
-    specific_force_body_mps2: np.ndarray = field(default_factory=lambda: np.array([0.0, 0.0, -G0]))  # level, at rest: -g along body z
+    specific_force_body_mps2: np.ndarray = field(
+        default_factory=lambda: np.array([0.0, 0.0, -G0])
+    )  # level, at rest: -g along body z
     airspeed_mps: float = 0.0
     alpha_rad: float = 0.0  # angle of attack (0 for the helicopter)
 

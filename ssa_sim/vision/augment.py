@@ -40,7 +40,11 @@ def rotate(rgb: np.ndarray, mask: np.ndarray, roll_rad: float) -> tuple[np.ndarr
     )
     # Pixels whose bilinear footprint reaches outside the source are ignored too: warp a validity image.
     inside = cv2.warpAffine(
-        np.full((h, w), 255, np.uint8), m, (w, h), flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT,
+        np.full((h, w), 255, np.uint8),
+        m,
+        (w, h),
+        flags=cv2.INTER_LINEAR,
+        borderMode=cv2.BORDER_CONSTANT,
         borderValue=0,
     )
     out_mask[inside < 255] = IGNORE
@@ -93,7 +97,9 @@ class AugmentParams:
     p_wb: float = 0.3
 
 
-def augment(sample: LabelledImage, rng: np.random.Generator, params: AugmentParams | None = None) -> LabelledImage:
+def augment(
+    sample: LabelledImage, rng: np.random.Generator, params: AugmentParams | None = None
+) -> LabelledImage:
     """One random augmented copy of `sample` (photometric changes first, then the roll).
 
     The same generator state gives the same copy: a fixed number of draws is taken whatever is applied.

@@ -84,9 +84,7 @@ def fisher_threshold(fd: np.ndarray, sky_fraction: float) -> float:
     starts = np.flatnonzero(is_low[1:-1] & ~is_low[:-2])
     ends = np.flatnonzero(is_low[1:-1] & ~is_low[2:])
     mids = 0.5 * (centres[starts] + centres[ends])
-    dist = np.where(
-        (centres[starts] <= t_mid) & (t_mid <= centres[ends]), 0.0, np.abs(mids - t_mid)
-    )
+    dist = np.where((centres[starts] <= t_mid) & (t_mid <= centres[ends]), 0.0, np.abs(mids - t_mid))
     return float(mids[np.argmin(dist)])
 
 

@@ -49,7 +49,12 @@ def c_float(x: float) -> str:
 
 
 def tree_c_body(
-    tree: J48Tree, cond, thresholds: np.ndarray | None = None, indent: str = "            ", pre=None, start: int = 0
+    tree: J48Tree,
+    cond,
+    thresholds: np.ndarray | None = None,
+    indent: str = "            ",
+    pre=None,
+    start: int = 0,
 ) -> str:
     """Nested if/else evaluating the (sub)tree below node `start` for one pixel; `cond(paper_id,
     threshold)` is the C test and `pre(paper_id)` (optional) a C statement to run before it, or None."""
@@ -60,7 +65,9 @@ def tree_c_body(
 
     def visit(k: int, ind: str) -> None:
         if t.feature[k] < 0:
-            out.append(f"{ind}sky = {int(cls[k])}; unc = {c_float(unc[k])}; /* leaf {k}: {t.counts[k][0]:.0f}/{t.counts[k][1]:.0f} */")
+            out.append(
+                f"{ind}sky = {int(cls[k])}; unc = {c_float(unc[k])}; /* leaf {k}: {t.counts[k][0]:.0f}/{t.counts[k][1]:.0f} */"
+            )
             return
         fid = tree.feature_ids_[t.feature[k]]
         stmt = pre(fid) if pre is not None else None
@@ -112,7 +119,10 @@ def generate_c(tree: J48Tree, name: str = "tree", m: float = 0.0, debug_planes: 
                 comment=f"root: f{root_fid} <= {float(thr[0]):.7g}, leaf {leaf} on the {'left' if leaf == left else 'right'}",
             )
     return cfeatures.render(
-        plan, walk, comment=f"ssa_sim sky segmenter '{name}' (m = {m}), features {used}", debug_planes=debug_planes
+        plan,
+        walk,
+        comment=f"ssa_sim sky segmenter '{name}' (m = {m}), features {used}",
+        debug_planes=debug_planes,
     )
 
 
@@ -153,7 +163,9 @@ def compile_shared(
         src = Path(tmp) / "seg.c"
         src.write_text(source)
         tmp_lib = Path(tmp) / lib.name
-        proc = subprocess.run([cc, *flags, "-o", str(tmp_lib), str(src), "-lm"], capture_output=True, text=True)
+        proc = subprocess.run(
+            [cc, *flags, "-o", str(tmp_lib), str(src), "-lm"], capture_output=True, text=True
+        )
         if proc.returncode != 0:
             if native:
                 log.info("-march=native refused by %s; compiling with portable flags", cc)
@@ -176,7 +188,15 @@ class CSegmenter:
         self._lib = ctypes.CDLL(str(lib_path))
         fn = self._lib.ssa_segment_ws
         fn.restype = ctypes.c_int
-        fn.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_size_t]
+        fn.argtypes = [
+            ctypes.c_void_p,
+            ctypes.c_int,
+            ctypes.c_int,
+            ctypes.c_void_p,
+            ctypes.c_void_p,
+            ctypes.c_void_p,
+            ctypes.c_size_t,
+        ]
         self._fn = fn
         nbytes = self._lib.ssa_workspace_bytes
         nbytes.restype = ctypes.c_size_t
@@ -187,7 +207,12 @@ class CSegmenter:
 
     @classmethod
     def build(
-        cls, tree: J48Tree, name: str = "tree", m: float = 0.0, out_dir: str | Path | None = None, native: bool = False,
+        cls,
+        tree: J48Tree,
+        name: str = "tree",
+        m: float = 0.0,
+        out_dir: str | Path | None = None,
+        native: bool = False,
         extra_flags: tuple[str, ...] = (),
     ) -> CSegmenter:
         return cls(compile_shared(generate_c(tree, name, m), out_dir, native=native, extra_flags=extra_flags))
@@ -204,13 +229,31 @@ class CSegmenter:
         """Segment `rgb` (H, W, 3) uint8 into caller-owned C-contiguous `sky` (H, W) uint8 (1 = sky) and
         `unc` (H, W) float32 (or None). No allocation once the thread's workspace for this size exists."""
         if not (
-            isinstance(rgb, np.ndarray) and rgb.dtype == _U8 and rgb.ndim == 3 and rgb.shape[2] == 3 and rgb.flags.c_contiguous
+            isinstance(rgb, np.ndarray)
+            and rgb.dtype == _U8
+            and rgb.ndim == 3
+            and rgb.shape[2] == 3
+            and rgb.flags.c_contiguous
         ):
-            raise InputError("image", None, f"expected a C-contiguous uint8 (H, W, 3) RGB array, got {getattr(rgb, 'dtype', type(rgb))} {getattr(rgb, 'shape', '')}")
+            raise InputError(
+                "image",
+                None,
+                f"expected a C-contiguous uint8 (H, W, 3) RGB array, got {getattr(rgb, 'dtype', type(rgb))} {getattr(rgb, 'shape', '')}",
+            )
         h, w = rgb.shape[:2]
-        if not (isinstance(sky, np.ndarray) and sky.dtype == _U8 and sky.shape == (h, w) and sky.flags.c_contiguous):
+        if not (
+            isinstance(sky, np.ndarray)
+            and sky.dtype == _U8
+            and sky.shape == (h, w)
+            and sky.flags.c_contiguous
+        ):
             raise ValueError(f"sky must be a C-contiguous ({h}, {w}) uint8 array")
-        if unc is not None and not (isinstance(unc, np.ndarray) and unc.dtype == _F32 and unc.shape == (h, w) and unc.flags.c_contiguous):
+        if unc is not None and not (
+            isinstance(unc, np.ndarray)
+            and unc.dtype == _F32
+            and unc.shape == (h, w)
+            and unc.flags.c_contiguous
+        ):
             raise ValueError(f"unc must be a C-contiguous ({h}, {w}) float32 array or None")
         if not (sky.flags.writeable and (unc is None or unc.flags.writeable)):
             raise ValueError("sky and unc must be writeable")
@@ -224,7 +267,11 @@ class CSegmenter:
     def segment(self, rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """rgb uint8 (H, W, 3) -> (sky mask bool (H, W), uncertainty float32 (H, W)), as Segmenter.segment."""
         if not isinstance(rgb, np.ndarray) or rgb.dtype != np.uint8 or rgb.ndim != 3 or rgb.shape[2] != 3:
-            raise InputError("image", None, f"expected a uint8 (H, W, 3) RGB array, got {getattr(rgb, 'dtype', type(rgb))} {getattr(rgb, 'shape', '')}")
+            raise InputError(
+                "image",
+                None,
+                f"expected a uint8 (H, W, 3) RGB array, got {getattr(rgb, 'dtype', type(rgb))} {getattr(rgb, 'shape', '')}",
+            )
         rgb = np.ascontiguousarray(rgb)
         h, w = rgb.shape[:2]
         sky = np.empty((h, w), np.uint8)

@@ -176,7 +176,9 @@ def code(tokens: set[str]) -> list[str]:
         elif kind == "hist":
             L.append(f"    long long HIST_{rest}[256]; histogram({CHANNEL[rest]}, n, HIST_{rest});")
         elif kind == "otsu":
-            L.append(f"    int OT_{rest}; double ETA_{rest}; otsu_stats(HIST_{rest}, n, &OT_{rest}, &ETA_{rest}); (void)ETA_{rest};")
+            L.append(
+                f"    int OT_{rest}; double ETA_{rest}; otsu_stats(HIST_{rest}, n, &OT_{rest}, &ETA_{rest}); (void)ETA_{rest};"
+            )
         elif kind == "top":
             den = FF.TOP_FRACTION_DEN
             L.append(
@@ -250,7 +252,9 @@ def plane_code(fid: int, out: str) -> str:
     if fid == 57:
         return f"{loop}{out}[i] = (float)((double)D8[i] / 255.0);"
     if fid == 59:
-        return f"{loop}{out}[i] = (float)((double)(1089 * (int32_t)y8[i] - SUM_Y_33[i]) / {_cd(1089 * 255.0)});"
+        return (
+            f"{loop}{out}[i] = (float)((double)(1089 * (int32_t)y8[i] - SUM_Y_33[i]) / {_cd(1089 * 255.0)});"
+        )
     if fid in FF.OTSU_ABOVE:
         return f"{loop}{out}[i] = (float)((double)ABOVE_{FF.OTSU_ABOVE[fid].upper()}[i] / (double)h);"
     if fid in FF.OTSU_HORIZON:
@@ -282,20 +286,38 @@ def key(fid: int) -> tuple[str, str, str, str]:
         return f"SUM_{c.upper()}_{w}[i]", "0", str(w * w * 255), f"(float)((double)k / {_cd(w * w * 255.0)})"
     if fid in FF.OTSU_MEANS:
         c, w = FF.OTSU_MEANS[fid]
-        return f"SUM_{c.upper()}_{w}[i]", "0", str(w * w * 255), f"(float)((double)(k - {w * w}LL * OT_{c}) / {_cd(w * w * 255.0)})"
+        return (
+            f"SUM_{c.upper()}_{w}[i]",
+            "0",
+            str(w * w * 255),
+            f"(float)((double)(k - {w * w}LL * OT_{c}) / {_cd(w * w * 255.0)})",
+        )
     if fid == 56:
-        return ("(81 * SQ_Y_9[i] - SUM_Y_9[i] * SUM_Y_9[i])", "0", str(81 * 81 * 255 * 255),
-                f"(float)sqrt((double)k / {_cd(81.0 * 81.0 * 255.0 * 255.0)})")
+        return (
+            "(81 * SQ_Y_9[i] - SUM_Y_9[i] * SUM_Y_9[i])",
+            "0",
+            str(81 * 81 * 255 * 255),
+            f"(float)sqrt((double)k / {_cd(81.0 * 81.0 * 255.0 * 255.0)})",
+        )
     if fid == 57:
         return "D8[i]", "0", "255", "(float)((double)k / 255.0)"
     if fid == 59:
-        return "(1089 * (int32_t)y8[i] - SUM_Y_33[i])", str(-1089 * 255), str(1089 * 255), f"(float)((double)k / {_cd(1089 * 255.0)})"
+        return (
+            "(1089 * (int32_t)y8[i] - SUM_Y_33[i])",
+            str(-1089 * 255),
+            str(1089 * 255),
+            f"(float)((double)k / {_cd(1089 * 255.0)})",
+        )
     if fid in FF.OTSU_ABOVE:
         return f"ABOVE_{FF.OTSU_ABOVE[fid].upper()}[i]", "0", "h", "(float)((double)k / (double)h)"
     if fid in FF.OTSU_HORIZON:
         c, n = FF.OTSU_HORIZON[fid], FF.HORIZON_COLS
-        return (f"(HCOL_{c.upper()}[x] - {n} * y)", f"(-{n}LL * h)", f"({n}LL * h)",
-                f"(float)((double)k / ({float(n).hex()} * (double)h))")
+        return (
+            f"(HCOL_{c.upper()}[x] - {n} * y)",
+            f"(-{n}LL * h)",
+            f"({n}LL * h)",
+            f"(float)((double)k / ({float(n).hex()} * (double)h))",
+        )
     raise KeyError(fid)
 
 

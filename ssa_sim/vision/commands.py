@@ -9,8 +9,15 @@ from pathlib import Path
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("eval-seg", help="score sky segmenters (trees and baselines) on a mask folder")
-    p.add_argument("--data", required=True, help="mask folder: DIR/images/NAME.jpg|png and DIR/masks/NAME.png")
-    p.add_argument("--methods", nargs="+", default=None, help="methods to score (default: all ten: six trees, four baselines)")
+    p.add_argument(
+        "--data", required=True, help="mask folder: DIR/images/NAME.jpg|png and DIR/masks/NAME.png"
+    )
+    p.add_argument(
+        "--methods",
+        nargs="+",
+        default=None,
+        help="methods to score (default: all ten: six trees, four baselines)",
+    )
     p.add_argument("--trees", default=None, help="folder with <tree>.json models (default: the shipped ones)")
     p.add_argument("--out", required=True, help="output folder (metrics.json, curves, PNG plots)")
     p.add_argument("--size", type=int, default=120, help="LMimresizecrop size (0: score images as stored)")
@@ -25,18 +32,29 @@ def register(sub: argparse._SubParsersAction) -> None:
 
     p = sub.add_parser("export-c", help="write the portable C99 segmenter (tree + its features)")
     p.add_argument("--tree", default="bf_tree", help="shipped tree name or a model JSON path")
-    p.add_argument("--m", type=float, default=None, help="threshold shift in sigmas (m > 0: precision; default: the model's operating point)")
+    p.add_argument(
+        "--m",
+        type=float,
+        default=None,
+        help="threshold shift in sigmas (m > 0: precision; default: the model's operating point)",
+    )
     p.add_argument("--out", required=True, help="output .c file")
     p.set_defaults(func=_export_c)
 
 
 def register_bench(bench: argparse._SubParsersAction) -> None:
     p = bench.add_parser("segment", help="sky segmentation frames/s at 160x120 (features included)")
-    p.add_argument("--tree", default="bf", help="tree: bf, full, hsv, noy, flight, flight_bf, a shipped name or a JSON path")
+    p.add_argument(
+        "--tree",
+        default="bf",
+        help="tree: bf, full, hsv, noy, flight, flight_bf, a shipped name or a JSON path",
+    )
     p.add_argument("--backend", choices=("numpy", "c"), default="numpy")
     p.add_argument("--frames", type=int, default=200, help="frames per repeat")
     p.add_argument("--repeats", type=int, default=5)
-    p.add_argument("--data", default=None, help="mask folder whose photos (resized to 160x120) are the frames")
+    p.add_argument(
+        "--data", default=None, help="mask folder whose photos (resized to 160x120) are the frames"
+    )
     p.add_argument("--portable", action="store_true", help="C backend: no -march=native")
     p.set_defaults(func=_bench_segment)
 
@@ -85,8 +103,10 @@ def _train_tree(args: argparse.Namespace) -> int:
     summary = train_trees(cfg, args.config, out, data_root=args.data_root)
     for name, t in summary["trees"].items():
         acc = t["holdout_accuracy"]
-        print(f"{name}: {t['leaves']} leaves (grown {t['leaves_grown']}), depth {t['depth']}, "
-              f"features {t['used_features']} ({', '.join(t['used_names'])}), holdout accuracy {acc if acc is None else round(acc, 4)}")
+        print(
+            f"{name}: {t['leaves']} leaves (grown {t['leaves_grown']}), depth {t['depth']}, "
+            f"features {t['used_features']} ({', '.join(t['used_names'])}), holdout accuracy {acc if acc is None else round(acc, 4)}"
+        )
     print(f"models written to {out} in {summary['seconds']} s")
     return 0
 
@@ -97,7 +117,9 @@ def _export_c(args: argparse.Namespace) -> int:
 
     seg = _segmenter(args.tree, args.m)
     write_text(args.out, generate_c(seg.tree, seg.name, m=seg.m))
-    print(f"wrote {args.out} (features {seg.used_ids}); compile with: cc -std=c99 -O3 -ffp-contract=off -c {args.out}")
+    print(
+        f"wrote {args.out} (features {seg.used_ids}); compile with: cc -std=c99 -O3 -ffp-contract=off -c {args.out}"
+    )
     return 0
 
 
@@ -107,12 +129,22 @@ def _bench_frames(data: str | None, n: int):
     import numpy as np
 
     frames = []
-    folder = Path(data) if data else Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "sky" / "camvid" / "test"
+    folder = (
+        Path(data)
+        if data
+        else Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "sky" / "camvid" / "test"
+    )
     if (folder / "images").is_dir():
         for p in sorted((folder / "images").iterdir())[:n]:
             img = cv2.imread(str(p))
             if img is not None:
-                frames.append(np.ascontiguousarray(cv2.cvtColor(cv2.resize(img, (160, 120), interpolation=cv2.INTER_AREA), cv2.COLOR_BGR2RGB)))
+                frames.append(
+                    np.ascontiguousarray(
+                        cv2.cvtColor(
+                            cv2.resize(img, (160, 120), interpolation=cv2.INTER_AREA), cv2.COLOR_BGR2RGB
+                        )
+                    )
+                )
     if not frames:
         from ssa_sim.rng import child_rng
 
@@ -147,7 +179,9 @@ def _bench_segment(args: argparse.Namespace) -> int:
 
         native = not args.portable
         cseg = CSegmenter.build(seg.tree, seg.name, m=seg.m, native=native)
-        build = f", C build {'native (-march=native)' if native else 'portable (no -march)'}: {' '.join(CFLAGS)}"
+        build = (
+            f", C build {'native (-march=native)' if native else 'portable (no -march)'}: {' '.join(CFLAGS)}"
+        )
         sky = np.empty((120, 160), np.uint8)
         unc = np.empty((120, 160), np.float32)
 

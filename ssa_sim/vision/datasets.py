@@ -80,7 +80,9 @@ def read_image(path: str | Path) -> np.ndarray:
 def check_mask(mask: np.ndarray, source: str | Path | None = None) -> np.ndarray:
     """Validate a (H, W) uint8 mask with values in {0, 128, 255}; returns it."""
     if mask.dtype != np.uint8 or mask.ndim != 2:
-        raise DatasetError(source, None, f"mask must be a 2-D uint8 array, got shape {mask.shape} {mask.dtype}")
+        raise DatasetError(
+            source, None, f"mask must be a 2-D uint8 array, got shape {mask.shape} {mask.dtype}"
+        )
     bad = np.setdiff1d(np.unique(mask), MASK_VALUES)
     if bad.size:
         raise DatasetError(source, None, f"mask values must be 0, 128 or 255; found {bad[:8].tolist()}")
@@ -96,7 +98,9 @@ def read_mask(path: str | Path) -> np.ndarray:
     if data.ndim == 3:
         if data.shape[2] == 4:
             data = data[:, :, :3]
-        if not (np.array_equal(data[:, :, 0], data[:, :, 1]) and np.array_equal(data[:, :, 0], data[:, :, 2])):
+        if not (
+            np.array_equal(data[:, :, 0], data[:, :, 1]) and np.array_equal(data[:, :, 0], data[:, :, 2])
+        ):
             raise DatasetError(path, None, "mask must be grey (one channel, or equal channels)")
         data = np.ascontiguousarray(data[:, :, 0])
     if data.dtype != np.uint8:
@@ -113,7 +117,9 @@ def list_mask_folder(folder: str | Path) -> list[tuple[str, Path, Path]]:
     img_dir, mask_dir = folder / "images", folder / "masks"
     for d in (img_dir, mask_dir):
         if not d.is_dir():
-            raise DatasetError(folder, None, f"expected a mask folder with images/ and masks/; {d.name}/ missing")
+            raise DatasetError(
+                folder, None, f"expected a mask folder with images/ and masks/; {d.name}/ missing"
+            )
     items: dict[str, tuple[str, Path, Path]] = {}
     for p in sorted(img_dir.iterdir()):
         if p.suffix.lower() not in IMAGE_EXTS or p.name.startswith("."):
@@ -135,8 +141,10 @@ def read_pair(name: str, image_path: Path, mask_path: Path, size: int | None = P
     mask = read_mask(mask_path)
     if rgb.shape[:2] != mask.shape:
         raise DatasetError(
-            mask_path, None, f"mask is {mask.shape[1]}x{mask.shape[0]} but image {image_path.name} is "
-            f"{rgb.shape[1]}x{rgb.shape[0]}"
+            mask_path,
+            None,
+            f"mask is {mask.shape[1]}x{mask.shape[0]} but image {image_path.name} is "
+            f"{rgb.shape[1]}x{rgb.shape[0]}",
         )
     sample = LabelledImage(name, rgb, mask, str(image_path))
     return preprocess(sample, size) if size else sample
@@ -161,7 +169,9 @@ def _text(elem: ET.Element, tag: str) -> str | None:
     return child.text.strip() if child is not None and child.text is not None else None
 
 
-def labelme_mask(xml_path: str | Path, shape: tuple[int, int] | None = None, label: str = "sky") -> np.ndarray:
+def labelme_mask(
+    xml_path: str | Path, shape: tuple[int, int] | None = None, label: str = "sky"
+) -> np.ndarray:
     """The sky mask (uint8 255 / 0) of a LabelMe XML annotation.
 
     Every non-deleted object whose name, stripped and lower-cased, equals `label` is filled (polygon
@@ -204,7 +214,9 @@ def labelme_mask(xml_path: str | Path, shape: tuple[int, int] | None = None, lab
     return mask
 
 
-def read_labelme(xml_path: str | Path, image_path: str | Path, size: int | None = PAPER_SIZE) -> LabelledImage:
+def read_labelme(
+    xml_path: str | Path, image_path: str | Path, size: int | None = PAPER_SIZE
+) -> LabelledImage:
     """One LabelMe image with the sky mask of its annotation, pre-processed to size x size."""
     rgb = read_image(image_path)
     mask = labelme_mask(xml_path, rgb.shape[:2])
@@ -257,7 +269,10 @@ def resize_crop(img: np.ndarray, size: int = PAPER_SIZE, nearest: bool = False) 
 def preprocess(sample: LabelledImage, size: int = PAPER_SIZE) -> LabelledImage:
     """The paper's pre-processing of an image and its mask (module docstring)."""
     return LabelledImage(
-        sample.name, resize_crop(sample.rgb, size), resize_crop(sample.mask, size, nearest=True), sample.source
+        sample.name,
+        resize_crop(sample.rgb, size),
+        resize_crop(sample.mask, size, nearest=True),
+        sample.source,
     )
 
 
@@ -357,7 +372,9 @@ def sample_pixels(
     The same rng state gives the same result. progress: show a tqdm bar over the images.
     """
     if rng is None:
-        raise ValueError("sample_pixels needs an explicit rng (e.g. ssa_sim.rng.child_rng(seed, 'vision.sample'))")
+        raise ValueError(
+            "sample_pixels needs an explicit rng (e.g. ssa_sim.rng.child_rng(seed, 'vision.sample'))"
+        )
     valid = [np.flatnonzero(s.mask.ravel() != IGNORE) for s in samples]
     counts = np.array([v.size for v in valid], dtype=np.int64)
     total = int(counts.sum())

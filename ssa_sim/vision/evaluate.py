@@ -117,7 +117,9 @@ def evaluate(
     if unknown:
         from ssa_sim.errors import InputError
 
-        raise InputError("--methods", None, f"unknown method(s) {', '.join(unknown)}; known: {', '.join(DEFAULT_METHODS)}")
+        raise InputError(
+            "--methods", None, f"unknown method(s) {', '.join(unknown)}; known: {', '.join(DEFAULT_METHODS)}"
+        )
     segmenters = dict(segmenters or {})
     trees = [m for m in methods if m in TREE_METHODS]
     for t in trees:
@@ -148,15 +150,26 @@ def evaluate(
         for m in methods:
             if m in TREE_METHODS:
                 seg = segmenters[m]
-                feats = np.ascontiguousarray(stack[:, [col[i] for i in seg.used_ids]]) if seg.used_ids else np.zeros((h * w, 0), np.float32)
+                feats = (
+                    np.ascontiguousarray(stack[:, [col[i] for i in seg.used_ids]])
+                    if seg.used_ids
+                    else np.zeros((h * w, 0), np.float32)
+                )
                 res.point[m].append(confusion(seg.classify_features(feats).reshape(h, w), mask))
                 res.curve[m].append(
-                    np.array([confusion(s.classify_features(feats).reshape(h, w), mask) for s in shifted[m]], np.int64).reshape(-1, 4)
+                    np.array(
+                        [confusion(s.classify_features(feats).reshape(h, w), mask) for s in shifted[m]],
+                        np.int64,
+                    ).reshape(-1, 4)
                 )
             else:
                 fn = BASELINES[m]
                 res.point[m].append(confusion(fn(rgb, BASELINE_DEFAULTS.get(m)), mask))
-                res.curve[m].append(np.array([confusion(fn(rgb, p), mask) for p in res.curve_params[m]], np.int64).reshape(-1, 4))
+                res.curve[m].append(
+                    np.array([confusion(fn(rgb, p), mask) for p in res.curve_params[m]], np.int64).reshape(
+                        -1, 4
+                    )
+                )
     return res
 
 
@@ -186,7 +199,11 @@ def plot_pr(curves: dict, metrics: dict, path: Path, title: str) -> None:
     fig, ax = plt.subplots(figsize=(6, 5), dpi=110)
     for m, cur in curves.items():
         color, ls, mk = _STYLE.get(m, ("k", "-", "."))
-        pts = [(p["recall"], p["precision"]) for p in cur["points"] if p["recall"] is not None and p["precision"] is not None]
+        pts = [
+            (p["recall"], p["precision"])
+            for p in cur["points"]
+            if p["recall"] is not None and p["precision"] is not None
+        ]
         if pts:
             r, p = zip(*pts, strict=True)
             ax.plot(r, p, ls=ls, color=color, lw=1.2, label=m)
@@ -237,16 +254,22 @@ def write_report(res: EvalResult, out: str | Path, title: str = "") -> dict:
         (tmp / "metrics_sky25.json").write_text(json.dumps(metrics25, indent=1) + "\n")
         summary = {"n_images": n, "n_images_sky25": n25, "all": curves_all, "sky25": curves25}
         (tmp / "curves.json").write_text(json.dumps(summary, indent=1) + "\n")
-        lines = ["name,sky_fraction," + ",".join(f"{m}_{k}" for m in res.point for k in ("tp", "fp", "fn", "tn"))]
+        lines = [
+            "name,sky_fraction," + ",".join(f"{m}_{k}" for m in res.point for k in ("tp", "fp", "fn", "tn"))
+        ]
         for i, name in enumerate(res.names):
             vals = [str(int(v)) for m in res.point for v in res.point[m][i]]
             lines.append(f"{name},{res.sky_fraction[i]:.4f}," + ",".join(vals))
         (tmp / "per_image.csv").write_text("\n".join(lines) + "\n")
         if n:
             plot_pr(curves_all, metrics, tmp / "pr_all.png", f"{title} all {n} images".strip())
-            plot_sky_hist(res.sky_fraction, tmp / "sky_hist.png", f"{title} sky proportion ({n} images)".strip())
+            plot_sky_hist(
+                res.sky_fraction, tmp / "sky_hist.png", f"{title} sky proportion ({n} images)".strip()
+            )
             if n25:
-                plot_pr(curves25, metrics25, tmp / "pr_sky25.png", f"{title} {n25} images with > 25 % sky".strip())
+                plot_pr(
+                    curves25, metrics25, tmp / "pr_sky25.png", f"{title} {n25} images with > 25 % sky".strip()
+                )
     return metrics
 
 

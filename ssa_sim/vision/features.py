@@ -337,7 +337,9 @@ class _Frame:
         whose [..., 0] is c_k and [..., 1] is c_{k+5} (little-endian bytes; counts <= 25 never carry)."""
         out = []
         for table in _ONEHOT_PAIRS:
-            packed = cv2.boxFilter(_lut(self.y8, table), -1, (PATCH, PATCH), normalize=False, borderType=_BORDER)
+            packed = cv2.boxFilter(
+                _lut(self.y8, table), -1, (PATCH, PATCH), normalize=False, borderType=_BORDER
+            )
             out.append(packed.view(np.uint8).reshape(self.h, self.w, 2))
         return out
 
@@ -621,9 +623,21 @@ def _benchmark(argv: Sequence[str] | None = None) -> int:
     buf = np.empty((h, w, len(paper_bf)), np.float32)
     rows = [
         ("paper BF-tree set (planes)", lambda: feature_planes(img, paper_bf), args.frames),
-        ("paper BF-tree set (compute_features, out=)", lambda: compute_features(img, paper_bf, out=buf), args.frames),
-        ("paper BF-tree set (compute_features, new array)", lambda: compute_features(img, paper_bf), args.frames),
-        ("BF candidates 7-16,18-21,25-29,33-34 (planes)", lambda: feature_planes(img, BF_FEATURES), args.frames // 5),
+        (
+            "paper BF-tree set (compute_features, out=)",
+            lambda: compute_features(img, paper_bf, out=buf),
+            args.frames,
+        ),
+        (
+            "paper BF-tree set (compute_features, new array)",
+            lambda: compute_features(img, paper_bf),
+            args.frames,
+        ),
+        (
+            "BF candidates 7-16,18-21,25-29,33-34 (planes)",
+            lambda: feature_planes(img, BF_FEATURES),
+            args.frames // 5,
+        ),
         ("all 34 (planes)", lambda: feature_planes(img, ALL_FEATURES), args.frames // 5),
     ]
     print(f"feature timings per {w}x{h} frame over {args.repeats} repeats, microseconds:")

@@ -89,7 +89,6 @@ def _register_shipped() -> None:
         register_segmenter(name, lambda cfg: TreeSegmenter(cfg.name, cfg.backend, cfg.m))
 
 
-
 def check_segmenter(cfg: SegmenterConfig, source: Any = None, field: str = "segmenter") -> None:
     """ConfigError naming `field` when the segmenter is not registered."""
     if cfg.name not in SEGMENTERS:

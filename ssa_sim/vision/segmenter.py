@@ -31,8 +31,15 @@ FLIGHT_MODEL_NAMES = ("flight_tree", "flight_bf_tree")  # issue #11: trained wit
 MODEL_NAMES = PAPER_MODEL_NAMES + FLIGHT_MODEL_NAMES
 DEFAULT_MODEL = "bf_tree"
 #: short aliases accepted on the command line (`--tree bf`)
-ALIASES = {"hsv": "hsv_tree", "full": "full_tree", "noy": "tree_without_y", "without_y": "tree_without_y", "bf": "bf_tree",
-           "flight": "flight_tree", "flight_bf": "flight_bf_tree"}
+ALIASES = {
+    "hsv": "hsv_tree",
+    "full": "full_tree",
+    "noy": "tree_without_y",
+    "without_y": "tree_without_y",
+    "bf": "bf_tree",
+    "flight": "flight_tree",
+    "flight_bf": "flight_bf_tree",
+}
 
 
 def model_path(name: str) -> Path:
@@ -90,8 +97,16 @@ class Segmenter:
         thr = t.threshold if self.m == 0.0 else shifted_thresholds(t, tree.feature_sigma_, self.m)
         self.thresholds = np.asarray(thr, np.float32)
         # The same tree with feature indices into the used-feature stack (for apply_flat).
-        self._local = FlatTree(np.where(t.feature >= 0, remap[np.maximum(t.feature, 0)], -1), self.thresholds, t.left, t.right, t.counts)
-        self._sk = _sklearn_tree(self._local, np.arange(max(len(used_cols), 1)), self.thresholds, max(len(used_cols), 1))
+        self._local = FlatTree(
+            np.where(t.feature >= 0, remap[np.maximum(t.feature, 0)], -1),
+            self.thresholds,
+            t.left,
+            t.right,
+            t.counts,
+        )
+        self._sk = _sklearn_tree(
+            self._local, np.arange(max(len(used_cols), 1)), self.thresholds, max(len(used_cols), 1)
+        )
         cls, self._unc = t.leaf_values()
         self._cls = cls.astype(bool)
 
@@ -124,7 +139,9 @@ class Segmenter:
         """
         if not isinstance(rgb, np.ndarray) or rgb.dtype != np.uint8 or rgb.ndim != 3 or rgb.shape[2] != 3:
             raise InputError(
-                "image", None, f"expected a uint8 (H, W, 3) RGB array, got {getattr(rgb, 'dtype', type(rgb))} {getattr(rgb, 'shape', '')}"
+                "image",
+                None,
+                f"expected a uint8 (H, W, 3) RGB array, got {getattr(rgb, 'dtype', type(rgb))} {getattr(rgb, 'shape', '')}",
             )
         h, w = rgb.shape[:2]
         if self.used_ids:

@@ -108,8 +108,14 @@ def feature_set(spec: TreeSpec) -> list[int]:
         if bad:
             raise ConfigError("train config", "trees.features", f"unknown feature number(s) {bad}")
         return sorted(set(int(i) for i in spec.features))
-    sets = {"all": F.ALL_FEATURES, "hsv": F.HSV_FEATURES, "no_y": F.NO_Y_FEATURES, "bf": F.BF_FEATURES,
-            "flight": F.FLIGHT_FEATURES, "flight_bf": F.FLIGHT_BF_FEATURES}
+    sets = {
+        "all": F.ALL_FEATURES,
+        "hsv": F.HSV_FEATURES,
+        "no_y": F.NO_Y_FEATURES,
+        "bf": F.BF_FEATURES,
+        "flight": F.FLIGHT_FEATURES,
+        "flight_bf": F.FLIGHT_BF_FEATURES,
+    }
     return list(sets[spec.features])
 
 
@@ -128,7 +134,9 @@ def project_root(start: Path) -> Path:
     return Path.cwd()
 
 
-def load_sources(cfg: TrainConfig, root: Path, source: str | Path, sources: dict | None = None, where: str = "sources") -> dict[str, list]:
+def load_sources(
+    cfg: TrainConfig, root: Path, source: str | Path, sources: dict | None = None, where: str = "sources"
+) -> dict[str, list]:
     """{source name: [LabelledImage]} pre-processed to cfg.size."""
     from ssa_sim.vision.datasets import name_group, read_mask_folder, sequence_prefix
 
@@ -168,10 +176,12 @@ def augment_images(images: list, cfg: AugmentConfig, rng: np.random.Generator) -
         p_haze=cfg.p_haze,
         p_wb=cfg.p_wb,
     )
-    return A.augment_set(images, cfg.copies, rng, params)[len(images):]
+    return A.augment_set(images, cfg.copies, rng, params)[len(images) :]
 
 
-def sample_training_pixels(cfg: TrainConfig, data: dict[str, list], sources: dict | None = None) -> tuple[np.ndarray, np.ndarray, dict]:
+def sample_training_pixels(
+    cfg: TrainConfig, data: dict[str, list], sources: dict | None = None
+) -> tuple[np.ndarray, np.ndarray, dict]:
     """Pixel samples of `sample_ids(cfg)` over the sources (shares honoured), plus a description."""
     from ssa_sim.vision.datasets import IGNORE, sample_pixels
 
@@ -193,7 +203,11 @@ def sample_training_pixels(cfg: TrainConfig, data: dict[str, list], sources: dic
         X, y = sample_pixels(imgs, ids, n, rng=child_rng(cfg.seed, f"vision.sample.{k}"))
         Xs.append(X)
         ys.append(y)
-        desc[k] = {"images": len(imgs), "pixels": int(len(y)), "sky_fraction": float(np.mean(y)) if len(y) else 0.0}
+        desc[k] = {
+            "images": len(imgs),
+            "pixels": int(len(y)),
+            "sky_fraction": float(np.mean(y)) if len(y) else 0.0,
+        }
     X = np.concatenate(Xs)
     y = np.concatenate(ys).astype(np.int64)
     perm = child_rng(cfg.seed, "vision.shuffle").permutation(len(y))
@@ -260,7 +274,10 @@ def calibrate(cfg: TrainConfig, droot: Path, config_path: Path, progress: bool) 
     """{tree name: {"operating_m": m, "table": [[m, mean IoU, {fold/source: IoU}], ...]}} (CalibrationConfig)."""
     cal = cfg.calibration
     folds = [(cal.train_sources, cal.val_sources, "calibration")]
-    folds += [(f.train_sources, f.val_sources, f"calibration.extra_folds.{k}") for k, f in enumerate(cal.extra_folds)]
+    folds += [
+        (f.train_sources, f.val_sources, f"calibration.extra_folds.{k}")
+        for k, f in enumerate(cal.extra_folds)
+    ]
     per_src: dict[str, dict[str, list[float]]] = {name: {} for name in cfg.trees}
     for k, (train_sources, val_sources, where) in enumerate(folds):
         X, y, _, _ = _prepare(cfg, droot, config_path, train_sources, f"{where}.train_sources")
@@ -276,14 +293,28 @@ def calibrate(cfg: TrainConfig, droot: Path, config_path: Path, progress: bool) 
         best = max(range(len(cal.m_grid)), key=lambda j: (round(float(mean[j]), 6), -abs(cal.m_grid[j])))
         out[name] = {
             "operating_m": float(cal.m_grid[best]),
-            "table": [[float(m), round(float(mean[j]), 4), {s: round(v[j], 4) for s, v in table.items()}] for j, m in enumerate(cal.m_grid)],
+            "table": [
+                [float(m), round(float(mean[j]), 4), {s: round(v[j], 4) for s, v in table.items()}]
+                for j, m in enumerate(cal.m_grid)
+            ],
         }
-        log.info("%s: operating point m = %.2f (validation mean IoU %.3f; at m = 0: %s)", name, cal.m_grid[best], mean[best],
-                 f"{mean[cal.m_grid.index(0.0)]:.3f}" if 0.0 in cal.m_grid else "n/a")
+        log.info(
+            "%s: operating point m = %.2f (validation mean IoU %.3f; at m = 0: %s)",
+            name,
+            cal.m_grid[best],
+            mean[best],
+            f"{mean[cal.m_grid.index(0.0)]:.3f}" if 0.0 in cal.m_grid else "n/a",
+        )
     return out
 
 
-def train_trees(cfg: TrainConfig, config_path: str | Path, out_dir: str | Path, data_root: str | Path | None = None, progress: bool = True) -> dict:
+def train_trees(
+    cfg: TrainConfig,
+    config_path: str | Path,
+    out_dir: str | Path,
+    data_root: str | Path | None = None,
+    progress: bool = True,
+) -> dict:
     """Train every tree of `cfg` (after choosing operating points if configured); write
     `<out_dir>/<name>.json` and `<out_dir>/training_summary.json`; return the summary."""
     import json
@@ -301,7 +332,13 @@ def train_trees(cfg: TrainConfig, config_path: str | Path, out_dir: str | Path, 
     X, y, desc, aug_desc = _prepare(cfg, droot, config_path, cfg.sources, "sources")
     fitted = _fit(cfg, X, y, progress, "train-tree")
     n_hold = int(round(cfg.holdout_fraction * len(y)))
-    summary = {"samples": desc, "augmented_copies": aug_desc, "n_train": int(len(y) - n_hold), "n_holdout": n_hold, "trees": {}}
+    summary = {
+        "samples": desc,
+        "augmented_copies": aug_desc,
+        "n_train": int(len(y) - n_hold),
+        "n_holdout": n_hold,
+        "trees": {},
+    }
     for name, (tree, ids, acc) in fitted.items():
         tree.operating_m_ = cal.get(name, {}).get("operating_m", 0.0)
         info = {
@@ -315,7 +352,12 @@ def train_trees(cfg: TrainConfig, config_path: str | Path, out_dir: str | Path, 
         }
         if name in cal:
             info["calibration"] = cal[name]
-        tree.save(Path(out_dir) / f"{name}.json", name=name, feature_names=[FEATURE_NAMES[i] for i in ids], training=info)
+        tree.save(
+            Path(out_dir) / f"{name}.json",
+            name=name,
+            feature_names=[FEATURE_NAMES[i] for i in ids],
+            training=info,
+        )
         summary["trees"][name] = {
             "used_features": tree.used_feature_ids(),
             "used_names": [FEATURE_NAMES[i] for i in tree.used_feature_ids()],
@@ -325,7 +367,14 @@ def train_trees(cfg: TrainConfig, config_path: str | Path, out_dir: str | Path, 
             "holdout_accuracy": acc,
             "operating_m": tree.operating_m_,
         }
-        log.info("%s: %d leaves (grown %d), features %s, holdout accuracy %s", name, tree.n_leaves_, tree.n_leaves_grown_, tree.used_feature_ids(), acc)
+        log.info(
+            "%s: %d leaves (grown %d), features %s, holdout accuracy %s",
+            name,
+            tree.n_leaves_,
+            tree.n_leaves_grown_,
+            tree.used_feature_ids(),
+            acc,
+        )
     summary["seconds"] = round(time.time() - t0, 1)
     write_text(Path(out_dir) / cfg.summary_name, json.dumps(summary, indent=1) + "\n")
     return summary

@@ -178,7 +178,9 @@ def _branch_estimated_errors(node: _Node, X: np.ndarray, y: np.ndarray, idx: np.
     if node.is_leaf:
         return estimated_errors(_counts(y, idx), cf)
     li, ri = _split(X, node, idx)
-    return _branch_estimated_errors(node.left, X, y, li, cf) + _branch_estimated_errors(node.right, X, y, ri, cf)
+    return _branch_estimated_errors(node.left, X, y, li, cf) + _branch_estimated_errors(
+        node.right, X, y, ri, cf
+    )
 
 
 def _new_distribution(node: _Node, X: np.ndarray, y: np.ndarray, idx: np.ndarray) -> None:
@@ -431,7 +433,9 @@ class J48Tree:
         cols = sorted(set(int(f) for f in self.tree_.feature if f >= 0))
         return [self.feature_ids_[c] for c in cols]
 
-    def to_dict(self, name: str = "", feature_names: list[str] | None = None, training: dict | None = None) -> dict:
+    def to_dict(
+        self, name: str = "", feature_names: list[str] | None = None, training: dict | None = None
+    ) -> dict:
         t = self.tree_
         nodes = []
         for k in range(t.n_nodes):
@@ -454,7 +458,9 @@ class J48Tree:
             "name": name,
             "classes": list(CLASSES),
             "features": [int(i) for i in self.feature_ids_],
-            "feature_names": list(feature_names) if feature_names is not None else [str(i) for i in self.feature_ids_],
+            "feature_names": list(feature_names)
+            if feature_names is not None
+            else [str(i) for i in self.feature_ids_],
             "feature_sigma": [float(s) for s in self.feature_sigma_],
             # Shipped operating point: thresholds shifted by operating_m * sigma (m > 0: precision).
             "operating_m": float(getattr(self, "operating_m_", 0.0)),
@@ -526,25 +532,52 @@ def tree_from_dict(data: Any, source: str | Path = "<model>") -> J48Tree:
     _need(isinstance(data, dict), source, "(top level)", "expected a JSON object")
     _need(data.get("format") == FORMAT, source, "format", f"expected {FORMAT!r}, got {data.get('format')!r}")
     _need("version" in data, source, "version", "required key is missing")
-    _need(data["version"] == VERSION, source, "version", f"unsupported version {data['version']!r} (expected {VERSION})")
+    _need(
+        data["version"] == VERSION,
+        source,
+        "version",
+        f"unsupported version {data['version']!r} (expected {VERSION})",
+    )
     for key in ("features", "nodes", "feature_sigma"):
         _need(key in data, source, key, "required key is missing")
     feats = data["features"]
     _need(isinstance(feats, list) and len(feats) > 0, source, "features", "expected a non-empty list")
     for i, f in enumerate(feats):
-        _need(_is_int(f) and f in FEATURE_NAMES, source, f"features[{i}]", f"unknown feature {f!r} (known: 1..{max(FEATURE_NAMES)})")
+        _need(
+            _is_int(f) and f in FEATURE_NAMES,
+            source,
+            f"features[{i}]",
+            f"unknown feature {f!r} (known: 1..{max(FEATURE_NAMES)})",
+        )
     _need(len(set(feats)) == len(feats), source, "features", "duplicate feature numbers")
     sig = data["feature_sigma"]
-    _need(isinstance(sig, list) and len(sig) == len(feats), source, "feature_sigma", "expected one number per feature")
+    _need(
+        isinstance(sig, list) and len(sig) == len(feats),
+        source,
+        "feature_sigma",
+        "expected one number per feature",
+    )
     for i, s in enumerate(sig):
-        _need(_is_num(s) and s >= 0, source, f"feature_sigma[{i}]", f"expected a finite number >= 0, got {s!r}")
+        _need(
+            _is_num(s) and s >= 0, source, f"feature_sigma[{i}]", f"expected a finite number >= 0, got {s!r}"
+        )
     names = data.get("feature_names", [str(f) for f in feats])
-    _need(isinstance(names, list) and len(names) == len(feats), source, "feature_names", "expected one name per feature")
+    _need(
+        isinstance(names, list) and len(names) == len(feats),
+        source,
+        "feature_names",
+        "expected one name per feature",
+    )
     known = set(FEATURE_NAMES.values())
     for i, (f, nm) in enumerate(zip(feats, names, strict=True)):
         _need(isinstance(nm, str), source, f"feature_names[{i}]", f"expected a string, got {nm!r}")
         # Another feature's name for this number: the file was written for a different feature numbering.
-        _need(nm not in known or nm == FEATURE_NAMES[f], source, f"feature_names[{i}]", f"{nm!r} is not feature {f} ({FEATURE_NAMES[f]!r})")
+        _need(
+            nm not in known or nm == FEATURE_NAMES[f],
+            source,
+            f"feature_names[{i}]",
+            f"{nm!r} is not feature {f} ({FEATURE_NAMES[f]!r})",
+        )
     nodes = data["nodes"]
     _need(isinstance(nodes, list) and len(nodes) > 0, source, "nodes", "expected a non-empty list")
     n = len(nodes)
@@ -571,11 +604,26 @@ def tree_from_dict(data: Any, source: str | Path = "<model>") -> J48Tree:
             continue
         for key, present in zip(("feature", "threshold", "left", "right"), inner, strict=True):
             _need(present, source, f"{where}.{key}", "required key is missing (internal node)")
-        _need(nd["feature"] in col_of and _is_int(nd["feature"]), source, f"{where}.feature", f"{nd['feature']!r} is not in 'features'")
-        _need(_is_num(nd["threshold"]), source, f"{where}.threshold", f"expected a finite number, got {nd['threshold']!r}")
+        _need(
+            nd["feature"] in col_of and _is_int(nd["feature"]),
+            source,
+            f"{where}.feature",
+            f"{nd['feature']!r} is not in 'features'",
+        )
+        _need(
+            _is_num(nd["threshold"]),
+            source,
+            f"{where}.threshold",
+            f"expected a finite number, got {nd['threshold']!r}",
+        )
         for key in ("left", "right"):
             v = nd[key]
-            _need(_is_int(v) and k < v < n, source, f"{where}.{key}", f"expected a node index in ({k}, {n}), got {v!r}")
+            _need(
+                _is_int(v) and k < v < n,
+                source,
+                f"{where}.{key}",
+                f"expected a node index in ({k}, {n}), got {v!r}",
+            )
         feature[k] = col_of[nd["feature"]]
         thr[k] = np.float32(nd["threshold"])
         left[k], right[k] = nd["left"], nd["right"]
@@ -586,9 +634,16 @@ def tree_from_dict(data: Any, source: str | Path = "<model>") -> J48Tree:
             seen[left[k]] += 1
             seen[right[k]] += 1
     bad = [k for k in range(1, n) if seen[k] != 1]
-    _need(not bad, source, f"nodes[{bad[0] if bad else 0}]", "node is unreachable or has more than one parent")
+    _need(
+        not bad, source, f"nodes[{bad[0] if bad else 0}]", "node is unreachable or has more than one parent"
+    )
     op_m = data.get("operating_m", 0.0)
-    _need(_is_num(op_m) and -5.0 <= op_m <= 5.0, source, "operating_m", f"expected a number in [-5, 5], got {op_m!r}")
+    _need(
+        _is_num(op_m) and -5.0 <= op_m <= 5.0,
+        source,
+        "operating_m",
+        f"expected a number in [-5, 5], got {op_m!r}",
+    )
     est = J48Tree(feature_ids=list(feats))
     est.operating_m_ = float(op_m)
     tr = data.get("training", {})
@@ -623,11 +678,15 @@ def load_tree(path: str | Path) -> J48Tree:
     except UnicodeDecodeError:
         raise ModelFileError(path, None, "not a UTF-8 text file") from None
     except json.JSONDecodeError as exc:
-        raise ModelFileError(path, f"line {exc.lineno}, column {exc.colno}", f"invalid JSON: {exc.msg}") from None
+        raise ModelFileError(
+            path, f"line {exc.lineno}, column {exc.colno}", f"invalid JSON: {exc.msg}"
+        ) from None
     return tree_from_dict(data, path)
 
 
-def write_arff(path: str | Path, X: np.ndarray, y: np.ndarray, names: list[str], relation: str = "sky") -> None:
+def write_arff(
+    path: str | Path, X: np.ndarray, y: np.ndarray, names: list[str], relation: str = "sky"
+) -> None:
     """WEKA ARFF file of samples X (n, k) and labels y (0 not sky, 1 sky), for cross-checks with J48.
 
     Values are written with 9 significant digits, enough to round-trip float32 exactly.

@@ -39,18 +39,43 @@ def draw_tree(tree: J48Tree, path: str | Path, title: str = "", names: dict[int,
             for child, lab in ((int(t.left[k]), "<="), (int(t.right[k]), ">")):
                 cx, cy = pos[child]
                 ax.plot([x, cx], [y, cy], color="0.5", lw=1, zorder=1)
-                ax.text((x + cx) / 2, (y + cy) / 2, lab, fontsize=7, ha="center", va="center", color="0.3",
-                        bbox=dict(boxstyle="round,pad=0.1", fc="white", ec="none"))
+                ax.text(
+                    (x + cx) / 2,
+                    (y + cy) / 2,
+                    lab,
+                    fontsize=7,
+                    ha="center",
+                    va="center",
+                    color="0.3",
+                    bbox=dict(boxstyle="round,pad=0.1", fc="white", ec="none"),
+                )
             fid = tree.feature_ids_[t.feature[k]]
             txt = f"{names.get(fid, fid)} (f{fid})\n<= {float(t.threshold[k]):.4g}"
-            ax.text(x, y, txt, ha="center", va="center", fontsize=8, zorder=2,
-                    bbox=dict(boxstyle="round", fc="#eef", ec="#446"))
+            ax.text(
+                x,
+                y,
+                txt,
+                ha="center",
+                va="center",
+                fontsize=8,
+                zorder=2,
+                bbox=dict(boxstyle="round", fc="#eef", ec="#446"),
+            )
         else:
             c = t.counts[k]
             cls = CLASSES[tree.leaf_class_[k]]
             fc = "#9cf" if cls == "sky" else "#bbb"
             txt = f"{cls}\n{c[0]:.0f} / {c[1]:.0f}\nunc {tree.leaf_uncertainty_[k]:.2f}"
-            ax.text(x, y, txt, ha="center", va="center", fontsize=7, zorder=2, bbox=dict(boxstyle="square", fc=fc, ec="k"))
+            ax.text(
+                x,
+                y,
+                txt,
+                ha="center",
+                va="center",
+                fontsize=7,
+                zorder=2,
+                bbox=dict(boxstyle="square", fc=fc, ec="k"),
+            )
     ax.set_xlim(-0.7, n_leaves - 0.3)
     ax.set_ylim(-depth - 0.6, 0.6)
     ax.axis("off")

@@ -64,8 +64,18 @@ class Primitive:
 class OrientedBox(Primitive):
     """Box with footprint centre (cx, cy), half sizes (hw, hd) along its local axes, yaw clockwise."""
 
-    def __init__(self, name: str, kind: str, cx: float, cy: float, hw: float, hd: float, yaw: float,
-                 z0: float, z1: float):
+    def __init__(
+        self,
+        name: str,
+        kind: str,
+        cx: float,
+        cy: float,
+        hw: float,
+        hd: float,
+        yaw: float,
+        z0: float,
+        z1: float,
+    ):
         self.name, self.kind = name, kind
         self.cx, self.cy, self.hw, self.hd, self.z0, self.z1 = cx, cy, hw, hd, z0, z1
         self.top_m = z1
@@ -73,14 +83,23 @@ class OrientedBox(Primitive):
         self.ex = (math.cos(yaw), -math.sin(yaw))
         self.ey = (math.sin(yaw), math.cos(yaw))
         corners = self.corners()
-        self.bbox_xy = (min(c[0] for c in corners), min(c[1] for c in corners),
-                        max(c[0] for c in corners), max(c[1] for c in corners))
+        self.bbox_xy = (
+            min(c[0] for c in corners),
+            min(c[1] for c in corners),
+            max(c[0] for c in corners),
+            max(c[1] for c in corners),
+        )
 
     def corners(self) -> list[tuple[float, float]]:
         (ax, ay), (bx, by) = self.ex, self.ey
         out = []
         for sx, sy in ((-1, -1), (1, -1), (1, 1), (-1, 1)):  # counter-clockwise for yaw = 0
-            out.append((self.cx + sx * self.hw * ax + sy * self.hd * bx, self.cy + sx * self.hw * ay + sy * self.hd * by))
+            out.append(
+                (
+                    self.cx + sx * self.hw * ax + sy * self.hd * bx,
+                    self.cy + sx * self.hw * ay + sy * self.hd * by,
+                )
+            )
         return out
 
     def _local(self, x: float, y: float) -> tuple[float, float]:
@@ -173,8 +192,12 @@ class Compound(Primitive):
     def __init__(self, name: str, kind: str, parts: list[Primitive]):
         self.name, self.kind, self.parts = name, kind, parts
         self.top_m = max(p.top_m for p in parts)
-        self.bbox_xy = (min(p.bbox_xy[0] for p in parts), min(p.bbox_xy[1] for p in parts),
-                        max(p.bbox_xy[2] for p in parts), max(p.bbox_xy[3] for p in parts))
+        self.bbox_xy = (
+            min(p.bbox_xy[0] for p in parts),
+            min(p.bbox_xy[1] for p in parts),
+            max(p.bbox_xy[2] for p in parts),
+            max(p.bbox_xy[3] for p in parts),
+        )
 
     def sweep(self, p0, d, r):
         best = None
@@ -226,7 +249,8 @@ class CollisionGrid:
 
     def ncells(self, x0: float, y0: float, x1: float, y1: float) -> int:
         return (math.floor(x1 * self.inv) - math.floor(x0 * self.inv) + 1) * (
-            math.floor(y1 * self.inv) - math.floor(y0 * self.inv) + 1)
+            math.floor(y1 * self.inv) - math.floor(y0 * self.inv) + 1
+        )
 
 
 def sweep_world(grid: CollisionGrid, p0, p1, r: float, ground: bool = True) -> Hit | None:
@@ -242,8 +266,9 @@ def sweep_world(grid: CollisionGrid, p0, p1, r: float, ground: bool = True) -> H
         elif z1 <= r:
             best_t, best_name = (z0 - r) / (z0 - z1), "ground"
     if best_t != 0.0:
-        cands = grid.candidates(min(x0, x1) - r, min(y0, y1) - r, max(x0, x1) + r, max(y0, y1) + r,
-                                min(z0, z1) - r)
+        cands = grid.candidates(
+            min(x0, x1) - r, min(y0, y1) - r, max(x0, x1) + r, max(y0, y1) + r, min(z0, z1) - r
+        )
         for p in cands:
             t = p.sweep((x0, y0, z0), d, r)
             if t is not None and (best_t is None or t < best_t):

@@ -14,7 +14,9 @@ from ssa_sim.rng import child_rng
 from ssa_sim.world.schema import BoxSpec, CityBlocksSpec, TreeGroupSpec, TreeSpec
 
 
-def _inside_any(x0: float, y0: float, x1: float, y1: float, rects: list[tuple[float, float, float, float]]) -> bool:
+def _inside_any(
+    x0: float, y0: float, x1: float, y1: float, rects: list[tuple[float, float, float, float]]
+) -> bool:
     return any(x0 < r[2] and x1 > r[0] and y0 < r[3] and y1 > r[1] for r in rects)
 
 
@@ -48,8 +50,16 @@ def expand_city_blocks(spec: CityBlocksSpec) -> tuple[list[BoxSpec], list[TreeSp
                     if u_tree < spec.street_trees and lj in (0, ny - 1):
                         ty = y0 - spec.street_m * 0.25 if lj == 0 else y0 + ld + spec.street_m * 0.25
                         h = 7.0 + 6.0 * u_w
-                        trees.append(TreeSpec(name=f"{spec.name}_t{bi}_{bj}_{li}_{lj}", x=x0 + lw / 2, y=ty,
-                                              height=h, trunk_height=h * 0.35, crown_radius=2.0 + 1.5 * u_d))
+                        trees.append(
+                            TreeSpec(
+                                name=f"{spec.name}_t{bi}_{bj}_{li}_{lj}",
+                                x=x0 + lw / 2,
+                                y=ty,
+                                height=h,
+                                trunk_height=h * 0.35,
+                                crown_radius=2.0 + 1.5 * u_d,
+                            )
+                        )
                     if u_empty < spec.empty_fraction:
                         continue
                     lo, hi = spec.tall_height_m if u_tall < spec.tall_fraction else spec.height_m
@@ -58,10 +68,17 @@ def expand_city_blocks(spec: CityBlocksSpec) -> tuple[list[BoxSpec], list[TreeSp
                     d = max(ld - 2 * spec.setback_m, 4.0) * (0.7 + 0.3 * u_d)
                     # Buildings sit at the street front of their lot row.
                     cy = y0 + spec.setback_m + d / 2 if lj == 0 else y0 + ld - spec.setback_m - d / 2
-                    boxes.append(BoxSpec(
-                        name=f"{spec.name}_b{bi}_{bj}_{li}_{lj}", x=x0 + lw / 2, y=cy, w=w, d=d,
-                        height=round(height, 2), material=spec.materials[int(u_mat * len(spec.materials))],
-                    ))
+                    boxes.append(
+                        BoxSpec(
+                            name=f"{spec.name}_b{bi}_{bj}_{li}_{lj}",
+                            x=x0 + lw / 2,
+                            y=cy,
+                            w=w,
+                            d=d,
+                            height=round(height, 2),
+                            material=spec.materials[int(u_mat * len(spec.materials))],
+                        )
+                    )
     return boxes, trees
 
 
@@ -83,6 +100,16 @@ def expand_tree_group(spec: TreeGroupSpec, world_seed: int) -> list[TreeSpec]:
         frac = float(rng.uniform(*spec.crown_fraction))
         cr = float(rng.uniform(*spec.crown_radius_m))
         pts.append((x, y))
-        trees.append(TreeSpec(name=f"{spec.name}_{len(trees)}", x=x, y=y, height=h, trunk_height=h * (1 - frac),
-                              crown_radius=cr, trunk_radius=min(0.12 + 0.025 * h, cr * 0.5), colour=spec.colour))
+        trees.append(
+            TreeSpec(
+                name=f"{spec.name}_{len(trees)}",
+                x=x,
+                y=y,
+                height=h,
+                trunk_height=h * (1 - frac),
+                crown_radius=cr,
+                trunk_radius=min(0.12 + 0.025 * h, cr * 0.5),
+                colour=spec.colour,
+            )
+        )
     return trees

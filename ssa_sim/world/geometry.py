@@ -59,15 +59,17 @@ class Batch:
     def n_triangles(self) -> int:
         return len(self.indices)
 
-    def lit_colours(self, sun_dir: np.ndarray, sun: float, sky: float, tint_sun: np.ndarray,
-                    tint_sky: np.ndarray) -> np.ndarray:
+    def lit_colours(
+        self, sun_dir: np.ndarray, sun: float, sky: float, tint_sun: np.ndarray, tint_sky: np.ndarray
+    ) -> np.ndarray:
         """(N, 3) float32 vertex colours: albedo * (sky light from the upper hemisphere + Lambert sun)."""
         s = np.asarray(sun_dir, dtype=np.float32)
         lam = np.clip(self.normals @ s, 0.0, None)[:, None]
         # a wall sees half the sky plus light bounced off the ground, a roof all of the sky
         hemi = (0.68 + 0.32 * self.normals[:, 2])[:, None]
         light = sky * hemi * tint_sky[None, :] * self.ao[:, None] + sun * lam * tint_sun[None, :] * (
-            0.35 + 0.65 * self.ao[:, None])
+            0.35 + 0.65 * self.ao[:, None]
+        )
         return np.clip(self.albedo * light, 0.0, 1.0).astype(np.float32)
 
 
@@ -91,7 +93,9 @@ class _Builder:
         self.nrm.append(np.broadcast_to(np.asarray(nrm, dtype=np.float32), (n, 3)))
         self.alb.append(np.broadcast_to(np.asarray(alb, dtype=np.float32), (n, 3)))
         self.uv.append(np.broadcast_to(np.asarray(WHITE_UV if uv is None else uv, dtype=np.float32), (n, 2)))
-        self.ao.append(np.ones(n, np.float32) if ao is None else np.broadcast_to(np.asarray(ao, np.float32), (n,)))
+        self.ao.append(
+            np.ones(n, np.float32) if ao is None else np.broadcast_to(np.asarray(ao, np.float32), (n,))
+        )
 
     def quad(self, a, b, c, d, nrm, alb, uv=None, ao=None) -> None:
         """Quad a-b-c-d counter-clockwise seen from outside, as two triangles."""
@@ -101,8 +105,14 @@ class _Builder:
         if not self.pos:
             z3, z2 = np.zeros((0, 3), np.float32), np.zeros((0, 2), np.float32)
             return Batch(z3, z3.copy(), z3.copy(), z2, np.zeros(0, np.float32), np.zeros((0, 3), np.uint32))
-        return Batch(np.concatenate(self.pos), np.concatenate(self.nrm), np.concatenate(self.alb),
-                     np.concatenate(self.uv), np.concatenate(self.ao), np.concatenate(self.idx))
+        return Batch(
+            np.concatenate(self.pos),
+            np.concatenate(self.nrm),
+            np.concatenate(self.alb),
+            np.concatenate(self.uv),
+            np.concatenate(self.ao),
+            np.concatenate(self.idx),
+        )
 
 
 @dataclass
@@ -123,12 +133,21 @@ class SceneGeometry:
         for b in self.batches.values():
             if b.n_triangles:
                 pos.append(b.positions)
-                col.append(b.lit_colours(sun_dir / np.linalg.norm(sun_dir), 0.75, 0.55,
-                                         np.ones(3, np.float32), np.ones(3, np.float32)))
+                col.append(
+                    b.lit_colours(
+                        sun_dir / np.linalg.norm(sun_dir),
+                        0.75,
+                        0.55,
+                        np.ones(3, np.float32),
+                        np.ones(3, np.float32),
+                    )
+                )
                 faces.append(b.indices + n)
                 n += len(b.positions)
         p = np.concatenate(pos)
-        rgba = np.concatenate([np.concatenate(col) * 255, np.full((len(p), 1), 255.0)], axis=1).astype(np.uint8)
+        rgba = np.concatenate([np.concatenate(col) * 255, np.full((len(p), 1), 255.0)], axis=1).astype(
+            np.uint8
+        )
         return trimesh.Trimesh(p, np.concatenate(faces), vertex_colors=rgba, process=False)
 
 
@@ -202,7 +221,13 @@ def _cylinder(batches: dict[str, _Builder], o, rng, n: int = 12) -> None:
     pl = batches["main"]
     for lo, hi, col in ((z0, zb, alb), (zb, z1, alb * 0.5)):
         pos = np.concatenate([np.c_[ring, np.full(n, lo)], np.c_[ring, np.full(n, hi)]])
-        pl.add(pos, np.concatenate([nr, nr]), col, ao=np.r_[np.full(n, 0.8 if lo == z0 else 1.0), np.ones(n)], idx=side)
+        pl.add(
+            pos,
+            np.concatenate([nr, nr]),
+            col,
+            ao=np.r_[np.full(n, 0.8 if lo == z0 else 1.0), np.ones(n)],
+            idx=side,
+        )
     cap = np.c_[ring, np.full(n, z1)]
     pl.add(cap, (0, 0, 1), top, idx=np.stack([np.zeros(n - 2, int), np.arange(1, n - 1), np.arange(2, n)], 1))
 
@@ -241,14 +266,23 @@ def _tree(batches: dict[str, _Builder], o, rng) -> None:
     tris, fn = _unit_crown()
     # Rotate and squash each crown a little so that no two trees look the same.
     yaw = rng.uniform(0, 2 * np.pi)
-    rz = np.array([[math.cos(yaw), -math.sin(yaw), 0], [math.sin(yaw), math.cos(yaw), 0], [0, 0, 1]], np.float32)
-    scale = np.array([s.crown_radius, s.crown_radius, b], np.float32) * (1 + 0.1 * rng.uniform(-1, 1, 3)).astype(np.float32)
+    rz = np.array(
+        [[math.cos(yaw), -math.sin(yaw), 0], [math.sin(yaw), math.cos(yaw), 0], [0, 0, 1]], np.float32
+    )
+    scale = np.array([s.crown_radius, s.crown_radius, b], np.float32) * (
+        1 + 0.1 * rng.uniform(-1, 1, 3)
+    ).astype(np.float32)
     pos = (tris @ rz.T) * scale + np.array([s.x, s.y, zc], np.float32)
     nrm = (fn @ rz.T) / scale
     nrm /= np.linalg.norm(nrm, axis=1, keepdims=True)
     base = np.asarray(s.colour, np.float32) / 255.0
-    face_alb = np.clip(base[None, :] * (1.0 + 0.22 * rng.uniform(-1, 1, (len(tris), 1))) *
-                       (1.0 + 0.08 * rng.uniform(-1, 1, (len(tris), 3))), 0, 1).astype(np.float32)
+    face_alb = np.clip(
+        base[None, :]
+        * (1.0 + 0.22 * rng.uniform(-1, 1, (len(tris), 1)))
+        * (1.0 + 0.08 * rng.uniform(-1, 1, (len(tris), 3))),
+        0,
+        1,
+    ).astype(np.float32)
     # Foliage shadows itself: darker underneath (AO from the face's height in the crown).
     ao = np.clip(0.5 + 0.5 * (tris[:, :, 2].mean(axis=1) * 0.5 + 0.5), 0.3, 1.0).astype(np.float32)
     pl.add(pos.reshape(-1, 3), np.repeat(nrm, 3, axis=0), np.repeat(face_alb, 3, axis=0), ao=np.repeat(ao, 3))
@@ -341,8 +375,15 @@ def _ground(batches: dict[str, _Builder], world, rng) -> np.ndarray:
     half = world.ground.size_m / 2
     x0, y0, x1, y1 = _ground_region(world)
     ground_map = _ground_map(world, (x0, y0, x1, y1), rng)
-    batches["ground"].quad((x0, y0, 0), (x1, y0, 0), (x1, y1, 0), (x0, y1, 0), (0, 0, 1), (1, 1, 1),
-                           uv=[(0, 0), (1, 0), (1, 1), (0, 1)])
+    batches["ground"].quad(
+        (x0, y0, 0),
+        (x1, y0, 0),
+        (x1, y1, 0),
+        (x0, y1, 0),
+        (0, 0, 1),
+        (1, 1, 1),
+        uv=[(0, 0), (1, 0), (1, 1), (0, 1)],
+    )
     far = far_ground_colour(world)
     pl = batches["main"]
     for a, b, c, d in (

@@ -35,7 +35,9 @@ Seed = Annotated[int, Field(ge=0, le=2**63 - 1)]  # numpy SeedSequence needs a n
 Rect = tuple[Coord, Coord, Coord, Coord]
 Name = Annotated[str, Field(min_length=1, max_length=80, pattern=r"^[A-Za-z0-9_.\-]+$")]
 Colour = tuple[
-    Annotated[int, Field(ge=0, le=255)], Annotated[int, Field(ge=0, le=255)], Annotated[int, Field(ge=0, le=255)]
+    Annotated[int, Field(ge=0, le=255)],
+    Annotated[int, Field(ge=0, le=255)],
+    Annotated[int, Field(ge=0, le=255)],
 ]
 FacadeStyle = Literal["office", "residential", "industrial", "plain"]
 
@@ -112,7 +114,9 @@ class TreeSpec(StrictModel):
     @model_validator(mode="after")
     def _trunk_below_top(self) -> TreeSpec:
         if self.trunk_height >= self.height:
-            raise ValueError(f"trunk_height ({self.trunk_height}) must be below the tree height ({self.height})")
+            raise ValueError(
+                f"trunk_height ({self.trunk_height}) must be below the tree height ({self.height})"
+            )
         if self.trunk_radius >= self.crown_radius:
             raise ValueError("trunk_radius must be smaller than crown_radius")
         return self
@@ -126,7 +130,9 @@ class TreeGroupSpec(StrictModel):
     count: Annotated[int, Field(ge=1, le=5000)]
     height_m: tuple[TreeHeight, TreeHeight] = (8.0, 16.0)  # uniform range
     crown_fraction: tuple[PosFloat, PosFloat] = (0.55, 0.75)  # crown depth / height
-    crown_radius_m: tuple[Annotated[float, Field(gt=0.0, le=100.0)], Annotated[float, Field(gt=0.0, le=100.0)]] = (2.5, 5.0)
+    crown_radius_m: tuple[
+        Annotated[float, Field(gt=0.0, le=100.0)], Annotated[float, Field(gt=0.0, le=100.0)]
+    ] = (2.5, 5.0)
     min_spacing_m: Annotated[float, Field(ge=0.0, le=1000.0)] = 4.0
     colour: Colour = (58, 84, 40)
 
@@ -178,7 +184,9 @@ class CityBlocksSpec(StrictModel):
     empty_fraction: Annotated[float, Field(ge=0.0, le=1.0)] = 0.1
     materials: list[Name] = ["brick", "concrete", "office_grey", "residential_light"]
     exclude: list[Rect] = []  # rectangles kept free of buildings
-    street_trees: Annotated[float, Field(ge=0.0, le=1.0)] = 0.0  # probability of a tree at each lot's street front
+    street_trees: Annotated[float, Field(ge=0.0, le=1.0)] = (
+        0.0  # probability of a tree at each lot's street front
+    )
 
     @model_validator(mode="after")
     def _ranges(self) -> CityBlocksSpec:

@@ -62,8 +62,13 @@ class Obstacle:
 class World:
     """Obstacles + ground of a scene. Build with `load_world(path)` or `World.from_spec(spec, source)`."""
 
-    def __init__(self, spec: WorldSpec, obstacles: list[Obstacle], materials: dict[str, MaterialSpec],
-                 source: str = "<memory>"):
+    def __init__(
+        self,
+        spec: WorldSpec,
+        obstacles: list[Obstacle],
+        materials: dict[str, MaterialSpec],
+        source: str = "<memory>",
+    ):
         self.spec = spec
         self.name = spec.name
         self.seed = spec.seed
@@ -76,7 +81,9 @@ class World:
 
     # ---- construction ---------------------------------------------------------------------------
     @classmethod
-    def from_spec(cls, spec: WorldSpec, source: str | Path = "<memory>", base_dir: Path | None = None) -> World:
+    def from_spec(
+        cls, spec: WorldSpec, source: str | Path = "<memory>", base_dir: Path | None = None
+    ) -> World:
         return _build(spec, str(source), base_dir or Path("."))
 
     # ---- queries --------------------------------------------------------------------------------
@@ -122,7 +129,9 @@ class World:
         return build_geometry(self).to_trimesh(np.asarray(sun_dir_enu, dtype=float))
 
     def __repr__(self) -> str:
-        return f"World({self.name!r}, {len(self.obstacles)} obstacles, max {self.max_obstacle_height_m:.1f} m)"
+        return (
+            f"World({self.name!r}, {len(self.obstacles)} obstacles, max {self.max_obstacle_height_m:.1f} m)"
+        )
 
 
 def footprint_polygon(o: Obstacle, n: int = 24) -> np.ndarray:
@@ -149,15 +158,21 @@ def load_world(path: str | Path) -> World:
 
 # ---- building ------------------------------------------------------------------------------------
 def _box_prim(s: BoxSpec) -> OrientedBox:
-    return OrientedBox(s.name, "box", s.x, s.y, s.w / 2, s.d / 2, math.radians(s.yaw_deg), s.z0, s.z0 + s.height)
+    return OrientedBox(
+        s.name, "box", s.x, s.y, s.w / 2, s.d / 2, math.radians(s.yaw_deg), s.z0, s.z0 + s.height
+    )
 
 
 def _tree_prim(s: TreeSpec) -> Compound:
     b = (s.height - s.trunk_height) / 2
-    return Compound(s.name, "tree", [
-        VerticalCylinder(s.name, "tree", s.x, s.y, s.trunk_radius, 0.0, s.trunk_height + b),
-        Ellipsoid(s.name, "tree", s.x, s.y, s.trunk_height + b, s.crown_radius, b),
-    ])
+    return Compound(
+        s.name,
+        "tree",
+        [
+            VerticalCylinder(s.name, "tree", s.x, s.y, s.trunk_radius, 0.0, s.trunk_height + b),
+            Ellipsoid(s.name, "tree", s.x, s.y, s.trunk_height + b, s.crown_radius, b),
+        ],
+    )
 
 
 def _load_mesh(s: MeshSpec, where: str, source: str, base_dir: Path):
@@ -167,7 +182,9 @@ def _load_mesh(s: MeshSpec, where: str, source: str, base_dir: Path):
     if not f.is_file():
         raise ConfigError(source, f"{where}.file", f"mesh file not found: {s.file}")
     if f.suffix.lower() not in MESH_SUFFIXES:
-        raise ConfigError(source, f"{where}.file", f"unsupported mesh format {f.suffix!r} (use {', '.join(MESH_SUFFIXES)})")
+        raise ConfigError(
+            source, f"{where}.file", f"unsupported mesh format {f.suffix!r} (use {', '.join(MESH_SUFFIXES)})"
+        )
     try:
         mesh = trimesh.load(f, force="mesh")
     except Exception as exc:  # trimesh raises many kinds; all mean "not a usable mesh"
@@ -182,7 +199,9 @@ def _load_mesh(s: MeshSpec, where: str, source: str, base_dir: Path):
     tf[:3, 3] = (s.x, s.y, s.z)
     mesh.apply_transform(tf)
     # Collision proxy: the yaw-aligned bounding box of the placed mesh.
-    local = (mesh.vertices[:, :2] - (s.x, s.y)) @ np.array([[math.cos(yaw), math.sin(yaw)], [-math.sin(yaw), math.cos(yaw)]])
+    local = (mesh.vertices[:, :2] - (s.x, s.y)) @ np.array(
+        [[math.cos(yaw), math.sin(yaw)], [-math.sin(yaw), math.cos(yaw)]]
+    )
     lo, hi = local.min(axis=0), local.max(axis=0)
     c = (lo + hi) / 2
     cx = s.x + c[0] * math.cos(yaw) + c[1] * math.sin(yaw)
@@ -202,13 +221,19 @@ def _build(spec: WorldSpec, source: str, base_dir: Path) -> World:
 
     def add(o: Obstacle, where: str) -> None:
         if o.name in seen:
-            raise ConfigError(source, f"{where}.name", f"duplicate obstacle name {o.name!r} (also {seen[o.name]})")
+            raise ConfigError(
+                source, f"{where}.name", f"duplicate obstacle name {o.name!r} (also {seen[o.name]})"
+            )
         seen[o.name] = where
         obstacles.append(o)
 
     def material(name: str, where: str) -> MaterialSpec:
         if name not in materials:
-            raise ConfigError(source, f"{where}.material", f"unknown material {name!r} (known: {', '.join(sorted(materials))})")
+            raise ConfigError(
+                source,
+                f"{where}.material",
+                f"unknown material {name!r} (known: {', '.join(sorted(materials))})",
+            )
         return materials[name]
 
     def add_box(s: BoxSpec, where: str) -> None:
@@ -246,6 +271,10 @@ def _build(spec: WorldSpec, source: str, base_dir: Path) -> World:
     for o in obstacles:
         x0, y0, x1, y1 = o.primitive.bbox_xy
         if x0 < -half or y0 < -half or x1 > half or y1 > half:
-            raise ConfigError(source, "ground.size_m", f"obstacle {o.name!r} lies outside the ground ({spec.ground.size_m} m square)")
+            raise ConfigError(
+                source,
+                "ground.size_m",
+                f"obstacle {o.name!r} lies outside the ground ({spec.ground.size_m} m square)",
+            )
     log.debug("world %s: %d obstacles from %s", spec.name, len(obstacles), source)
     return World(spec, obstacles, materials, source)

@@ -44,7 +44,9 @@ def test_short_soak_reports_memory_and_one_context():
     float(value)
 
 
-@pytest.mark.parametrize("args", [["--runs", "1"], ["--warmup", "-1"], ["--duration", "0"], ["--duration", "nan"]])
+@pytest.mark.parametrize(
+    "args", [["--runs", "1"], ["--warmup", "-1"], ["--duration", "0"], ["--duration", "nan"]]
+)
 def test_bad_soak_arguments_are_one_line(args):
     out = subprocess.run([sys.executable, "-m", "ssa_sim", "bench", "soak", *args], capture_output=True, text=True,
                          cwd=ROOT, timeout=60)  # fmt: skip

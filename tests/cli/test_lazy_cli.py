@@ -46,8 +46,10 @@ def test_every_commands_module_is_in_a_table():
 
 
 def _imports_after(args: list[str]) -> set[str]:
-    code = (f"import sys\nfrom ssa_sim.cli import main\ntry:\n    main({args!r})\nexcept SystemExit:\n    pass\n"
-            "print('\\n'.join(m for m in sys.modules if m.startswith('ssa_sim')))")
+    code = (
+        f"import sys\nfrom ssa_sim.cli import main\ntry:\n    main({args!r})\nexcept SystemExit:\n    pass\n"
+        "print('\\n'.join(m for m in sys.modules if m.startswith('ssa_sim')))"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=60)
     return set(out.stdout.split())
 
@@ -81,11 +83,20 @@ def test_help_under_one_second():
         assert name in out.stdout
 
 
-@pytest.mark.parametrize("args", [["bench", "--help"], ["-v", "run", "--help"], ["sweep", "--help"],
-                                  ["bench", "soak", "--help"], ["eval-seg", "--help"]])
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["bench", "--help"],
+        ["-v", "run", "--help"],
+        ["sweep", "--help"],
+        ["bench", "soak", "--help"],
+        ["eval-seg", "--help"],
+    ],
+)
 def test_subcommand_help_works(args):
-    out = subprocess.run([sys.executable, "-m", "ssa_sim", *args], capture_output=True, text=True,
-                         cwd=ROOT, timeout=60)
+    out = subprocess.run(
+        [sys.executable, "-m", "ssa_sim", *args], capture_output=True, text=True, cwd=ROOT, timeout=60
+    )
     assert out.returncode == 0, out.stderr
     assert out.stdout.startswith("usage: python -m ssa_sim")
     assert out.stderr == ""
@@ -99,7 +110,8 @@ def test_option_before_command_still_dispatches():
 
 
 def test_unknown_command_is_exit_2():
-    out = subprocess.run([sys.executable, "-m", "ssa_sim", "fly"], capture_output=True, text=True,
-                         cwd=ROOT, timeout=30)
+    out = subprocess.run(
+        [sys.executable, "-m", "ssa_sim", "fly"], capture_output=True, text=True, cwd=ROOT, timeout=30
+    )
     assert out.returncode == 2
     assert "invalid choice" in out.stderr

@@ -98,12 +98,14 @@ def _toy_sweep(tmp_path: Path, n: int) -> tuple[Path, Path]:
     log_dir.mkdir()
     (tmp_path / "base.yaml").write_text("name: toy\nduration_s: 5\n")
     sweep = tmp_path / "sweep.yaml"
-    sweep.write_text(textwrap.dedent(f"""\
+    sweep.write_text(
+        textwrap.dedent(f"""\
         name: sig
         base: base.yaml
         seeds: {{count: {n}}}
         set: {{sleep_s: 1.0, log_dir: "{log_dir}"}}
-    """))
+    """)
+    )
     return sweep, log_dir
 
 
@@ -117,11 +119,23 @@ def test_sweep_interrupted_then_resumed(sig, tmp_path):
     n = 8
     sweep, log_dir = _toy_sweep(tmp_path, n)
     out = tmp_path / "out"
-    common = [str(sweep), "--out", str(out), "--workers", "2", "--backend", TOY, "--no-progress", "--no-plots"]
+    common = [
+        str(sweep),
+        "--out",
+        str(out),
+        "--workers",
+        "2",
+        "--backend",
+        TOY,
+        "--no-progress",
+        "--no-plots",
+    ]
     proc = _start(["sweep", *common])
     runs = out / "runs"
     # Signalled with runs finished and runs in progress (their temporary folders exist).
-    _wait_for(lambda: runs.is_dir() and len(list(runs.glob("*/summary.json"))) >= 2 and _temporaries(runs), proc)
+    _wait_for(
+        lambda: runs.is_dir() and len(list(runs.glob("*/summary.json"))) >= 2 and _temporaries(runs), proc
+    )
     dt, _, err = _signal_and_wait(proc, sig)
     assert proc.returncode == STATUS[sig], err
     assert dt <= LIMIT_S, f"took {dt:.2f} s"

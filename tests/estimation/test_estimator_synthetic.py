@@ -14,8 +14,13 @@ from ssa_sim.sensors import InfraredConfig, SensorsConfig, SensorSuite
 HZ = 120
 
 
-def _fly(name: str, seed: int = 1, est_cfg: EstimatorConfig | None = None, known_start: bool = True,
-         sensors: SensorsConfig | None = None):
+def _fly(
+    name: str,
+    seed: int = 1,
+    est_cfg: EstimatorConfig | None = None,
+    known_start: bool = True,
+    sensors: SensorsConfig | None = None,
+):
     traj = scenario(name, HZ)
     suite = SensorSuite(sensors or SensorsConfig(), seed, HZ)
     est = Estimator(est_cfg or EstimatorConfig(), HZ)
@@ -26,7 +31,9 @@ def _fly(name: str, seed: int = 1, est_cfg: EstimatorConfig | None = None, known
 
 def _att_err_deg(traj, out, skip_s=5.0):
     n = int(skip_s * HZ)
-    e = np.array([(o.roll_rad - s.roll_rad, o.pitch_rad - s.pitch_rad) for s, o in zip(traj, out, strict=True)])
+    e = np.array(
+        [(o.roll_rad - s.roll_rad, o.pitch_rad - s.pitch_rad) for s, o in zip(traj, out, strict=True)]
+    )
     return np.degrees(e[n:])
 
 
@@ -38,7 +45,7 @@ def test_pitch_roll_rms_within_2_deg(name, filter_kind):
     rms = np.sqrt((err**2).mean(axis=0))
     assert np.all(rms <= 2.0), rms
     # the reported uncertainty is of the right order (not wildly over/under-confident)
-    std = np.degrees(np.mean([o.attitude_std_rad[:2] for o in out[HZ * 5:]], axis=0))
+    std = np.degrees(np.mean([o.attitude_std_rad[:2] for o in out[HZ * 5 :]], axis=0))
     assert np.all(std < 3.0) and np.all(std > 0.05)
 
 
@@ -46,9 +53,14 @@ def test_converges_from_unknown_start():
     traj, out = _fly("banked_turn", seed=3, known_start=False)
     err = _att_err_deg(traj, out, skip_s=10.0)
     assert np.sqrt((err**2).mean()) <= 2.0
-    yaw_err = [abs((o.yaw_rad - s.yaw_rad + math.pi) % (2 * math.pi) - math.pi) for s, o in zip(traj, out, strict=True)]
-    assert np.degrees(np.mean(yaw_err[HZ * 10:])) < 5.0
-    pos_err = np.array([o.position_enu_m - s.position_enu_m for s, o in zip(traj, out, strict=True)])[HZ * 10:]
+    yaw_err = [
+        abs((o.yaw_rad - s.yaw_rad + math.pi) % (2 * math.pi) - math.pi)
+        for s, o in zip(traj, out, strict=True)
+    ]
+    assert np.degrees(np.mean(yaw_err[HZ * 10 :])) < 5.0
+    pos_err = np.array([o.position_enu_m - s.position_enu_m for s, o in zip(traj, out, strict=True)])[
+        HZ * 10 :
+    ]
     assert np.all(np.sqrt((pos_err**2).mean(axis=0)) < [3.0, 3.0, 5.0])
 
 
@@ -56,9 +68,12 @@ def test_gps_latency_is_compensated():
     # flying north at 12 m/s, 0.2 s of latency is 2.4 m; compensated, the along-track error has no lag
     traj, out = _fly("level", seed=2)
     _, out_nolat = _fly("level", seed=2, est_cfg=EstimatorConfig(gps_latency_s=0.0))
-    along = np.array([o.position_enu_m[1] - s.position_enu_m[1] for s, o in zip(traj, out, strict=True)])[HZ * 10:]
-    along_nolat = np.array([o.position_enu_m[1] - s.position_enu_m[1] for s, o in zip(traj, out_nolat, strict=True)])[
-        HZ * 10:]
+    along = np.array([o.position_enu_m[1] - s.position_enu_m[1] for s, o in zip(traj, out, strict=True)])[
+        HZ * 10 :
+    ]
+    along_nolat = np.array(
+        [o.position_enu_m[1] - s.position_enu_m[1] for s, o in zip(traj, out_nolat, strict=True)]
+    )[HZ * 10 :]
     # the GPS bias of this seed is common to both; the ignored latency adds about -2.4 m on top
     assert along_nolat.mean() - along.mean() == pytest.approx(-2.4, abs=0.6)
 
@@ -78,8 +93,10 @@ def test_gyro_bias_is_estimated():
 def test_deterministic_and_output_shapes():
     _, a = _fly("level", seed=9)
     _, b = _fly("level", seed=9)
-    assert all(x.roll_rad == y.roll_rad and np.array_equal(x.position_enu_m, y.position_enu_m)
-               for x, y in zip(a, b, strict=True))
+    assert all(
+        x.roll_rad == y.roll_rad and np.array_equal(x.position_enu_m, y.position_enu_m)
+        for x, y in zip(a, b, strict=True)
+    )
     o = a[-1]
     assert isinstance(o, EstimatedState)
     for v in (o.position_enu_m, o.velocity_enu_mps, o.body_rates_radps, o.attitude_std_rad, o.position_std_m):

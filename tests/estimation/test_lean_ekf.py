@@ -44,8 +44,14 @@ def estimates_digest(kind: str, name: str, seconds: float | None = None) -> str:
     for k, s in enumerate(traj):
         o = est.step(suite.step(k, s))
         h.update(np.array([o.time_s, o.roll_rad, o.pitch_rad, o.yaw_rad], np.float64).tobytes())
-        for a in (o.position_enu_m, o.velocity_enu_mps, o.body_rates_radps, o.attitude_std_rad,
-                  o.position_std_m, o.velocity_std_mps):
+        for a in (
+            o.position_enu_m,
+            o.velocity_enu_mps,
+            o.body_rates_radps,
+            o.attitude_std_rad,
+            o.position_std_m,
+            o.velocity_std_mps,
+        ):
             h.update(np.ascontiguousarray(a, np.float64).tobytes())
     return h.hexdigest()
 
@@ -83,8 +89,15 @@ def test_update_and_predict_match_filterpy_with_scalar_r_and_residual():
     h = np.array([[1.0, 0, 0.5, 0], [0, 1.0, 0, -0.2]])
     for f in (lean, ref):
         f.predict()
-        f.update(np.array([0.3, 1.2]), lambda x: h, lambda x: h @ x, R=0.04,
-                 residual=lambda z, hz: np.array([np.arctan2(np.sin(z[0] - hz[0]), np.cos(z[0] - hz[0])), z[1] - hz[1]]))
+        f.update(
+            np.array([0.3, 1.2]),
+            lambda x: h,
+            lambda x: h @ x,
+            R=0.04,
+            residual=lambda z, hz: np.array(
+                [np.arctan2(np.sin(z[0] - hz[0]), np.cos(z[0] - hz[0])), z[1] - hz[1]]
+            ),
+        )
         f.update(None, lambda x: h, lambda x: h @ x)  # no measurement: nothing changes
     for attr in ("x", "P", "S", "SI", "K", "y"):
         assert np.array_equal(getattr(lean, attr), getattr(ref, attr)), attr

@@ -24,4 +24,6 @@ def pytest_terminal_summary(terminalreporter):
     total = sum(c["ok"] + c["rejected"] for c in COUNTS.values())
     terminalreporter.write_sep("-", f"fuzz: {total} generated inputs")
     for name, c in sorted(COUNTS.items()):
-        terminalreporter.write_line(f"  {name:28s} {c['ok'] + c['rejected']:6d}  (loaded {c['ok']}, rejected {c['rejected']})")
+        terminalreporter.write_line(
+            f"  {name:28s} {c['ok'] + c['rejected']:6d}  (loaded {c['ok']}, rejected {c['rejected']})"
+        )

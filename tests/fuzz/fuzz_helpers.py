@@ -35,8 +35,27 @@ def examples(n: int) -> int:
 # ---- values -------------------------------------------------------------------------------------------
 # Numbers at and beyond physical edges: signs, zero, tiny, huge, non-finite, integer overflow, bools
 # (YAML's `yes`), numeric strings.
-EDGE_NUMBERS = [0, -1, 1, 0.0, -0.0, 1e-300, -1e-9, 0.5, 7, 1e6, -1e6, 1e308, -1e308, 2**63, -(2**63), 10**30,
-                math.inf, -math.inf, math.nan]
+EDGE_NUMBERS = [
+    0,
+    -1,
+    1,
+    0.0,
+    -0.0,
+    1e-300,
+    -1e-9,
+    0.5,
+    7,
+    1e6,
+    -1e6,
+    1e308,
+    -1e308,
+    2**63,
+    -(2**63),
+    10**30,
+    math.inf,
+    -math.inf,
+    math.nan,
+]
 
 
 def wild_values(depth: int = 1) -> st.SearchStrategy:
@@ -47,8 +66,26 @@ def wild_values(depth: int = 1) -> st.SearchStrategy:
         st.integers(min_value=-(10**12), max_value=10**12),
         st.floats(allow_nan=True, allow_infinity=True),
         st.text(max_size=12),
-        st.sampled_from(["", "10", "1e3", "nan", "yes", "..", "/", "../../etc/passwd", "bf_tree", "helicopter",
-                         "fixed_wing", "with_state", "clear", "simple_path", "\x00", "a" * 300]),
+        st.sampled_from(
+            [
+                "",
+                "10",
+                "1e3",
+                "nan",
+                "yes",
+                "..",
+                "/",
+                "../../etc/passwd",
+                "bf_tree",
+                "helicopter",
+                "fixed_wing",
+                "with_state",
+                "clear",
+                "simple_path",
+                "\x00",
+                "a" * 300,
+            ]
+        ),
     )
     if depth <= 0:
         return leaves
@@ -104,7 +141,9 @@ def mutated(draw, base: dict, max_mutations: int = 3) -> Any:
         parent = _get(doc, path[:-1])
         key = path[-1]
         node = parent[key]
-        op = draw(st.sampled_from(["set", "set", "scale", "scale", "nudge", "nudge", "delete", "unknown", "dup"]))
+        op = draw(
+            st.sampled_from(["set", "set", "scale", "scale", "nudge", "nudge", "delete", "unknown", "dup"])
+        )
         number = isinstance(node, (int, float)) and not isinstance(node, bool)
         if op == "scale" and number:
             parent[key] = draw(scaled_number(node))
@@ -134,8 +173,24 @@ def dump_json(doc: Any) -> str:
 def raw_texts() -> st.SearchStrategy:
     """Broken files: YAML/JSON syntax errors, binary, non-UTF-8, empty, deep nesting."""
     return st.one_of(
-        st.sampled_from(["", "\n", "{", "[1, 2", "a: b: c", "- a\nb: 1", "key: [unclosed", "\t- tab", "!!python/object:os.system x",
-                         "&a [*a]", "a: &x 1\nb: *y", "{" * 200, "? complex\n: key", "%YAML 9.9\n---\na: 1"]),
+        st.sampled_from(
+            [
+                "",
+                "\n",
+                "{",
+                "[1, 2",
+                "a: b: c",
+                "- a\nb: 1",
+                "key: [unclosed",
+                "\t- tab",
+                "!!python/object:os.system x",
+                "&a [*a]",
+                "a: &x 1\nb: *y",
+                "{" * 200,
+                "? complex\n: key",
+                "%YAML 9.9\n---\na: 1",
+            ]
+        ),
         st.text(max_size=60),
         st.binary(max_size=60).map(lambda b: b.decode("latin-1")),
     )
@@ -146,8 +201,15 @@ def listing(folder: Path) -> set[str]:
     return {str(p.relative_to(folder)) for p in folder.rglob("*")}
 
 
-def check_boundary(boundary: str, fn: Callable[[], Any], source: str | Path, *, workdir: Path,
-                   need_field: bool = True, sources: tuple[str, ...] = ()) -> str:
+def check_boundary(
+    boundary: str,
+    fn: Callable[[], Any],
+    source: str | Path,
+    *,
+    workdir: Path,
+    need_field: bool = True,
+    sources: tuple[str, ...] = (),
+) -> str:
     """Run `fn` (a loader on a generated input in `workdir`); 'ok' if it returns, 'rejected' if it raises
     an InputError whose one line names `source` (or one of `sources`) and, with `need_field`, a field
     (whole-file problems, e.g. bad YAML syntax, name a line instead). Any other exception propagates to
@@ -160,10 +222,20 @@ def check_boundary(boundary: str, fn: Callable[[], Any], source: str | Path, *, 
         line = exc.one_line()
         assert "\n" not in line, f"not one line: {line!r}"
         allowed = (str(source), *sources)
-        assert exc.source is not None and any(exc.source.startswith(s) for s in allowed), \
+        assert exc.source is not None and any(exc.source.startswith(s) for s in allowed), (
             f"error does not name the file {source}: {line!r}"
-        whole_file = exc.message.startswith(("invalid YAML", "not a UTF-8", "expected a mapping", "file not found",
-                                             "invalid JSON", "not valid JSON", "cannot read"))
+        )
+        whole_file = exc.message.startswith(
+            (
+                "invalid YAML",
+                "not a UTF-8",
+                "expected a mapping",
+                "file not found",
+                "invalid JSON",
+                "not valid JSON",
+                "cannot read",
+            )
+        )
         if need_field and not whole_file:
             assert exc.field, f"error names no field: {line!r}"
         outcome = "rejected"

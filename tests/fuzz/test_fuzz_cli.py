@@ -24,12 +24,20 @@ def _cli(d: Path, *args: str) -> subprocess.CompletedProcess:
                           text=True, timeout=300)  # fmt: skip
 
 
-def _expect(boundary: str, res: subprocess.CompletedProcess, f: Path, d: Path, before: set[str],
-            also: tuple[str, ...] = ()) -> None:
+def _expect(
+    boundary: str,
+    res: subprocess.CompletedProcess,
+    f: Path,
+    d: Path,
+    before: set[str],
+    also: tuple[str, ...] = (),
+) -> None:
     assert "Traceback" not in res.stderr, res.stderr
     if res.returncode == 2:
         lines = res.stderr.splitlines()
-        assert len(lines) == 1 and lines[0].startswith(tuple(f"error: {s}" for s in (str(f), *also))), res.stderr
+        assert len(lines) == 1 and lines[0].startswith(tuple(f"error: {s}" for s in (str(f), *also))), (
+            res.stderr
+        )
         assert listing(d) == before, f"files written: {sorted(listing(d) ^ before)}"
         outcome = "rejected"
     else:
@@ -55,7 +63,10 @@ def test_run_command(tmp_path_factory, doc):
 
 
 @settings(max_examples=examples(10))
-@given(doc=mutated(BASE_SWEEP), seeds=st.sampled_from([None, "0,1", "-1", "0,0", "x", "", "99999999999999999999"]))
+@given(
+    doc=mutated(BASE_SWEEP),
+    seeds=st.sampled_from([None, "0,1", "-1", "0,0", "x", "", "99999999999999999999"]),
+)
 def test_sweep_dry_run(tmp_path_factory, doc, seeds):
     d = tmp_path_factory.mktemp("c")
     f = d / "sweep.yaml"

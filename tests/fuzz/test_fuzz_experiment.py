@@ -24,9 +24,16 @@ INLINE = {
     "seed": 4,
     "cruise_speed_mps": 8.0,
     "duration_s": 30,
-    "mission": {"waypoints": [{"x_m": 0, "y_m": 0, "height_m": 10, "label": "A"},
-                              {"x_m": 200, "y_m": 10, "leg_height_m": 12}],
-                "reach_radius_m": 10, "settle": True, "settle_tolerance_m": 1, "settle_timeout_s": 60},
+    "mission": {
+        "waypoints": [
+            {"x_m": 0, "y_m": 0, "height_m": 10, "label": "A"},
+            {"x_m": 200, "y_m": 10, "leg_height_m": 12},
+        ],
+        "reach_radius_m": 10,
+        "settle": True,
+        "settle_tolerance_m": 1,
+        "settle_timeout_s": 60,
+    },
     "rates": {"camera_hz": 30, "physics_hz": 120},
     "camera": {"width": 160, "height": 120, "hfov_deg": 90, "tilt_deg": 0},
     "ssa": {"tau_b_px": 20, "filter_tau_s": 0.5},
@@ -68,25 +75,91 @@ def test_broken_experiment_file(tmp_path_factory, text):
 
 
 # --set KEY=VALUE: keys from the experiment's real dotted paths (and near misses), values as typed.
-SET_KEYS = ["seed", "duration_s", "cruise_speed_mps", "condition", "sky", "segmenter", "vehicle",
-            "mission", "mission.reach_radius_m", "mission.waypoints", "mission.all_heights_m", "rates.camera_hz",
-            "rates.physics_hz", "camera.hfov_deg", "camera.width", "ssa.tau_b_px", "ssa.tau_all_px",
-            "ssa.filter_tau_s", "ssa.n_bins", "ssa.clearance_m", "sensors.gps.noise_std_horizontal_m",
-            "sensors.imu.gyro_noise_std_rad_s", "sensors.gps.rate_hz", "estimator.kind", "start.speed_mps",
-            "start.position_enu_m", "vehicle.params.climb_max_mps", "crash.respawn_margin_m",
-            "output.trajectory_hz", "avoidance_after_s", "name", "world", "ssa", "ssa.tau_b_px.x", "nope",
-            "ssa.nope", "", ".", "seed.", "..x", "sensors.gps.bias_std_vertical_m"]
+SET_KEYS = [
+    "seed",
+    "duration_s",
+    "cruise_speed_mps",
+    "condition",
+    "sky",
+    "segmenter",
+    "vehicle",
+    "mission",
+    "mission.reach_radius_m",
+    "mission.waypoints",
+    "mission.all_heights_m",
+    "rates.camera_hz",
+    "rates.physics_hz",
+    "camera.hfov_deg",
+    "camera.width",
+    "ssa.tau_b_px",
+    "ssa.tau_all_px",
+    "ssa.filter_tau_s",
+    "ssa.n_bins",
+    "ssa.clearance_m",
+    "sensors.gps.noise_std_horizontal_m",
+    "sensors.imu.gyro_noise_std_rad_s",
+    "sensors.gps.rate_hz",
+    "estimator.kind",
+    "start.speed_mps",
+    "start.position_enu_m",
+    "vehicle.params.climb_max_mps",
+    "crash.respawn_margin_m",
+    "output.trajectory_hz",
+    "avoidance_after_s",
+    "name",
+    "world",
+    "ssa",
+    "ssa.tau_b_px.x",
+    "nope",
+    "ssa.nope",
+    "",
+    ".",
+    "seed.",
+    "..x",
+    "sensors.gps.bias_std_vertical_m",
+]
 SET_VALUES = st.one_of(
-    st.sampled_from(["-1", "0", "7", "1e308", "-1e308", ".inf", ".nan", "null", "[]", "{}", "[1, 2", "yes",
-                     "bf_tree", "no_state", "2**70", "99999999999999999999999", "'10'", "0x10", "1_000",
-                     "{a: 1}", "worlds/park.yaml", "/nonexistent.yaml", "simple", "complex", "c", ": :"]),
-    wild_values(0).map(lambda v: yaml.safe_dump(v, default_flow_style=True).strip().removesuffix("...").strip()),
+    st.sampled_from(
+        [
+            "-1",
+            "0",
+            "7",
+            "1e308",
+            "-1e308",
+            ".inf",
+            ".nan",
+            "null",
+            "[]",
+            "{}",
+            "[1, 2",
+            "yes",
+            "bf_tree",
+            "no_state",
+            "2**70",
+            "99999999999999999999999",
+            "'10'",
+            "0x10",
+            "1_000",
+            "{a: 1}",
+            "worlds/park.yaml",
+            "/nonexistent.yaml",
+            "simple",
+            "complex",
+            "c",
+            ": :",
+        ]
+    ),
+    wild_values(0).map(
+        lambda v: yaml.safe_dump(v, default_flow_style=True).strip().removesuffix("...").strip()
+    ),
 )
 
 
 @settings(max_examples=examples(300))
-@given(pairs=st.lists(st.tuples(st.sampled_from(SET_KEYS), SET_VALUES), min_size=1, max_size=3),
-       sep=st.sampled_from(["=", "=", "=", " = ", ":", ""]))
+@given(
+    pairs=st.lists(st.tuples(st.sampled_from(SET_KEYS), SET_VALUES), min_size=1, max_size=3),
+    sep=st.sampled_from(["=", "=", "=", " = ", ":", ""]),
+)
 def test_set_overrides(tmp_path_factory, pairs, sep):
     d = tmp_path_factory.mktemp("e")
     f = d / "exp.yaml"
@@ -185,8 +258,9 @@ def test_issue16_named_inputs(tmp_path, override):
         run_experiment(cfg, tmp_path / "out", progress=False)
     key = override.split("=")[0]
     assert info.value.source == str(f), info.value.one_line()
-    assert info.value.field == key or (key.startswith("rates.") and info.value.field.startswith("rates.")), \
+    assert info.value.field == key or (key.startswith("rates.") and info.value.field.startswith("rates.")), (
         info.value.one_line()
+    )
     assert not (tmp_path / "out").exists() and [p.name for p in tmp_path.iterdir()] == ["exp.yaml"]
 
 

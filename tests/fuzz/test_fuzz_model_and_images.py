@@ -80,7 +80,9 @@ def image_file(draw) -> bytes:
 
 @st.composite
 def mask_file(draw, shape: tuple[int, int]) -> bytes:
-    kind = draw(st.sampled_from(["good", "good", "values", "rgb_grey", "rgb_colour", "size", "16bit", "bytes"]))
+    kind = draw(
+        st.sampled_from(["good", "good", "values", "rgb_grey", "rgb_colour", "size", "16bit", "bytes"])
+    )
     h, w = shape
     if kind == "good":
         return _png(np.where(np.arange(h * w).reshape(h, w) % 3 == 0, 255, 0).astype(np.uint8))
@@ -108,7 +110,11 @@ def mask_folder(draw) -> list[tuple[str, bytes | None, bytes | None, str]]:
         img = draw(image_file())
         arr = cv2.imdecode(np.frombuffer(img, np.uint8), cv2.IMREAD_COLOR) if img else None
         shape = arr.shape[:2] if arr is not None else (draw(st.integers(1, 20)), draw(st.integers(1, 20)))
-        mask = draw(st.one_of(st.none(), mask_file(shape))) if draw(st.integers(0, 5)) == 0 else draw(mask_file(shape))
+        mask = (
+            draw(st.one_of(st.none(), mask_file(shape)))
+            if draw(st.integers(0, 5)) == 0
+            else draw(mask_file(shape))
+        )
         out.append((f"img{i}", img, mask, draw(st.sampled_from([".png", ".jpg", ".JPEG", ".txt"]))))
     return out
 
@@ -119,8 +125,11 @@ def _eval_seg_inputs(folder: Path, size) -> None:
 
 
 @settings(max_examples=examples(200))
-@given(files=mask_folder(), layout=st.sampled_from(["ok", "ok", "ok", "no_masks", "no_images", "file"]),
-       size=st.sampled_from([None, 120, 3, 7]))
+@given(
+    files=mask_folder(),
+    layout=st.sampled_from(["ok", "ok", "ok", "no_masks", "no_images", "file"]),
+    size=st.sampled_from([None, 120, 3, 7]),
+)
 def test_mask_folder(tmp_path_factory, files, layout, size):
     d = tmp_path_factory.mktemp("m")
     data = d / "data"

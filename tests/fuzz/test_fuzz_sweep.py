@@ -19,8 +19,10 @@ BASE_SWEEP = {
     "base": SMOKE_BASE,
     "seeds": {"start": 0, "count": 2},
     "set": {"duration_s": 5, "ssa.tau_b_px": 25},
-    "grid": {"condition": {"with_state": {"condition": "with_state"}, "no_state": {"condition": "no_state"}},
-             "ssa.filter_tau_s": [0.3, 1.0]},
+    "grid": {
+        "condition": {"with_state": {"condition": "with_state"}, "no_state": {"condition": "no_state"}},
+        "ssa.filter_tau_s": [0.3, 1.0],
+    },
     "exclude": [{"condition": "no_state", "ssa.filter_tau_s": 1.0}],
     "retries": 1,
 }
@@ -28,9 +30,14 @@ BASE_CELLS = {
     "name": "fuzz_cells",
     "base": SMOKE_BASE,
     "seeds": [0, 1],
-    "cells": [{"levels": {"vehicle": "helicopter", "condition": "with_state"}, "set": {"condition": "with_state"}},
-              {"levels": {"vehicle": "helicopter", "condition": "no_state"}, "base": SMOKE_BASE,
-               "set": {"condition": "no_state"}}],
+    "cells": [
+        {"levels": {"vehicle": "helicopter", "condition": "with_state"}, "set": {"condition": "with_state"}},
+        {
+            "levels": {"vehicle": "helicopter", "condition": "no_state"},
+            "base": SMOKE_BASE,
+            "set": {"condition": "no_state"},
+        },
+    ],
 }
 EXPERIMENTS = (str(ROOT / "experiments"),)
 
@@ -38,7 +45,9 @@ EXPERIMENTS = (str(ROOT / "experiments"),)
 def _check(d: Path, text: str) -> str:
     f = d / "sweep.yaml"
     f.write_text(text, encoding="utf-8", errors="surrogatepass")
-    return check_boundary("sweep", lambda: expand(load_sweep(f), f, SIM_BACKEND), f, workdir=d, sources=EXPERIMENTS)
+    return check_boundary(
+        "sweep", lambda: expand(load_sweep(f), f, SIM_BACKEND), f, workdir=d, sources=EXPERIMENTS
+    )
 
 
 def test_bases_expand(tmp_path):

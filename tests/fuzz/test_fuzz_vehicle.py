@@ -13,7 +13,10 @@ from hypothesis import strategies as st
 
 from ssa_sim.vehicles.params import load_vehicle_params
 
-FILES = {"helicopter": ROOT / "aircraft" / "helicopter.yaml", "fixed_wing": ROOT / "aircraft" / "easystar" / "params.yaml"}
+FILES = {
+    "helicopter": ROOT / "aircraft" / "helicopter.yaml",
+    "fixed_wing": ROOT / "aircraft" / "easystar" / "params.yaml",
+}
 BASES = {k: yaml.safe_load(p.read_text()) for k, p in FILES.items()}
 
 

@@ -22,10 +22,16 @@ def scene(seed: int = 0, sky_rows: int = 50) -> np.ndarray:
     return img
 
 
-def run(cfg: CameraEffectsConfig, frames: list[np.ndarray], seed: int = 1, rates=(0.0, 0.0, 0.0)) -> list[np.ndarray]:
+def run(
+    cfg: CameraEffectsConfig, frames: list[np.ndarray], seed: int = 1, rates=(0.0, 0.0, 0.0)
+) -> list[np.ndarray]:
     fx = CameraEffects(cfg, seed)
-    return [fx.apply(f.copy(), dt_s=DT, body_rates_radps=rates, velocity_body_mps=(15.0, 0.0, 0.0),
-                     depth_m=None).copy() for f in frames]
+    return [
+        fx.apply(
+            f.copy(), dt_s=DT, body_rates_radps=rates, velocity_body_mps=(15.0, 0.0, 0.0), depth_m=None
+        ).copy()
+        for f in frames
+    ]
 
 
 def only(**kw) -> CameraEffectsConfig:
@@ -49,8 +55,13 @@ def test_ideal_is_identity_and_draws_nothing(monkeypatch):
     fx = CameraEffects(CameraEffectsConfig(), seed=3)
     img = scene()
     ref = img.copy()
-    out = fx.apply(img, dt_s=DT, body_rates_radps=(1.0, 1.0, 1.0), velocity_body_mps=(20.0, 1.0, 1.0),
-                   depth_m=np.full((120, 160), 50.0, np.float32))
+    out = fx.apply(
+        img,
+        dt_s=DT,
+        body_rates_radps=(1.0, 1.0, 1.0),
+        velocity_body_mps=(20.0, 1.0, 1.0),
+        depth_m=np.full((120, 160), 50.0, np.float32),
+    )
     assert out is img and np.array_equal(out, ref)
     mask = np.zeros((120, 160), bool)
     assert fx.warp_mask(mask) is mask
@@ -72,8 +83,17 @@ def test_same_seed_same_frames_bit_for_bit(preset):
     assert all(np.array_equal(x, y) for x, y in zip(first, again, strict=True))
 
 
-@pytest.mark.parametrize("field,value", [("exposure_time_s", -0.001), ("jpeg_quality", 101), ("jpeg_quality", 0),
-                                         ("vignetting", 1.0), ("saturation", -0.1), ("preset", "gopro")])
+@pytest.mark.parametrize(
+    "field,value",
+    [
+        ("exposure_time_s", -0.001),
+        ("jpeg_quality", 101),
+        ("jpeg_quality", 0),
+        ("vignetting", 1.0),
+        ("saturation", -0.1),
+        ("preset", "gopro"),
+    ],
+)
 def test_out_of_range_rejected(field, value):
     with pytest.raises(ValidationError):
         CameraEffectsConfig(**{field: value})
@@ -134,9 +154,11 @@ def test_motion_blur_follows_yaw_rate():
     still = run(cfg, [img], rates=(0.0, 0.0, 0.0))[0]
     yawing = run(cfg, [img], rates=(0.0, 0.0, 3.0))[0]  # 3 rad/s x 20 ms x 80 px = 4.8 px of smear
     pitching = run(cfg, [img], rates=(0.0, 3.0, 0.0))[0]
+
     def edge_width(f):
         row = f[60, :, 0].astype(int)
         return int(((row > 10) & (row < 245)).sum())
+
     assert edge_width(still) == 0
     assert edge_width(yawing) >= 3
     assert edge_width(pitching) == 0  # pitch smears vertically, along the edge
@@ -168,7 +190,9 @@ def test_distortion_moves_image_and_mask_together():
     warped = fx.warp_mask(mask)
     assert not np.array_equal(warped, mask)  # the straight horizon bends
     assert ((out[..., 0] > 127) == warped).mean() > 0.995
-    assert np.array_equal(warped[[0, 0, -1, -1], [0, -1, 0, -1]], mask[[0, 0, -1, -1], [0, -1, 0, -1]])  # corners stay
+    assert np.array_equal(
+        warped[[0, 0, -1, -1], [0, -1, 0, -1]], mask[[0, 0, -1, -1], [0, -1, 0, -1]]
+    )  # corners stay
 
 
 def test_analog_link_faults_happen():

@@ -41,8 +41,14 @@ def random_poses(world: World, n: int, seed: int) -> list[tuple[list[float], flo
     for _ in range(n):
         x, y = rng.uniform(lo, hi)
         z = float(rng.choice([rng.uniform(0.5, 15.0), rng.uniform(15.0, 150.0)]))
-        poses.append(([float(x), float(y), z], math.radians(rng.uniform(-50, 50)),
-                      math.radians(rng.uniform(-40, 30)), math.radians(rng.uniform(0, 360))))
+        poses.append(
+            (
+                [float(x), float(y), z],
+                math.radians(rng.uniform(-50, 50)),
+                math.radians(rng.uniform(-40, 30)),
+                math.radians(rng.uniform(0, 360)),
+            )
+        )
     c = (lo + hi) / 2
     poses += [
         ([float(c[0]), float(c[1]), 0.2], 0.0, 0.0, 0.3),  # at the ground
@@ -67,10 +73,14 @@ def assert_same_frames(r: Renderer, poses) -> int:
         r.backend = "pyrender"
         b = r.render(p, roll, pitch, yaw)
         where = f"pose {i} {p} roll {roll:.3f} pitch {pitch:.3f} yaw {yaw:.3f}"
-        assert np.array_equal(a.sky_mask, b.sky_mask), f"{where}: masks differ in {(a.sky_mask != b.sky_mask).sum()} px"
+        assert np.array_equal(a.sky_mask, b.sky_mask), (
+            f"{where}: masks differ in {(a.sky_mask != b.sky_mask).sum()} px"
+        )
         if not np.array_equal(a.rgb, b.rgb):
             d = np.abs(a.rgb.astype(int) - b.rgb.astype(int))
-            raise AssertionError(f"{where}: images differ in {(d.max(axis=2) > 0).sum()} px, by up to {d.max()}")
+            raise AssertionError(
+                f"{where}: images differ in {(d.max(axis=2) > 0).sum()} px, by up to {d.max()}"
+            )
         assert np.array_equal(a.depth_m, b.depth_m), f"{where}: depth differs"
         geometry_px += int((~a.sky_mask).sum())
     r.backend = "lean"
@@ -99,8 +109,10 @@ def test_lean_equals_pyrender_along_the_benchmark_path(worlds):
 
 def test_other_cameras_equal(worlds):
     world = worlds["city_blocks.yaml"]
-    for cam in (CameraModel(width=96, height=72, hfov_rad=math.radians(60), tilt_rad=math.radians(12)),
-                CameraModel(width=320, height=240, near_m=0.5, far_m=3000.0)):
+    for cam in (
+        CameraModel(width=96, height=72, hfov_rad=math.radians(60), tilt_rad=math.radians(12)),
+        CameraModel(width=320, height=240, near_m=0.5, far_m=3000.0),
+    ):
         r = Renderer(world, cam, "clear", seed=0)
         frame = r.render([0.0, 0.0, 30.0], 0.0, 0.0, 0.0)
         assert frame.rgb.shape == (cam.height, cam.width, 3)
@@ -113,14 +125,24 @@ def test_two_sided_meshes_equal(tmp_path):
     import trimesh
 
     trimesh.creation.box(extents=(20, 20, 30)).export(tmp_path / "block.stl")
-    spec = WorldSpec.model_validate({
-        "name": "meshes", "boxes": [{"name": "b", "x": 40, "y": 80, "w": 20, "d": 30, "height": 25}],
-        "meshes": [{"name": "m", "file": "block.stl", "x": 0, "y": 60, "z": 15}]})
+    spec = WorldSpec.model_validate(
+        {
+            "name": "meshes",
+            "boxes": [{"name": "b", "x": 40, "y": 80, "w": 20, "d": 30, "height": 25}],
+            "meshes": [{"name": "m", "file": "block.stl", "x": 0, "y": 60, "z": 15}],
+        }
+    )
     world = World.from_spec(spec, tmp_path / "w.yaml", base_dir=tmp_path)
     r = Renderer(world, CameraModel(), "low_sun", seed=0)
     assert len(r._prims) == 3
-    px = assert_same_frames(r, [([0.0, 0.0, 15.0], 0.0, 0.0, 0.0), ([0.0, 60.0, 15.0], 0.0, 0.0, 0.0),
-                                ([30.0, 20.0, 40.0], 0.3, -0.4, 5.8)])
+    px = assert_same_frames(
+        r,
+        [
+            ([0.0, 0.0, 15.0], 0.0, 0.0, 0.0),
+            ([0.0, 60.0, 15.0], 0.0, 0.0, 0.0),
+            ([30.0, 20.0, 40.0], 0.3, -0.4, 5.8),
+        ],
+    )
     assert px > 0
     r.close()
 
@@ -132,7 +154,10 @@ def test_ground_is_drawn_last_only_where_that_is_exact(worlds):
     r.render([0.0, 130.0, 40.0], 0.0, 0.0, math.radians(90))
     lean = r._lean
     assert lean.deferred_frames == 1
-    edge = [([5900.0, 5900.0, 30.0], 0.0, 0.0, math.radians(225)), ([5900.0, 5900.0, 300.0], 0.0, -0.3, math.radians(225))]
+    edge = [
+        ([5900.0, 5900.0, 30.0], 0.0, 0.0, math.radians(225)),
+        ([5900.0, 5900.0, 300.0], 0.0, -0.3, math.radians(225)),
+    ]
     assert_same_frames(r, edge)
     assert lean.deferred_frames == 1  # neither edge view was deferred
     assert_same_frames(r, [([-300.0, 100.0, 25.0], 0.1, -0.2, 1.0)])
@@ -159,7 +184,11 @@ def test_frames_do_not_share_buffers(worlds):
     keep = f1.rgb.copy(), f1.depth_m.copy(), f1.sky_mask.copy()
     f2 = r.render([0.0, 130.0, 60.0], 0.2, -0.3, math.radians(270))
     assert not np.array_equal(f1.rgb, f2.rgb)
-    assert np.array_equal(f1.rgb, keep[0]) and np.array_equal(f1.depth_m, keep[1]) and np.array_equal(f1.sky_mask, keep[2])
+    assert (
+        np.array_equal(f1.rgb, keep[0])
+        and np.array_equal(f1.depth_m, keep[1])
+        and np.array_equal(f1.sky_mask, keep[2])
+    )
     r.close()
 
 

@@ -41,7 +41,9 @@ def test_zero_on_itself_and_symmetric(tmp_path: Path):
 def test_grows_with_the_shift(tmp_path: Path):
     a = sample_folder(write_set(tmp_path / "a", 6, 0))
     near = sample_folder(write_set(tmp_path / "near", 6, 1))  # same look, other frames
-    far = sample_folder(write_set(tmp_path / "far", 6, 1, sky_bgr=(200, 200, 200), ground_bgr=(90, 90, 120), noise=3))
+    far = sample_folder(
+        write_set(tmp_path / "far", 6, 1, sky_bgr=(200, 200, 200), ground_bgr=(90, 90, 120), noise=3)
+    )
     assert feature_distance(a, near) < 0.5 * feature_distance(a, far)
 
 

@@ -14,8 +14,22 @@ WORLDS = Path(__file__).resolve().parents[2] / "worlds"
 
 def test_view_writes_image_and_mask(tmp_path: Path):
     out, mask = tmp_path / "f.png", tmp_path / "m.png"
-    rc = main(["view", str(WORLDS / "open_field.yaml"), "--pose", "0,0,2,0,0,0", "--out", str(out),
-               "--mask", str(mask), "--sky", "overcast", "--seed", "2"])
+    rc = main(
+        [
+            "view",
+            str(WORLDS / "open_field.yaml"),
+            "--pose",
+            "0,0,2,0,0,0",
+            "--out",
+            str(out),
+            "--mask",
+            str(mask),
+            "--sky",
+            "overcast",
+            "--seed",
+            "2",
+        ]
+    )
     assert rc == 0
     img, m = cv2.imread(str(out)), cv2.imread(str(mask), cv2.IMREAD_GRAYSCALE)
     assert img.shape == (120, 160, 3) and m.shape == (120, 160)
@@ -25,8 +39,18 @@ def test_view_writes_image_and_mask(tmp_path: Path):
 
 
 def test_view_rejects_unknown_sky(tmp_path: Path, capsys):
-    rc = main(["view", str(WORLDS / "open_field.yaml"), "--pose", "0,0,2,0,0,0", "--out", str(tmp_path / "f.png"),
-               "--sky", "purple"])
+    rc = main(
+        [
+            "view",
+            str(WORLDS / "open_field.yaml"),
+            "--pose",
+            "0,0,2,0,0,0",
+            "--out",
+            str(tmp_path / "f.png"),
+            "--sky",
+            "purple",
+        ]
+    )
     assert rc == 2
     assert "unknown sky preset" in capsys.readouterr().err
     assert not (tmp_path / "f.png").exists()
@@ -34,7 +58,9 @@ def test_view_rejects_unknown_sky(tmp_path: Path, capsys):
 
 def test_flythrough_writes_video_and_stills(tmp_path: Path):
     out = tmp_path / "fly"
-    assert main(["flythrough", str(WORLDS / "tudelft_campus.yaml"), "--out", str(out), "--seconds", "0.5"]) == 0
+    assert (
+        main(["flythrough", str(WORLDS / "tudelft_campus.yaml"), "--out", str(out), "--seconds", "0.5"]) == 0
+    )
     video = out / "flythrough.mp4"
     assert video.stat().st_size > 1000
     cap = cv2.VideoCapture(str(video))
@@ -45,7 +71,18 @@ def test_flythrough_writes_video_and_stills(tmp_path: Path):
 
 
 def test_bench_render_prints_metric_line(capsys):
-    rc = main(["bench", "render", "--world", str(WORLDS / "tudelft_campus.yaml"), "--frames", "30", "--repeats", "2"])
+    rc = main(
+        [
+            "bench",
+            "render",
+            "--world",
+            str(WORLDS / "tudelft_campus.yaml"),
+            "--frames",
+            "30",
+            "--repeats",
+            "2",
+        ]
+    )
     assert rc == 0
     last = capsys.readouterr().out.strip().splitlines()[-1]
     name, value = last.split()

@@ -28,8 +28,11 @@ def campus() -> World:
 
 @pytest.fixture(scope="module")
 def wall_world() -> World:
-    return World.from_spec(WorldSpec.model_validate({
-        "name": "wall", "boxes": [{"name": "wall", "x": 0, "y": 105, "w": 400, "d": 10, "height": 300}]}))
+    return World.from_spec(
+        WorldSpec.model_validate(
+            {"name": "wall", "boxes": [{"name": "wall", "x": 0, "y": 105, "w": 400, "d": 10, "height": 300}]}
+        )
+    )
 
 
 def horizon_rows(mask: np.ndarray) -> np.ndarray:
@@ -74,8 +77,9 @@ def test_horizon_row_matches_pinhole_model(field: World, pitch_deg: float):
     # so it is within half a pixel (a half-pixel error in the principal point would show here)
     assert np.all(np.abs(rows - v_expected) <= 0.5 + 1e-6), (rows.min(), rows.max(), v_expected)
     # and the projection of a far point on the horizon agrees
-    r_wc, pos = camera_pose_enu(np.array([0, 0, 2.0]), 0.0, math.radians(pitch_deg), 0.0,
-                                np.asarray(CAM.offset_body_m), CAM.tilt_rad)
+    r_wc, pos = camera_pose_enu(
+        np.array([0, 0, 2.0]), 0.0, math.radians(pitch_deg), 0.0, np.asarray(CAM.offset_body_m), CAM.tilt_rad
+    )
     far = np.array([0.0, 1e6, pos[2]])
     uv = CAM.project((r_wc.T @ (far - pos))[None, :])[0]
     assert abs(uv[1] - v_expected) < 0.01
@@ -108,7 +112,9 @@ def test_same_seed_same_bytes_other_seed_other_clouds(campus: World):
 
 def test_presets_look_different_and_plausible(campus: World):
     pose = ([-620, 120, 15], 0.0, math.radians(5), math.radians(90))
-    frames = {s: get_renderer(campus, CAM, s).render(*pose) for s in ["clear", "scattered", "overcast", "low_sun"]}
+    frames = {
+        s: get_renderer(campus, CAM, s).render(*pose) for s in ["clear", "scattered", "overcast", "low_sun"]
+    }
     masks = [f.sky_mask for f in frames.values()]
     assert all(np.array_equal(masks[0], m) for m in masks)
     assert 0.2 < masks[0].mean() < 0.9
@@ -124,7 +130,10 @@ def test_presets_look_different_and_plausible(campus: World):
 
 def test_sky_brighter_and_less_saturated_towards_horizon(field: World):
     f = get_renderer(field, CAM, "clear").render([0, 0, 2.0], 0.0, math.radians(30), 0.0)
-    top, low = f.rgb[2].astype(float).mean(axis=0), f.rgb[int(horizon_rows(f.sky_mask).min()) - 2].astype(float).mean(axis=0)
+    top, low = (
+        f.rgb[2].astype(float).mean(axis=0),
+        f.rgb[int(horizon_rows(f.sky_mask).min()) - 2].astype(float).mean(axis=0),
+    )
     assert low.sum() > top.sum()
     sat = lambda c: (c.max() - c.min()) / c.max()  # noqa: E731
     assert sat(low) < sat(top)

@@ -59,7 +59,9 @@ def _composite(name: str, z: float, pitch: float = -0.2, depth_value: float = 80
     rgb = np.full((120, 160, 3), 40, np.uint8)
     depth = np.full((120, 160), depth_value, np.float32)
     depth[:20] = 0.0
-    r, pos = camera_pose_enu(np.array([0.0, 0.0, z]), 0.0, pitch, math.radians(90), np.array([0.15, 0, 0]), 0.0)
+    r, pos = camera_pose_enu(
+        np.array([0.0, 0.0, z]), 0.0, pitch, math.radians(90), np.array([0.15, 0, 0]), 0.0
+    )
     return m.composite(rgb, depth, r, pos)
 
 
@@ -67,7 +69,13 @@ def test_new_presets_keep_old_fields_default():
     # the first four presets do not use any of the new effects, so they composite as before
     for name in FIRST_FOUR:
         p = skymod.PRESETS[name]
-        assert (p.haze_scale_height_m, p.glare, p.veil, p.cloud_fade_start, p.cloud_fade_width) == (0.0, 0.0, 0.0, 0.02, 0.1)
+        assert (p.haze_scale_height_m, p.glare, p.veil, p.cloud_fade_start, p.cloud_fade_width) == (
+            0.0,
+            0.0,
+            0.0,
+            0.02,
+            0.1,
+        )
 
 
 def test_fog_and_layered_haze():
@@ -90,7 +98,9 @@ def test_glare_brightens_geometry_towards_the_sun():
     rgb = np.full((120, 160, 3), 40, np.uint8)
     depth = np.full((120, 160), 300.0, np.float32)
     depth[:20] = 0.0
-    r, pos = camera_pose_enu(np.array([0.0, 0.0, 50.0]), 0.0, math.radians(10), math.radians(90), np.array([0.15, 0, 0]), 0.0)
+    r, pos = camera_pose_enu(
+        np.array([0.0, 0.0, 50.0]), 0.0, math.radians(10), math.radians(90), np.array([0.15, 0, 0]), 0.0
+    )
     without, _ = m.composite(rgb, depth, r, pos)
     assert with_glare[30:].astype(int).mean() > without[30:].astype(int).mean() + 5
 
@@ -105,8 +115,18 @@ def _digest(folder: Path) -> str:
 
 
 def test_render_set_writes_mask_folder_deterministically(tmp_path: Path):
-    args = ["render-set", str(WORLDS / "tudelft_campus.yaml"), "--frames", "6", "--camera", "uav_cmos",
-            "--sky", "random", "--seed", "2"]
+    args = [
+        "render-set",
+        str(WORLDS / "tudelft_campus.yaml"),
+        "--frames",
+        "6",
+        "--camera",
+        "uav_cmos",
+        "--sky",
+        "random",
+        "--seed",
+        "2",
+    ]
     assert main(args + ["--out", str(tmp_path / "a")]) == 0
     assert main(args + ["--out", str(tmp_path / "b")]) == 0
     a = tmp_path / "a"
@@ -117,15 +137,31 @@ def test_render_set_writes_mask_folder_deterministically(tmp_path: Path):
     assert m.shape == (120, 160) and set(np.unique(m)) <= {0, 255}
     assert (a / "poses.csv").read_text().count("\n") == 7
     # eval-seg reads it as it reads photographs
-    assert cli.main(["eval-seg", "--data", str(a), "--out", str(tmp_path / "ev"), "--no-curves",
-                     "--methods", "otsu_blue"]) == 0
+    assert (
+        cli.main(
+            [
+                "eval-seg",
+                "--data",
+                str(a),
+                "--out",
+                str(tmp_path / "ev"),
+                "--no-curves",
+                "--methods",
+                "otsu_blue",
+            ]
+        )
+        == 0
+    )
 
 
-@pytest.mark.parametrize("argv,needle", [
-    (["--camera", "gopro"], "error: --camera: preset: unknown camera preset 'gopro'"),
-    (["--sky", "purple"], "error: --sky: unknown sky preset 'purple'"),
-    (["--frames", "0"], "error: --frames: must be in 1..100000"),
-])
+@pytest.mark.parametrize(
+    "argv,needle",
+    [
+        (["--camera", "gopro"], "error: --camera: preset: unknown camera preset 'gopro'"),
+        (["--sky", "purple"], "error: --sky: unknown sky preset 'purple'"),
+        (["--frames", "0"], "error: --frames: must be in 1..100000"),
+    ],
+)
 def test_render_set_bad_input_one_line(tmp_path: Path, capsys, argv, needle):
     out = tmp_path / "out"
     base = ["render-set", str(WORLDS / "open_field.yaml"), "--frames", "2", "--out", str(out)]

@@ -16,9 +16,15 @@ def _texel(region, size, x, y):
 
 
 def test_shadow_falls_away_from_the_sun():
-    w = World.from_spec(WorldSpec.model_validate({
-        "name": "s", "ground": {"texture": "none"},
-        "boxes": [{"name": "tower", "x": 0, "y": 0, "w": 10, "d": 10, "height": 60}]}))
+    w = World.from_spec(
+        WorldSpec.model_validate(
+            {
+                "name": "s",
+                "ground": {"texture": "none"},
+                "boxes": [{"name": "tower", "x": 0, "y": 0, "w": 10, "d": 10, "height": 60}],
+            }
+        )
+    )
     g = build_geometry(w)
     p = get_preset("clear")
     sun = p.sun_dir_enu

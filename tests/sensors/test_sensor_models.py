@@ -94,7 +94,9 @@ def test_gps_noise_statistics():
     cfg = SensorsConfig(gps=GpsConfig(bias_std_horizontal_m=0.0, bias_std_vertical_m=0.0))
     _, meas = _run(cfg, 4, HZ * 1500)
     fixes = [m for m in meas if m.gps is not None]
-    pos_err = np.array([f.gps.position_enu_m - np.array([10.0 * f.gps.valid_time_s, 0.0, 30.0]) for f in fixes])
+    pos_err = np.array(
+        [f.gps.position_enu_m - np.array([10.0 * f.gps.valid_time_s, 0.0, 30.0]) for f in fixes]
+    )
     vel_err = np.array([f.gps.velocity_enu_mps - np.array([10.0, 0.0, 0.0]) for f in fixes])
     np.testing.assert_allclose(pos_err.std(axis=0), [2.0, 2.0, 4.0], rtol=0.06)
     np.testing.assert_allclose(vel_err.std(axis=0), 0.5, rtol=0.06)
@@ -107,7 +109,9 @@ def test_ir_formula_at_known_attitudes():
         assert p == pytest.approx(math.sin(pitch) * 150.0)
         assert t == pytest.approx(math.cos(roll) * math.cos(pitch) * 150.0)
     # noise-free sensor with no offsets reproduces the formula through the suite
-    ir = InfraredConfig(noise_std_counts=0.0, neutral_std_rad=0.0, offset_std_counts=0.0, sky_preset="overcast")
+    ir = InfraredConfig(
+        noise_std_counts=0.0, neutral_std_rad=0.0, offset_std_counts=0.0, sky_preset="overcast"
+    )
     suite = SensorSuite(SensorsConfig(ir=ir), 0, HZ)
     c = suite.ir.nominal_contrast
     assert c == SKY_CONTRAST["overcast"][0]
@@ -173,8 +177,14 @@ def test_ticks_must_be_consecutive():
 
 def test_relocate_clears_the_gps_latency_buffer():
     """After a move (respawn), the next fixes report the new place, not the buffered pre-move positions."""
-    cfg = SensorsConfig(gps=GpsConfig(position_std_horizontal_m=0.0, position_std_vertical_m=0.0,
-                                      bias_std_horizontal_m=0.0, bias_std_vertical_m=0.0))
+    cfg = SensorsConfig(
+        gps=GpsConfig(
+            position_std_horizontal_m=0.0,
+            position_std_vertical_m=0.0,
+            bias_std_horizontal_m=0.0,
+            bias_std_vertical_m=0.0,
+        )
+    )
 
     def first_fix_after_move(relocate: bool):
         suite = SensorSuite(cfg, 0, HZ)

@@ -37,7 +37,9 @@ def test_presets_change_the_frames_deterministically():
     assert all(not np.array_equal(a, b) for a, b in zip(ideal, cmos, strict=True))
     again = frames("camera.effects=uav_cmos")
     assert all(np.array_equal(a, b) for a, b in zip(cmos, again, strict=True))
-    assert not np.array_equal(cmos[5], frames("camera.effects=uav_cmos", "seed=1")[5])  # noise follows the seed
+    assert not np.array_equal(
+        cmos[5], frames("camera.effects=uav_cmos", "seed=1")[5]
+    )  # noise follows the seed
 
 
 def test_shorthand_and_bad_values():

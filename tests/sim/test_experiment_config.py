@@ -43,22 +43,35 @@ def test_defaults_and_shorthands(exp):
 
 
 def test_overrides_are_yaml_values(exp):
-    cfg = load_experiment(exp(), ["condition=no_state", "seed=3", "ssa.tau_b_px=40", "vehicle=fixed_wing",
-                                  "mission.reach_radius_m=25",
-                                  "vehicle.params={autopilot: {altitude: {descent_max_mps: 1.0}}}"])
+    cfg = load_experiment(
+        exp(),
+        [
+            "condition=no_state",
+            "seed=3",
+            "ssa.tau_b_px=40",
+            "vehicle=fixed_wing",
+            "mission.reach_radius_m=25",
+            "vehicle.params={autopilot: {altitude: {descent_max_mps: 1.0}}}",
+        ],
+    )
     assert cfg.condition == "no_state" and cfg.ssa.use_state is False
     assert cfg.seed == 3 and isinstance(cfg.seed, int)
     assert cfg.ssa.tau_b_px == 40.0
-    assert cfg.vehicle.kind == "fixed_wing" and cfg.vehicle.params == {"autopilot": {"altitude": {"descent_max_mps": 1.0}}}
+    assert cfg.vehicle.kind == "fixed_wing" and cfg.vehicle.params == {
+        "autopilot": {"altitude": {"descent_max_mps": 1.0}}
+    }
     assert cfg.mission.reach_radius_m == 25.0
 
 
-@pytest.mark.parametrize("override,key", [
-    ("ssa.tau_bx=40", "ssa.tau_bx"),
-    ("nonsense=1", "nonsense"),
-    ("rates.camera.hz=3", "rates.camera"),
-    ("ssa.fixed_wing.bogus=1", "ssa.fixed_wing.bogus"),
-])
+@pytest.mark.parametrize(
+    "override,key",
+    [
+        ("ssa.tau_bx=40", "ssa.tau_bx"),
+        ("nonsense=1", "nonsense"),
+        ("rates.camera.hz=3", "rates.camera"),
+        ("ssa.fixed_wing.bogus=1", "ssa.fixed_wing.bogus"),
+    ],
+)
 def test_unknown_override_key_is_named(exp, override, key):
     with pytest.raises(ConfigError) as e:
         load_experiment(exp(), [override])
@@ -98,20 +111,37 @@ def test_file_errors_name_the_field(exp, tmp_path):
 
 def test_mission_preset_filled_in(exp, tmp_path, monkeypatch):
     (tmp_path / "m").mkdir()
-    (tmp_path / "m" / "square.yaml").write_text(yaml.safe_dump({
-        "description": "square", "reach_radius_m": 7,
-        "waypoints": [{"x_m": 0, "y_m": 0, "height_m": 10}, {"x_m": 50, "y_m": 0}, {"x_m": 50, "y_m": 50}]}))
+    (tmp_path / "m" / "square.yaml").write_text(
+        yaml.safe_dump(
+            {
+                "description": "square",
+                "reach_radius_m": 7,
+                "waypoints": [
+                    {"x_m": 0, "y_m": 0, "height_m": 10},
+                    {"x_m": 50, "y_m": 0},
+                    {"x_m": 50, "y_m": 50},
+                ],
+            }
+        )
+    )
     monkeypatch.setattr(mission_mod, "MISSIONS_DIR", tmp_path / "m")
     cfg = load_experiment(exp({"mission": "square"}))
     assert cfg.mission.preset == "square" and len(cfg.mission.waypoints) == 3
     assert cfg.mission.reach_radius_m == 7
-    cfg2 = load_experiment(exp({"mission": {"preset": "square", "all_heights_m": 250}}), ["mission.reach_radius_m=3"])
+    cfg2 = load_experiment(
+        exp({"mission": {"preset": "square", "all_heights_m": 250}}), ["mission.reach_radius_m=3"]
+    )
     assert cfg2.mission.reach_radius_m == 3
     assert all(w.height_m == 250 for w in cfg2.mission.resolved_waypoints())
     # The resolved dict is self-contained: it loads again without the preset folder.
     d = experiment_to_dict(cfg2)
-    assert d["mission"]["waypoints"][2] == {"x_m": 50.0, "y_m": 50.0, "height_m": None, "leg_height_m": None,
-                                            "label": ""}
+    assert d["mission"]["waypoints"][2] == {
+        "x_m": 50.0,
+        "y_m": 50.0,
+        "height_m": None,
+        "leg_height_m": None,
+        "label": "",
+    }
 
 
 def test_resolved_dict_round_trips_and_hash_is_stable(exp, tmp_path):

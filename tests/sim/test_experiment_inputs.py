@@ -60,7 +60,10 @@ def test_base_experiment_is_overridden_and_chained(tmp_path):
 
 def test_world_relative_to_the_experiment_file(tmp_path, monkeypatch):
     (tmp_path / "worlds").mkdir()
-    write(tmp_path / "worlds" / "w.yaml", {"name": "w", "boxes": [{"name": "b", "x": 0, "y": 50, "w": 5, "d": 5, "height": 9}]})
+    write(
+        tmp_path / "worlds" / "w.yaml",
+        {"name": "w", "boxes": [{"name": "b", "x": 0, "y": 50, "w": 5, "d": 5, "height": 9}]},
+    )
     exp = write(tmp_path / "exp" / "e.yaml", {}) if (tmp_path / "exp").mkdir() is None else None
     write(exp, {"base": str(SIMPLE), "world": "../worlds/w.yaml"})
     monkeypatch.chdir(ROOT)  # not where the world is

@@ -29,8 +29,12 @@ class StandInVehicle:
     min_speed_mps = 0.0
 
     def initial_state(self, position_enu, yaw_rad, speed_mps):
-        return VehicleState(position_enu_m=np.asarray(position_enu, float).copy(),
-                            velocity_enu_mps=speed_mps * forward_enu(yaw_rad), yaw_rad=yaw_rad, airspeed_mps=speed_mps)
+        return VehicleState(
+            position_enu_m=np.asarray(position_enu, float).copy(),
+            velocity_enu_mps=speed_mps * forward_enu(yaw_rad),
+            yaw_rad=yaw_rad,
+            airspeed_mps=speed_mps,
+        )
 
     def reset(self, s):
         self.state = s.copy()
@@ -43,8 +47,11 @@ class StandInVehicle:
         d = cmd.target_enu_m[:2] - s.position_enu_m[:2]
         dist = float(np.hypot(*d))
         yaw = math.atan2(d[0], d[1]) if dist > 1e-6 else s.yaw_rad
-        vz = cmd.climb_rate_mps if cmd.climb_rate_mps is not None else float(
-            np.clip(cmd.target_enu_m[2] - s.position_enu_m[2], -3, 3))
+        vz = (
+            cmd.climb_rate_mps
+            if cmd.climb_rate_mps is not None
+            else float(np.clip(cmd.target_enu_m[2] - s.position_enu_m[2], -3, 3))
+        )
         v = np.append(min(cmd.speed_mps, dist / dt) * forward_enu(yaw)[:2], vz)
         s.position_enu_m = s.position_enu_m + v * dt
         s.velocity_enu_mps, s.yaw_rad, s.time_s = v, yaw, s.time_s + dt
@@ -78,21 +85,33 @@ class StandInRenderer:
 def Simulation(cfg):  # noqa: N802 - the loop with the stand-ins passed in as its parts
     from ssa_sim.sim.core import Simulation as Core
 
-    return Core(cfg, vehicle=StandInVehicle(),
-                renderer=StandInRenderer(cached_world(cfg.world_path()), cfg.camera.model(), cfg.sky))
+    return Core(
+        cfg,
+        vehicle=StandInVehicle(),
+        renderer=StandInRenderer(cached_world(cfg.world_path()), cfg.camera.model(), cfg.sky),
+    )
 
 
 @pytest.fixture
 def make_cfg(tmp_path):
     world = tmp_path / "wall.yaml"
-    world.write_text(yaml.safe_dump({"name": "wall", "boxes": [
-        {"name": "wall", "x": 150, "y": 0, "w": 10, "d": 60, "height": 25}]}))
+    world.write_text(
+        yaml.safe_dump(
+            {"name": "wall", "boxes": [{"name": "wall", "x": 150, "y": 0, "w": 10, "d": 60, "height": 25}]}
+        )
+    )
 
     def make(*overrides, **extra):
-        data = {"name": "t", "world": str(world), "vehicle": "helicopter", "segmenter": "ground_truth",
-                "duration_s": 40, "output": {"plots": False},
-                "mission": {"waypoints": [{"x_m": 0, "y_m": 0, "height_m": 10}, {"x_m": 300, "y_m": 0}]},
-                **extra}
+        data = {
+            "name": "t",
+            "world": str(world),
+            "vehicle": "helicopter",
+            "segmenter": "ground_truth",
+            "duration_s": 40,
+            "output": {"plots": False},
+            "mission": {"waypoints": [{"x_m": 0, "y_m": 0, "height_m": 10}, {"x_m": 300, "y_m": 0}]},
+            **extra,
+        }
         return experiment_from_dict(data, "test", overrides)
 
     return make
@@ -145,9 +164,17 @@ def test_respawn_clears_a_taller_neighbour(make_cfg, tmp_path):
     (crash.respawn_clear_radius_m, default 30 m), so the crash is counted once; with radius 0 the vehicle
     is put just above the wall and flies into the tower."""
     world = tmp_path / "wall_and_tower.yaml"
-    world.write_text(yaml.safe_dump({"name": "wall_and_tower", "boxes": [
-        {"name": "wall", "x": 150, "y": 0, "w": 10, "d": 60, "height": 25},
-        {"name": "tower", "x": 170, "y": 0, "w": 10, "d": 10, "height": 40}]}))
+    world.write_text(
+        yaml.safe_dump(
+            {
+                "name": "wall_and_tower",
+                "boxes": [
+                    {"name": "wall", "x": 150, "y": 0, "w": 10, "d": 60, "height": 25},
+                    {"name": "tower", "x": 170, "y": 0, "w": 10, "d": 10, "height": 40},
+                ],
+            }
+        )
+    )
     res = Simulation(make_cfg("avoidance=false", world=str(world))).run()
     respawns = res.recorder.events_of("respawn")
     assert res.recorder.count("crash") == 1 and len(respawns) == 1

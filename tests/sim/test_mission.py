@@ -8,11 +8,14 @@ from ssa_sim.sim.mission import Mission, MissionConfig
 
 
 def cfg(**kw):
-    wps = kw.pop("waypoints", [
-        {"x_m": 0, "y_m": 0, "height_m": 10, "label": "A"},
-        {"x_m": 100, "y_m": 0, "label": "mid"},
-        {"x_m": 100, "y_m": 100, "height_m": 10, "label": "B"},
-    ])
+    wps = kw.pop(
+        "waypoints",
+        [
+            {"x_m": 0, "y_m": 0, "height_m": 10, "label": "A"},
+            {"x_m": 100, "y_m": 0, "label": "mid"},
+            {"x_m": 100, "y_m": 100, "height_m": 10, "label": "B"},
+        ],
+    )
     return MissionConfig(waypoints=wps, **kw)
 
 
@@ -69,12 +72,17 @@ def test_needs_two_waypoints():
 
 
 def test_leg_height_applies_when_targeted():
-    m = Mission(cfg(waypoints=[
-        {"x_m": 0, "y_m": 0, "height_m": 30},
-        {"x_m": 300, "y_m": 0, "leg_height_m": 0.0},
-        {"x_m": 0, "y_m": 0, "height_m": 30},
-        {"x_m": 300, "y_m": 0, "leg_height_m": 0.0},
-    ], settle=False))
+    m = Mission(
+        cfg(
+            waypoints=[
+                {"x_m": 0, "y_m": 0, "height_m": 30},
+                {"x_m": 300, "y_m": 0, "leg_height_m": 0.0},
+                {"x_m": 0, "y_m": 0, "height_m": 30},
+                {"x_m": 300, "y_m": 0, "leg_height_m": 0.0},
+            ],
+            settle=False,
+        )
+    )
     assert m.start_position()[2] == 30 and m.height_ref_m == 0.0  # descend at once towards the trees
     m.raise_height_to(12.0)
     m.update(np.array([300.0, 0, 12]))

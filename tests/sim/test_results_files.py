@@ -17,8 +17,12 @@ from ssa_sim.sim.results import build_summary, summaries_equal_ignoring_timing, 
 def cfg(tmp_path):
     world = tmp_path / "w.yaml"
     world.write_text("name: w\n")
-    data = {"name": "r", "world": str(world), "vehicle": "helicopter",
-            "mission": {"waypoints": [{"x_m": 0, "y_m": 0, "height_m": 10}, {"x_m": 100, "y_m": 0}]}}
+    data = {
+        "name": "r",
+        "world": str(world),
+        "vehicle": "helicopter",
+        "mission": {"waypoints": [{"x_m": 0, "y_m": 0, "height_m": 10}, {"x_m": 100, "y_m": 0}]},
+    }
     return experiment_from_dict(data, "test")
 
 
@@ -28,9 +32,17 @@ def fake_recorder(n=50):
         t = i * 0.1
         z = 10.0 + (5.0 if 20 <= i < 30 else 0.0)
         row = [math.nan] * len(TRAJECTORY_COLUMNS)
-        vals = dict(time_s=t, x_m=i * 1.0, y_m=0.0, z_m=z, est_z_m=z + 0.1, height_ref_m=10.0,
-                    climbing=1 if 20 <= i < 25 else 0, obstacle_top_m=8.0 if 20 <= i < 30 else 0.0,
-                    adc_s_b=i * 3.0)
+        vals = dict(
+            time_s=t,
+            x_m=i * 1.0,
+            y_m=0.0,
+            z_m=z,
+            est_z_m=z + 0.1,
+            height_ref_m=10.0,
+            climbing=1 if 20 <= i < 25 else 0,
+            obstacle_top_m=8.0 if 20 <= i < 30 else 0.0,
+            adc_s_b=i * 3.0,
+        )
         for k, v in vals.items():
             row[TRAJECTORY_COLUMNS.index(k)] = v
         rec.add_row(tuple(row))
@@ -41,8 +53,18 @@ def fake_recorder(n=50):
 
 
 def summary_of(cfg, rec, wall=1.0):
-    res = RunResult(rec, sim_time_s=5.0, wall_time_s=wall, waypoints_reached=1, waypoints_total=2, completed=False,
-                    stop_reason="time_limit", camera_frames=150, policy_summary={}, signal_threshold=None)
+    res = RunResult(
+        rec,
+        sim_time_s=5.0,
+        wall_time_s=wall,
+        waypoints_reached=1,
+        waypoints_total=2,
+        completed=False,
+        stop_reason="time_limit",
+        camera_frames=150,
+        policy_summary={},
+        signal_threshold=None,
+    )
     return build_summary(cfg, res)
 
 
@@ -54,8 +76,16 @@ def test_summary_values(cfg):
     assert s["height_mean_m"] == pytest.approx(z.mean()) and s["height_std_m"] == pytest.approx(z.std())
     assert s["rtf"] == pytest.approx(5.0) and s["climbs"] == 1
     assert s["climbing_time_s"] == pytest.approx(0.5)
-    for key in ("crashes", "height_mean_m", "height_std_m", "sim_time_s", "wall_time_s", "rtf",
-                "waypoints_reached", "completed"):
+    for key in (
+        "crashes",
+        "height_mean_m",
+        "height_std_m",
+        "sim_time_s",
+        "wall_time_s",
+        "rtf",
+        "waypoints_reached",
+        "completed",
+    ):
         assert key in s
     assert summaries_equal_ignoring_timing(s, summary_of(cfg, rec, wall=3.0))
     assert not summaries_equal_ignoring_timing(s, {**s, "crashes": 0})
@@ -66,11 +96,24 @@ def test_run_files(cfg, tmp_path):
     out = tmp_path / "run"
     out.mkdir()
     s = summary_of(cfg, rec)
-    write_run_files(out, cfg, rec, s, footprints=[("b", np.array([[20, -5], [30, -5], [30, 5], [20, 5]]), 8.0)],
-                    signal_threshold=32)
+    write_run_files(
+        out,
+        cfg,
+        rec,
+        s,
+        footprints=[("b", np.array([[20, -5], [30, -5], [30, 5], [20, 5]]), 8.0)],
+        signal_threshold=32,
+    )
     names = sorted(p.name for p in out.iterdir())
-    assert names == ["config.yaml", "events.csv", "height.png", "signal.png", "summary.json", "track.png",
-                     "trajectory.csv"]
+    assert names == [
+        "config.yaml",
+        "events.csv",
+        "height.png",
+        "signal.png",
+        "summary.json",
+        "track.png",
+        "trajectory.csv",
+    ]
     lines = (out / "trajectory.csv").read_text().splitlines()
     assert lines[0].split(",") == list(TRAJECTORY_COLUMNS) and len(lines) == 51
     ev = (out / "events.csv").read_text().splitlines()

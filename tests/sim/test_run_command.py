@@ -16,17 +16,28 @@ def good(tmp_path):
     world = tmp_path / "w.yaml"
     world.write_text("name: w\n")
     p = tmp_path / "exp.yaml"
-    p.write_text(yaml.safe_dump({"name": "x", "world": str(world), "vehicle": "helicopter",
-                                 "mission": {"waypoints": [{"x_m": 0, "y_m": 0, "height_m": 10}, {"x_m": 50, "y_m": 0}]}}))
+    p.write_text(
+        yaml.safe_dump(
+            {
+                "name": "x",
+                "world": str(world),
+                "vehicle": "helicopter",
+                "mission": {"waypoints": [{"x_m": 0, "y_m": 0, "height_m": 10}, {"x_m": 50, "y_m": 0}]},
+            }
+        )
+    )
     return p
 
 
-@pytest.mark.parametrize("args,needle", [
-    (["--set", "ssa.tau_bx=3"], "--set: ssa.tau_bx: unknown key"),
-    (["--set", "condition=upside_down"], "condition"),
-    (["--duration", "-5"], "--duration"),
-    (["--set", "rates.camera_hz=7"], "rates.camera_hz"),
-])
+@pytest.mark.parametrize(
+    "args,needle",
+    [
+        (["--set", "ssa.tau_bx=3"], "--set: ssa.tau_bx: unknown key"),
+        (["--set", "condition=upside_down"], "condition"),
+        (["--duration", "-5"], "--duration"),
+        (["--set", "rates.camera_hz=7"], "rates.camera_hz"),
+    ],
+)
 def test_bad_overrides_exit_2_nothing_written(good, tmp_path, args, needle):
     out = tmp_path / "out"
     r = run_cli("run", str(good), "--out", str(out), "--no-progress", *args)
@@ -53,9 +64,18 @@ def test_shipped_experiments_load():
 
     root = Path(__file__).resolve().parents[2] / "experiments"
     names = sorted(p.stem for p in root.glob("*.yaml"))
-    for required in ("simple_path", "complex_path", "control_250m", "simple_path_no_state", "simple_path_fixed_wing",
-                     "complex_path_fixed_wing", "control_250m_no_state", "control_250m_fixed_wing", "park_trees",
-                     "park_control_190m"):
+    for required in (
+        "simple_path",
+        "complex_path",
+        "control_250m",
+        "simple_path_no_state",
+        "simple_path_fixed_wing",
+        "complex_path_fixed_wing",
+        "control_250m_no_state",
+        "control_250m_fixed_wing",
+        "park_trees",
+        "park_control_190m",
+    ):
         assert required in names
     for n in names:
         cfg = load_experiment(root / f"{n}.yaml")

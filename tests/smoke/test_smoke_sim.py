@@ -23,12 +23,31 @@ def worlds(tmp_path_factory):
     d = tmp_path_factory.mktemp("worlds")
     ground = {"size_m": 4000, "cell_m": 100}
     (d / "field.yaml").write_text(yaml.safe_dump({"name": "field", "ground": ground}))
-    (d / "wall.yaml").write_text(yaml.safe_dump({"name": "wall", "ground": ground, "boxes": [
-        {"name": "wall", "x": WALL_X, "y": 0.0, "w": 8.0, "d": 80.0, "height": 18.0, "material": "concrete"}]}))
+    (d / "wall.yaml").write_text(
+        yaml.safe_dump(
+            {
+                "name": "wall",
+                "ground": ground,
+                "boxes": [
+                    {
+                        "name": "wall",
+                        "x": WALL_X,
+                        "y": 0.0,
+                        "w": 8.0,
+                        "d": 80.0,
+                        "height": 18.0,
+                        "material": "concrete",
+                    }
+                ],
+            }
+        )
+    )
     return d
 
 
-def experiment(worlds, world, vehicle="helicopter", condition="with_state", height=10.0, length=400.0, **extra):
+def experiment(
+    worlds, world, vehicle="helicopter", condition="with_state", height=10.0, length=400.0, **extra
+):
     path = SHIPPED_OPEN_FIELD if world == "open_field" else worlds / f"{world}.yaml"
     data = {
         "name": f"smoke_{world}_{vehicle}_{condition}",
@@ -39,9 +58,15 @@ def experiment(worlds, world, vehicle="helicopter", condition="with_state", heig
         "cruise_speed_mps": 10.0 if vehicle == "helicopter" else 12.0,
         "duration_s": extra.pop("duration_s", 20.0),
         "output": {"plots": extra.pop("plots", False)},
-        "mission": {"waypoints": [{"x_m": 0, "y_m": 0, "height_m": height, "label": "A"},
-                                  {"x_m": length, "y_m": 0, "label": "B"}],
-                    "settle": vehicle == "helicopter", "reach_radius_m": 15, **extra.pop("mission", {})},
+        "mission": {
+            "waypoints": [
+                {"x_m": 0, "y_m": 0, "height_m": height, "label": "A"},
+                {"x_m": length, "y_m": 0, "label": "B"},
+            ],
+            "settle": vehicle == "helicopter",
+            "reach_radius_m": 15,
+            **extra.pop("mission", {}),
+        },
         **extra,
     }
     return experiment_from_dict(data, "smoke")
@@ -56,8 +81,15 @@ def test_open_field_no_climb_and_files(worlds, tmp_path):
     # Armed after 15 s: in the first seconds the attitude estimate is still settling (up to ~1 deg of
     # pitch error, i.e. a 1-2 px band of ground above the projected horizon, which is a centre-bin
     # detection at tau_b = 30 px).
-    cfg = experiment(worlds, "open_field", segmenter="bf_tree", plots=True, duration_s=35.0, avoidance_after_s=15.0,
-                     mission={"waypoints": [{"x_m": 0, "y_m": 0, "height_m": 10}, {"x_m": 800, "y_m": 0}]})
+    cfg = experiment(
+        worlds,
+        "open_field",
+        segmenter="bf_tree",
+        plots=True,
+        duration_s=35.0,
+        avoidance_after_s=15.0,
+        mission={"waypoints": [{"x_m": 0, "y_m": 0, "height_m": 10}, {"x_m": 800, "y_m": 0}]},
+    )
     s = run_experiment(cfg, tmp_path / "run", progress=False)
     # Not strictly zero: with the bf_tree the empty horizon already fills a centre bin with 13-27 px
     # (hazy sky near the horizon taken for non-sky, plus ~0.5 deg of pitch error), close to tau_b = 30 px,
@@ -93,8 +125,9 @@ def test_no_climb_at_250m(worlds, tmp_path):
 
 
 def test_helicopter_no_state_open_field(worlds, tmp_path):
-    s = run_experiment(experiment(worlds, "field", condition="no_state", duration_s=12.0), tmp_path / "r",
-                       progress=False)
+    s = run_experiment(
+        experiment(worlds, "field", condition="no_state", duration_s=12.0), tmp_path / "r", progress=False
+    )
     assert s["crashes"] == 0 and s["condition"] == "no_state"
 
 
@@ -113,7 +146,11 @@ def test_same_seed_same_result(worlds, tmp_path):
     a = run_experiment(cfg, tmp_path / "a", progress=False)
     b = run_experiment(cfg, tmp_path / "b", progress=False)
     assert summaries_equal_ignoring_timing(a, b)
-    assert (tmp_path / "a" / "trajectory.csv").read_bytes() == (tmp_path / "b" / "trajectory.csv").read_bytes()
+    assert (tmp_path / "a" / "trajectory.csv").read_bytes() == (
+        tmp_path / "b" / "trajectory.csv"
+    ).read_bytes()
     assert (tmp_path / "a" / "events.csv").read_bytes() == (tmp_path / "b" / "events.csv").read_bytes()
     run_experiment(cfg.model_copy(update={"seed": 5}), tmp_path / "c", progress=False)
-    assert (tmp_path / "c" / "trajectory.csv").read_bytes() != (tmp_path / "a" / "trajectory.csv").read_bytes()
+    assert (tmp_path / "c" / "trajectory.csv").read_bytes() != (
+        tmp_path / "a" / "trajectory.csv"
+    ).read_bytes()

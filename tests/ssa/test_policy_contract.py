@@ -55,7 +55,9 @@ def test_contract(policy, kind):
 def test_unknown_policy_names_the_field():
     with pytest.raises(ConfigError) as e:
         cfg_for("zigzag", "helicopter")
-    assert e.value.field == "ssa.policy" and "contract.yaml" in e.value.one_line() and "ascend" in str(e.value)
+    assert (
+        e.value.field == "ssa.policy" and "contract.yaml" in e.value.one_line() and "ascend" in str(e.value)
+    )
 
 
 def test_a_policy_that_does_not_fit_the_vehicle_is_refused():

@@ -206,8 +206,12 @@ class _StandInPlane:
         from ssa_sim.frames import forward_enu
         from ssa_sim.vehicles.state import VehicleState
 
-        return VehicleState(position_enu_m=np.asarray(position_enu, float).copy(),
-                            velocity_enu_mps=speed_mps * forward_enu(yaw_rad), yaw_rad=yaw_rad, airspeed_mps=speed_mps)
+        return VehicleState(
+            position_enu_m=np.asarray(position_enu, float).copy(),
+            velocity_enu_mps=speed_mps * forward_enu(yaw_rad),
+            yaw_rad=yaw_rad,
+            airspeed_mps=speed_mps,
+        )
 
     def reset(self, s):
         self.state = s.copy()

@@ -146,7 +146,9 @@ def test_interrupted_sweep_resumed_runs_only_what_was_missing(toy_files, tmp_pat
     assert man["interrupted"] is True and man["counts"]["cancelled"] > 0
     attempts_before = len(_attempts(log_dir))
 
-    res = cli("sweep", str(path), "--out", str(out), "--workers", "2", "--backend", TOY, "--resume", "--no-progress")
+    res = cli(
+        "sweep", str(path), "--out", str(out), "--workers", "2", "--backend", TOY, "--resume", "--no-progress"
+    )
     assert res.returncode == 0, res.stderr
     assert f"{10 - len(done_before)} ok, {len(done_before)} skipped" in res.stdout
     man = json.loads((out / "manifest.json").read_text())
@@ -199,7 +201,9 @@ def test_cli_runs_on_an_existing_cluster_with_scheduler(toy_files, tmp_path, cli
     """)
     out = tmp_path / "out"
     address = client.scheduler.address
-    res = cli("sweep", str(path), "--scheduler", address, "--out", str(out), "--backend", TOY, "--no-progress")
+    res = cli(
+        "sweep", str(path), "--scheduler", address, "--out", str(out), "--backend", TOY, "--no-progress"
+    )
     assert res.returncode == 0, res.stderr
     assert "3 ok, 0 skipped" in res.stdout
     man = json.loads((out / "manifest.json").read_text())

@@ -95,8 +95,11 @@ def _free_port() -> int:
         ("base: base.yaml\ngrid: {path: []}\n", [], "empty grid"),
         ("base: base.yaml\n", ["--scheduler", "localhost:8786"], "bad scheduler address"),
         ("base: base.yaml\n", ["--scheduler", "tcp://127.0.0.1:notaport"], "bad scheduler address"),
-        ("base: base.yaml\n", ["--scheduler", "tcp://127.0.0.1:{port}", "--connect-timeout", "1"],
-         "cannot reach a Dask scheduler"),  # fmt: skip
+        (
+            "base: base.yaml\n",
+            ["--scheduler", "tcp://127.0.0.1:{port}", "--connect-timeout", "1"],
+            "cannot reach a Dask scheduler",
+        ),  # fmt: skip
     ],
 )
 def test_cli_malformed_sweep_exit_2_one_line_nothing_run(toy_files, tmp_path, sweep, extra, needle):
@@ -126,7 +129,11 @@ def test_listed_cells_with_their_own_base_are_crossed_with_the_grid(toy_files, t
     """)
     plan = load_plan(path, TOY_BACKEND)
     assert plan.axes == ("vehicle", "condition", "ssa.tau_b")
-    assert list(plan.cells()) == ["helicopter-with_state-0.1", "fixed_wing-no_state-0.1", "fixed_wing-no_state-0.2"]
+    assert list(plan.cells()) == [
+        "helicopter-with_state-0.1",
+        "fixed_wing-no_state-0.1",
+        "fixed_wing-no_state-0.2",
+    ]
     fw = plan.runs[2]
     assert (fw.cfg.name, fw.cfg.vehicle, fw.cfg.sleep_s, fw.cfg.ssa.tau_b) == ("fw", "fixed_wing", 0.01, 0.2)
     assert fw.levels == {"vehicle": "fixed_wing", "condition": "no_state", "ssa.tau_b": "0.2"}
@@ -138,7 +145,9 @@ def test_a_cell_label_contradicting_its_experiment_is_an_error(toy_files):
         cells:
           - {levels: {vehicle: fixed_wing}}
     """)
-    with pytest.raises(ConfigError, match="labelled vehicle=fixed_wing but the experiment has vehicle: helicopter"):
+    with pytest.raises(
+        ConfigError, match="labelled vehicle=fixed_wing but the experiment has vehicle: helicopter"
+    ):
         load_plan(path, TOY_BACKEND)
 
 

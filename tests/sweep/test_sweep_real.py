@@ -54,7 +54,9 @@ def test_cli_smoke_sweep_completes_and_writes_the_table(tmp_path):
     assert len(list(out.glob("runs/*/summary.json"))) == 4
     assert (out / "plots" / "heights.png").exists()
     # Again with --resume: every run is recognised as complete (same config hash), none runs.
-    again = cli("sweep", str(SMOKE), "--workers", "1", "--out", str(out), "--no-progress", "--resume", "--no-plots")
+    again = cli(
+        "sweep", str(SMOKE), "--workers", "1", "--out", str(out), "--no-progress", "--resume", "--no-plots"
+    )
     assert again.returncode == 0, again.stderr[-3000:]
     assert "0 ok, 4 skipped (complete), 0 failed" in again.stdout
 

@@ -34,7 +34,9 @@ def test_contract(kind):
     assert s.position_enu_m[1] > 0.5 * speed and abs(s.position_enu_m[2] - 50.0) < 5.0
     assert all(math.isfinite(x) for x in (*s.position_enu_m, s.roll_rad, s.pitch_rad, s.yaw_rad))
     t = v.teleport(np.array([10.0, 20.0, 80.0]))
-    assert np.allclose(t.position_enu_m, [10.0, 20.0, 80.0]) and np.allclose(v.state.position_enu_m, t.position_enu_m)
+    assert np.allclose(t.position_enu_m, [10.0, 20.0, 80.0]) and np.allclose(
+        v.state.position_enu_m, t.position_enu_m
+    )
     assert 0.0 < v.theta_max_rad(0.05) <= math.pi / 2
     # its default avoidance policy is registered and can fly it
     from ssa_sim.ssa.config import SsaConfig

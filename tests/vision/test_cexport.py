@@ -13,7 +13,9 @@ from ssa_sim.vision.cexport import CSegmenter, compile_shared, generate_c
 from ssa_sim.vision.segmenter import Segmenter
 from ssa_sim.vision.tree import tree_from_dict
 
-pytestmark = pytest.mark.skipif(shutil.which("cc") is None and shutil.which("gcc") is None, reason="no C compiler")
+pytestmark = pytest.mark.skipif(
+    shutil.which("cc") is None and shutil.which("gcc") is None, reason="no C compiler"
+)
 
 SKY = Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "sky"
 
@@ -47,7 +49,15 @@ def _chain_tree(ids, thresholds):
         nodes.append({"feature": i, "threshold": float(t), "left": me + 1, "right": me + 2, "counts": [1, 1]})
         nodes.append({"counts": [k % 3, 1 + k]})
     nodes.append({"counts": [7, 2]})
-    return tree_from_dict({"format": "ssa_sim-tree", "version": 1, "features": list(ids), "feature_sigma": [1.0] * len(ids), "nodes": nodes})
+    return tree_from_dict(
+        {
+            "format": "ssa_sim-tree",
+            "version": 1,
+            "features": list(ids),
+            "feature_sigma": [1.0] * len(ids),
+            "nodes": nodes,
+        }
+    )
 
 
 @pytest.fixture(scope="module", params=["portable", "native", "plain-c"])
@@ -60,7 +70,9 @@ def chain_lib(request, tmp_path_factory):
     tree = _chain_tree(ids, thr)
     src = generate_c(tree, "chain", debug_planes=True)
     flags = ("-DSSA_NO_SIMD",) if request.param == "plain-c" else ()
-    lib = compile_shared(src, tmp_path_factory.mktemp("cseg"), native=request.param == "native", extra_flags=flags)
+    lib = compile_shared(
+        src, tmp_path_factory.mktemp("cseg"), native=request.param == "native", extra_flags=flags
+    )
     return tree, lib, ids
 
 
@@ -80,7 +92,9 @@ def test_every_feature_is_bit_exact(chain_lib):
         py = F.compute_features(img, ids)
         for k, i in enumerate(ids):
             diff = planes[k].view(np.uint32) != np.ascontiguousarray(py[:, :, k]).view(np.uint32)
-            assert not diff.any(), f"feature {i} ({F.FEATURE_NAMES[i]}) differs at {diff.sum()} pixels of {img.shape}"
+            assert not diff.any(), (
+                f"feature {i} ({F.FEATURE_NAMES[i]}) differs at {diff.sum()} pixels of {img.shape}"
+            )
     dbg.value = None
 
 
@@ -99,7 +113,14 @@ def test_chain_tree_segmentation_agrees(chain_lib):
 
 
 @pytest.mark.parametrize(
-    ("name", "native"), [("bf_tree", False), ("bf_tree", True), ("full_tree", True), ("hsv_tree", False), ("tree_without_y", False)]
+    ("name", "native"),
+    [
+        ("bf_tree", False),
+        ("bf_tree", True),
+        ("full_tree", True),
+        ("hsv_tree", False),
+        ("tree_without_y", False),
+    ],
 )
 def test_shipped_tree_agrees(name, native, tmp_path):
     from ssa_sim.vision.segmenter import load_segmenter
@@ -127,7 +148,15 @@ def test_missing_compiler_is_a_clear_error(monkeypatch):
 
 # --- code paths of the fast C (workspace, lazy blocks, peeled root, 16-bit YCbCr, plain-C build) -----
 def _tree(nodes, ids):
-    return tree_from_dict({"format": "ssa_sim-tree", "version": 1, "features": list(ids), "feature_sigma": [1.0] * len(ids), "nodes": nodes})
+    return tree_from_dict(
+        {
+            "format": "ssa_sim-tree",
+            "version": 1,
+            "features": list(ids),
+            "feature_sigma": [1.0] * len(ids),
+            "nodes": nodes,
+        }
+    )
 
 
 def _noise_images():
@@ -149,7 +178,9 @@ def window_lib(request, tmp_path_factory):
     tree = _chain_tree([7, 8, 9, 16, 14, 15], [0.3, 0.3, 0.3, 0.05, 0.3, 1.2])
     ids = [7, 8, 9, 14, 15, 16]  # debug-plane order: sorted feature ids
     flags = ("-DSSA_NO_SIMD",) if request.param else ()
-    lib = compile_shared(generate_c(tree, "win", debug_planes=True), tmp_path_factory.mktemp("cwin"), extra_flags=flags)
+    lib = compile_shared(
+        generate_c(tree, "win", debug_planes=True), tmp_path_factory.mktemp("cwin"), extra_flags=flags
+    )
     return tree, lib, ids
 
 
@@ -212,16 +243,31 @@ def test_tree_shapes_agree(shape, tmp_path):
     one-leaf tree; through ssa_segment_ws, ssa_segment and without an uncertainty output."""
     ids = [16, 33, 14]
     if shape == "root-two-subtrees":
-        nodes = [{"feature": 33, "threshold": 1.2, "left": 1, "right": 4, "counts": [1, 1]},
-                 {"feature": 16, "threshold": 0.03, "left": 2, "right": 3, "counts": [1, 1]}, {"counts": [1, 3]}, {"counts": [4, 1]},
-                 {"feature": 14, "threshold": 0.35, "left": 5, "right": 6, "counts": [1, 1]}, {"counts": [2, 5]}, {"counts": [6, 1]}]
+        nodes = [
+            {"feature": 33, "threshold": 1.2, "left": 1, "right": 4, "counts": [1, 1]},
+            {"feature": 16, "threshold": 0.03, "left": 2, "right": 3, "counts": [1, 1]},
+            {"counts": [1, 3]},
+            {"counts": [4, 1]},
+            {"feature": 14, "threshold": 0.35, "left": 5, "right": 6, "counts": [1, 1]},
+            {"counts": [2, 5]},
+            {"counts": [6, 1]},
+        ]
     elif shape == "root-lazy":
-        nodes = [{"feature": 16, "threshold": 0.03, "left": 1, "right": 2, "counts": [1, 1]}, {"counts": [1, 3]},
-                 {"feature": 33, "threshold": 2.0, "left": 3, "right": 4, "counts": [1, 1]}, {"counts": [4, 1]}, {"counts": [2, 7]}]
+        nodes = [
+            {"feature": 16, "threshold": 0.03, "left": 1, "right": 2, "counts": [1, 1]},
+            {"counts": [1, 3]},
+            {"feature": 33, "threshold": 2.0, "left": 3, "right": 4, "counts": [1, 1]},
+            {"counts": [4, 1]},
+            {"counts": [2, 7]},
+        ]
     elif shape == "leaf-right":
-        nodes = [{"feature": 33, "threshold": 1.5, "left": 1, "right": 4, "counts": [1, 1]},
-                 {"feature": 14, "threshold": 0.3, "left": 2, "right": 3, "counts": [1, 1]}, {"counts": [1, 3]}, {"counts": [4, 1]},
-                 {"counts": [2, 9]}]
+        nodes = [
+            {"feature": 33, "threshold": 1.5, "left": 1, "right": 4, "counts": [1, 1]},
+            {"feature": 14, "threshold": 0.3, "left": 2, "right": 3, "counts": [1, 1]},
+            {"counts": [1, 3]},
+            {"counts": [4, 1]},
+            {"counts": [2, 9]},
+        ]
     else:
         nodes = [{"counts": [3, 8]}]
         ids = [33]
@@ -250,14 +296,29 @@ def test_tree_shapes_agree(shape, tmp_path):
 
 
 def test_workspace_checks(tmp_path):
-    tree = _tree([{"feature": 16, "threshold": 0.03, "left": 1, "right": 2, "counts": [1, 1]}, {"counts": [1, 3]}, {"counts": [4, 1]}], [16])
+    tree = _tree(
+        [
+            {"feature": 16, "threshold": 0.03, "left": 1, "right": 2, "counts": [1, 1]},
+            {"counts": [1, 3]},
+            {"counts": [4, 1]},
+        ],
+        [16],
+    )
     cseg = CSegmenter.build(tree, "ws", out_dir=tmp_path)
     lib = ctypes.CDLL(str(cseg.lib_path))
     nbytes = lib.ssa_workspace_bytes
     nbytes.restype = ctypes.c_size_t
     nbytes.argtypes = [ctypes.c_int, ctypes.c_int]
     fn = lib.ssa_segment_ws
-    fn.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_size_t]
+    fn.argtypes = [
+        ctypes.c_void_p,
+        ctypes.c_int,
+        ctypes.c_int,
+        ctypes.c_void_p,
+        ctypes.c_void_p,
+        ctypes.c_void_p,
+        ctypes.c_size_t,
+    ]
     img = IMAGES[-2]
     h, w = img.shape[:2]
     need = nbytes(w, h)
@@ -265,7 +326,9 @@ def test_workspace_checks(tmp_path):
     ws = np.zeros(need + 1, np.uint8)
     sky = np.zeros((h, w), np.uint8)
     assert fn(img.ctypes.data, w, h, sky.ctypes.data, None, ws.ctypes.data, need - 1) == -3
-    assert fn(img.ctypes.data + 0, w, h, sky.ctypes.data, None, ws.ctypes.data + 1, need) == 0  # any alignment
+    assert (
+        fn(img.ctypes.data + 0, w, h, sky.ctypes.data, None, ws.ctypes.data + 1, need) == 0
+    )  # any alignment
     assert np.array_equal(sky, Segmenter(tree).segment(img)[0].astype(np.uint8))
     from ssa_sim.errors import InputError
 
@@ -285,7 +348,11 @@ def test_integer_bounds_are_exact():
     for fid, (_, kmax, f) in INT_KEYS.items():
         ks = np.unique(np.concatenate([rng.integers(0, kmax + 1, 40), [0, 1, kmax - 1, kmax]]))
         for k in ks:
-            for t in (f(int(k)), np.nextafter(f(int(k)), np.float32(-1)), np.nextafter(f(int(k)), np.float32(2))):
+            for t in (
+                f(int(k)),
+                np.nextafter(f(int(k)), np.float32(-1)),
+                np.nextafter(f(int(k)), np.float32(2)),
+            ):
                 b = int_bound(fid, float(t))
                 assert b == -1 or f(b) <= t
                 assert b == kmax or f(b + 1) > t

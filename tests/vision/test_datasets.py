@@ -110,7 +110,9 @@ def test_colour_mask_with_equal_channels_is_accepted(tmp_path):
 
 def test_resize_crop_is_lmimresizecrop():
     # 6 x 10 -> scale 0.5 -> 3 x 5 -> centred crop 3 x 3 starting at column (5 - 3) // 2 = 1
-    cols = np.repeat(np.repeat(np.arange(5, dtype=np.uint8)[None, :] * 50, 6, 0), 2, 1)  # 6 x 10, 2-wide stripes
+    cols = np.repeat(
+        np.repeat(np.arange(5, dtype=np.uint8)[None, :] * 50, 6, 0), 2, 1
+    )  # 6 x 10, 2-wide stripes
     out = resize_crop(cols, 3, nearest=True)
     assert out.shape == (3, 3) and out[0].tolist() == [50, 100, 150]
     tall = np.zeros((300, 200, 3), np.uint8)
@@ -159,7 +161,9 @@ def test_labelme_reader_and_errors(tmp_path):
     cv2.imwrite(str(tmp_path / "Images" / "f" / "scene.png"), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
     (s,) = read_labelme_folder(tmp_path / "Annotations", tmp_path / "Images", size=None)
     assert s.name == "scene" and np.array_equal(s.rgb, rgb) and s.mask[0, 0] == 255 and s.mask[9, 0] == 0
-    s2 = read_labelme(tmp_path / "Annotations" / "f" / "scene.xml", tmp_path / "Images" / "f" / "scene.png", 6)
+    s2 = read_labelme(
+        tmp_path / "Annotations" / "f" / "scene.xml", tmp_path / "Images" / "f" / "scene.png", 6
+    )
     assert s2.rgb.shape == (6, 6, 3)
     bad = tmp_path / "bad.xml"
     bad.write_text("<annotation><object>")
@@ -179,7 +183,10 @@ def test_split_by_prefix_keeps_sequences_whole():
     names = ["0001TP_1", "0001TP_2", "0006R0_f1", "0016E5_3", "Seq05VD_f0", "Seq05VD_f5"]
     assert sequence_prefix("0016E5_08159") == "0016E5"
     out = split_by_prefix(names)
-    assert out == {"train": ["0006R0_f1", "0016E5_3"], "test": ["0001TP_1", "0001TP_2", "Seq05VD_f0", "Seq05VD_f5"]}
+    assert out == {
+        "train": ["0006R0_f1", "0016E5_3"],
+        "test": ["0001TP_1", "0001TP_2", "Seq05VD_f0", "Seq05VD_f5"],
+    }
     with pytest.raises(ValueError, match="both"):
         split_by_prefix(names, {"train": ["0001TP"], "test": ["0001TP"]})
     r = random_group_split(names, 0.3, np.random.default_rng(0))

@@ -69,7 +69,22 @@ def test_curve_grid_step_and_members():
 
 def test_eval_seg_on_tiny_folder(folder):
     d, trees, out = folder
-    rc = main(["eval-seg", "--data", str(d), "--methods", "bf_tree", "hsv_hand", "--trees", str(trees), "--out", str(out), "--size", "0"])
+    rc = main(
+        [
+            "eval-seg",
+            "--data",
+            str(d),
+            "--methods",
+            "bf_tree",
+            "hsv_hand",
+            "--trees",
+            str(trees),
+            "--out",
+            str(out),
+            "--size",
+            "0",
+        ]
+    )
     assert rc == 0
     metrics = json.loads((out / "metrics.json").read_text())
     # image a: predicted rows 0-2 (row 0 ignored) -> tp = 2 rows = 16; fn = row 3 = 8; fp = 0; tn = rows 4-7 = 32
@@ -93,7 +108,9 @@ def test_eval_seg_on_tiny_folder(folder):
 def test_eval_seg_bad_model_exits_2(folder, capsys):
     d, trees, out = folder
     (trees / "bf_tree.json").write_text('{"format": "ssa_sim-tree", "version": 1, "features": [3]}')
-    rc = main(["eval-seg", "--data", str(d), "--methods", "bf_tree", "--trees", str(trees), "--out", str(out)])
+    rc = main(
+        ["eval-seg", "--data", str(d), "--methods", "bf_tree", "--trees", str(trees), "--out", str(out)]
+    )
     assert rc == 2
     err = capsys.readouterr().err
     assert "bf_tree.json" in err and "nodes" in err and "Traceback" not in err

@@ -46,7 +46,9 @@ def test_names_cover_1_to_68_and_round_trip():
     assert len(set(FEATURE_NAMES.values())) == 68
     for i, n in FEATURE_NAMES.items():
         assert feature_index(n) == i
-    assert feature_index("fd_ycbcr") == 33 and feature_index("patch_texture") == 16 and feature_index("i1") == 25
+    assert (
+        feature_index("fd_ycbcr") == 33 and feature_index("patch_texture") == 16 and feature_index("i1") == 25
+    )
     assert BF_FEATURES == (7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 18, 19, 20, 21, 25, 26, 27, 28, 29, 33, 34)
     with pytest.raises(KeyError):
         feature_index("nope")
@@ -178,14 +180,23 @@ def test_patch_features_two_valued():
     assert at(img, "patch_std", 2, 2) == pytest.approx(math.sqrt(p * (1 - p)), abs=1e-7)
     assert at(img, "patch_third_moment", 2, 2) == pytest.approx(p * (1 - p) ** 3 - (1 - p) * p**3, abs=1e-8)
     assert at(img, "patch_uniformity", 2, 2) == pytest.approx(p**2 + (1 - p) ** 2, abs=1e-7)
-    assert at(img, "patch_entropy", 2, 2) == pytest.approx(-(p * math.log(p) + (1 - p) * math.log(1 - p)), abs=1e-6)
+    assert at(img, "patch_entropy", 2, 2) == pytest.approx(
+        -(p * math.log(p) + (1 - p) * math.log(1 - p)), abs=1e-6
+    )
     assert at(img, "patch_texture", 2, 2) == pytest.approx(0.5, abs=1e-7)  # 12 of 24 differ by 255
 
 
 def test_flat_patch():
     img = solid((77, 77, 77), 7, 7)
-    for n, want in [("patch_std", 0), ("patch_smoothness", 0), ("patch_third_moment", 0), ("patch_texture", 0),
-                    ("patch_uniformity", 1), ("patch_entropy", 0), ("patch_mean", 77 / 255)]:
+    for n, want in [
+        ("patch_std", 0),
+        ("patch_smoothness", 0),
+        ("patch_third_moment", 0),
+        ("patch_texture", 0),
+        ("patch_uniformity", 1),
+        ("patch_entropy", 0),
+        ("patch_mean", 77 / 255),
+    ]:
         assert np.allclose(feat(img, n), want, atol=1e-7), n
 
 
@@ -206,22 +217,42 @@ def test_patch_features_match_brute_force_with_reflect101_borders():
     rng = np.random.default_rng(5)
     g = rng.integers(0, 256, (7, 9)).astype(np.uint8)
     img = grey_image(g)
-    names = ["patch_mean", "patch_std", "patch_smoothness", "patch_third_moment", "patch_uniformity",
-             "patch_entropy", "patch_texture"]
+    names = [
+        "patch_mean",
+        "patch_std",
+        "patch_smoothness",
+        "patch_third_moment",
+        "patch_uniformity",
+        "patch_entropy",
+        "patch_texture",
+    ]
     x = compute_features(img, [feature_index(n) for n in names]).astype(np.float64)
     h, w = g.shape
     for r in range(h):
         for c in range(w):
-            win = np.array([g[_reflect101(r + dr, h), _reflect101(c + dc, w)]
-                            for dr in range(-2, 3) for dc in range(-2, 3)], np.float64)
+            win = np.array(
+                [
+                    g[_reflect101(r + dr, h), _reflect101(c + dc, w)]
+                    for dr in range(-2, 3)
+                    for dc in range(-2, 3)
+                ],
+                np.float64,
+            )
             p = win / 255
             m = p.mean()
             s2 = ((p - m) ** 2).mean()
             bins = np.minimum((10 * win.astype(int)) // 255, 9)
             prob = np.bincount(bins, minlength=10) / 25
             nz = prob[prob > 0]
-            want = [m, math.sqrt(s2), 1 - 1 / (1 + s2), ((p - m) ** 3).mean(), (prob**2).sum(),
-                    -(nz * np.log(nz)).sum(), np.abs(p - g[r, c] / 255).sum() / 24]
+            want = [
+                m,
+                math.sqrt(s2),
+                1 - 1 / (1 + s2),
+                ((p - m) ** 3).mean(),
+                (prob**2).sum(),
+                -(nz * np.log(nz)).sum(),
+                np.abs(p - g[r, c] / 255).sum() / 24,
+            ]
             np.testing.assert_allclose(x[r, c], want, rtol=1e-5, atol=1e-7, err_msg=f"pixel {(r, c)}")
 
 
@@ -352,4 +383,6 @@ def test_works_at_the_camera_size():
     unit = [i - 1 for i in (*range(1, 13), 14, 16, 17, 18, 19, 21)]  # features with values in [0, 1]
     assert x[..., unit].min() >= 0 and x[..., unit].max() <= 1
     assert 0 <= x[..., 14].min() and x[..., 14].max() <= math.log(10) + 1e-6  # entropy of 10 bins
-    assert x[..., 19].max() <= 2 and x[..., 23].max() <= 2 and x[..., 21].min() >= -1 and x[..., 22].max() <= 1
+    assert (
+        x[..., 19].max() <= 2 and x[..., 23].max() <= 2 and x[..., 21].min() >= -1 and x[..., 22].max() <= 1
+    )

@@ -90,8 +90,17 @@ def reference(rgb: np.ndarray) -> np.ndarray:
             r, g, b = (int(v) for v in rgb[i, j])
             yy, cb, cr = ycc8(r, g, b)
             hh, ss, vv = hsv(r, g, b)
-            ch = {"r": tab(r), "g": tab(g), "b": tab(b), "h": hh, "s": ss, "v": vv, "y": tab(yy), "cb": tab(cb),
-                  "cr": tab(cr)}
+            ch = {
+                "r": tab(r),
+                "g": tab(g),
+                "b": tab(b),
+                "h": hh,
+                "s": ss,
+                "v": vv,
+                "y": tab(yy),
+                "cb": tab(cb),
+                "cr": tab(cr),
+            }
             x = out[i, j]
             for k, n in enumerate(("r", "g", "b", "h", "s", "v", "y", "cb", "cr")):
                 x[k] = ch[n]

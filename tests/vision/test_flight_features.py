@@ -24,10 +24,16 @@ HAS_CC = shutil.which("cc") is not None or shutil.which("gcc") is not None
 def _frames():
     """Real frames (as stored and 160x120) when the data is there, plus synthetic ones of awkward sizes."""
     out = []
-    files = sorted(SKY.glob("horizon_uav/*/images/*.jpg"))[::60][:3] + sorted(SKY.glob("labelme_facade/*/images/*.jpg"))[::300][:2]
+    files = (
+        sorted(SKY.glob("horizon_uav/*/images/*.jpg"))[::60][:3]
+        + sorted(SKY.glob("labelme_facade/*/images/*.jpg"))[::300][:2]
+    )
     for f in files:
         rgb = cv2.cvtColor(cv2.imread(str(f)), cv2.COLOR_BGR2RGB)
-        out += [np.ascontiguousarray(rgb), np.ascontiguousarray(cv2.resize(rgb, (160, 120), interpolation=cv2.INTER_AREA))]
+        out += [
+            np.ascontiguousarray(rgb),
+            np.ascontiguousarray(cv2.resize(rgb, (160, 120), interpolation=cv2.INTER_AREA)),
+        ]
     rng = np.random.default_rng(1)
     out.append(rng.integers(0, 256, (37, 53, 3), dtype=np.uint8))
     out.append(np.full((8, 9, 3), 128, np.uint8))  # one value: Otsu has no split
@@ -87,7 +93,9 @@ def test_flight_features_on_a_horizon_frame():
     assert np.all(f[67][:25] > 0) and np.all(f[67][25:] <= 0)  # above / below Otsu's horizon row 25
     for i in (41, 42, 43, 63, 64, 65):
         assert np.all(f[i] == f[i][0, 0])  # one value per frame
-    assert f[43][0, 0] == np.float32(F.grey8(img)[0, 0] / 255.0)  # p90 is the grey of the sky (42 % of the frame)
+    assert f[43][0, 0] == np.float32(
+        F.grey8(img)[0, 0] / 255.0
+    )  # p90 is the grey of the sky (42 % of the frame)
     assert np.all(f[57][:25] == np.float32((235 - 150) / 255.0))
     assert np.all(f[56][:20] == 0) and f[56][40, 40] > 0  # flat sky, textured ground
     assert np.all(f[39][:6] == 0)  # top rows equal their own median
@@ -103,7 +111,16 @@ def test_shipped_flight_trees_load_and_segment():
     assert MODEL_NAMES[:4] == ("hsv_tree", "full_tree", "tree_without_y", "bf_tree")
     assert {"flight_tree", "flight_bf_tree"} <= set(MODEL_NAMES)
     assert ALIASES["flight_bf"] == "flight_bf_tree"
-    for old in ("hsv_tree", "full_tree", "tree_without_y", "bf_tree", "hsv_hand", "otsu_blue", "otsu_gray", "fisher_rgb"):
+    for old in (
+        "hsv_tree",
+        "full_tree",
+        "tree_without_y",
+        "bf_tree",
+        "hsv_hand",
+        "otsu_blue",
+        "otsu_gray",
+        "fisher_rgb",
+    ):
         assert old in DEFAULT_METHODS
     assert {"flight_tree", "flight_bf_tree"} <= set(DEFAULT_METHODS)
     bf = load_segmenter("flight_bf_tree")
@@ -126,7 +143,13 @@ def _chain(ids, ref):
         nodes.append({"feature": i, "threshold": t, "left": me + 1, "right": me + 2, "counts": [1, 1]})
         nodes.append({"counts": [k % 3, 1 + k]})
     nodes.append({"counts": [7, 2]})
-    data = {"format": "ssa_sim-tree", "version": 1, "features": ids, "feature_sigma": [1.0] * len(ids), "nodes": nodes}
+    data = {
+        "format": "ssa_sim-tree",
+        "version": 1,
+        "features": ids,
+        "feature_sigma": [1.0] * len(ids),
+        "nodes": nodes,
+    }
     return Segmenter(tree_from_dict(data), name="chain")
 
 
@@ -135,8 +158,12 @@ def _chain(ids, ref):
 def test_flight_trees_bit_exact_in_c(native, tmp_path):
     from ssa_sim.vision.cexport import CSegmenter
 
-    segs = [load_segmenter("flight_tree"), load_segmenter("flight_bf_tree"), load_segmenter("flight_bf_tree", m=0.5),
-            _chain(FLIGHT, FRAMES[1] if len(FRAMES) > 4 else FRAMES[-1])]
+    segs = [
+        load_segmenter("flight_tree"),
+        load_segmenter("flight_bf_tree"),
+        load_segmenter("flight_bf_tree", m=0.5),
+        _chain(FLIGHT, FRAMES[1] if len(FRAMES) > 4 else FRAMES[-1]),
+    ]
     for seg in segs:
         c = CSegmenter.build(seg.tree, seg.name, m=seg.m, out_dir=tmp_path, native=native)
         for img in FRAMES:
@@ -153,7 +180,9 @@ def test_flight_feature_planes_bit_exact_in_c(tmp_path):
     from ssa_sim.vision import cfeatures
     from ssa_sim.vision.cexport import compile_shared
 
-    src = cfeatures.render(cfeatures.plan(FLIGHT, debug_planes=True), "sky = 0; unc = 0.0f;", debug_planes=True)
+    src = cfeatures.render(
+        cfeatures.plan(FLIGHT, debug_planes=True), "sky = 0; unc = 0.0f;", debug_planes=True
+    )
     lib = ctypes.CDLL(str(compile_shared(src, tmp_path)))
     for img in FRAMES:
         img = np.ascontiguousarray(img)
@@ -161,7 +190,10 @@ def test_flight_feature_planes_bit_exact_in_c(tmp_path):
         planes = np.full((len(FLIGHT), h * w), np.nan, np.float32)
         ctypes.c_void_p.in_dll(lib, "ssa_debug_planes").value = planes.ctypes.data
         sky = np.zeros(h * w, np.uint8)
-        assert lib.ssa_segment(ctypes.c_void_p(img.ctypes.data), w, h, ctypes.c_void_p(sky.ctypes.data), None) == 0
+        assert (
+            lib.ssa_segment(ctypes.c_void_p(img.ctypes.data), w, h, ctypes.c_void_p(sky.ctypes.data), None)
+            == 0
+        )
         ref = F.compute_features(img, FLIGHT).reshape(h * w, -1).T
         for k, fid in enumerate(FLIGHT):
             assert np.array_equal(ref[k].view(np.uint32), planes[k].view(np.uint32)), (fid, img.shape)
@@ -175,9 +207,15 @@ def _flight_json():
     "mutate, field",
     [
         (lambda d: d["features"].__setitem__(0, 99), "features[0]"),
-        (lambda d: d["feature_names"].__setitem__(0, "b_otsu"), "feature_names[0]"),  # feature 35's name for 8
+        (
+            lambda d: d["feature_names"].__setitem__(0, "b_otsu"),
+            "feature_names[0]",
+        ),  # feature 35's name for 8
         (lambda d: d["feature_names"].__setitem__(-1, F.FEATURE_NAMES[36]), "feature_names"),
-        (lambda d: d["feature_names"].__setitem__(1, []), "feature_names[1]"),  # not a string (was a TypeError)
+        (
+            lambda d: d["feature_names"].__setitem__(1, []),
+            "feature_names[1]",
+        ),  # not a string (was a TypeError)
         (lambda d: d["feature_names"].__setitem__(2, {"a": 1}), "feature_names[2]"),
     ],
 )
@@ -196,14 +234,29 @@ def test_truncated_or_unknown_feature_model_exits_2_one_line(tmp_path, capsys):
     (d / "images").mkdir(parents=True)
     (d / "masks").mkdir()
     cv2.imwrite(str(d / "images" / "a.png"), _horizon_frame())
-    cv2.imwrite(str(d / "masks" / "a.png"), np.where(np.arange(60)[:, None] < 25, 255, 0).astype(np.uint8).repeat(80, 1))
+    cv2.imwrite(
+        str(d / "masks" / "a.png"),
+        np.where(np.arange(60)[:, None] < 25, 255, 0).astype(np.uint8).repeat(80, 1),
+    )
     text = model_path("flight_bf_tree").read_text()
     trees = tmp_path / "trees"
     trees.mkdir()
     for broken in (text[: len(text) // 2], text.replace('"features": [\n  8,', '"features": [\n  199,', 1)):
         (trees / "flight_bf_tree.json").write_text(broken)
         out = tmp_path / "out"
-        rc = main(["eval-seg", "--data", str(d), "--methods", "flight_bf_tree", "--trees", str(trees), "--out", str(out)])
+        rc = main(
+            [
+                "eval-seg",
+                "--data",
+                str(d),
+                "--methods",
+                "flight_bf_tree",
+                "--trees",
+                str(trees),
+                "--out",
+                str(out),
+            ]
+        )
         err = capsys.readouterr().err.strip().splitlines()
         assert rc == 2 and len(err) == 1 and err[0].startswith("error: ") and "flight_bf_tree.json" in err[0]
         assert "Traceback" not in err[0] and not out.exists()
@@ -231,7 +284,7 @@ def test_train_flight_trees_deterministic_with_groups(tmp_path):
     cfg.write_text(
         f"""
 seed: 5
-data_root: {tmp_path / 'sky'}
+data_root: {tmp_path / "sky"}
 size: 32
 n_pixels: 3000
 min_leaf: 50
@@ -254,8 +307,12 @@ trees:
         assert a == (tmp_path / "b" / f"{name}.json").read_text()
         data = json.loads(a)
         assert data["training"]["sources"]["toy"]["images"] == 4  # clip2 left out
-        assert data["features"] == list(F.FLIGHT_BF_FEATURES if name == "flight_bf_tree" else F.FLIGHT_FEATURES)
+        assert data["features"] == list(
+            F.FLIGHT_BF_FEATURES if name == "flight_bf_tree" else F.FLIGHT_FEATURES
+        )
         assert data["training"]["min_leaf"] == (200 if name == "flight_bf_tree" else 50)  # per-tree override
-    assert (tmp_path / "a" / "flight_summary.json").is_file() and not (tmp_path / "a" / "training_summary.json").exists()
+    assert (tmp_path / "a" / "flight_summary.json").is_file() and not (
+        tmp_path / "a" / "training_summary.json"
+    ).exists()
     cfg.write_text(cfg.read_text().replace("features: flight}", "features: [3, 99]}"))
     assert main(["train-tree", "--config", str(cfg), "--out", str(tmp_path / "c")]) == 2

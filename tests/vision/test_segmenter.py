@@ -19,7 +19,13 @@ def _blue_tree():
         {"counts": [5, 95]},
     ]
     return tree_from_dict(
-        {"format": "ssa_sim-tree", "version": 1, "features": [3, 6], "feature_sigma": [0.2, 0.2], "nodes": nodes}
+        {
+            "format": "ssa_sim-tree",
+            "version": 1,
+            "features": [3, 6],
+            "feature_sigma": [0.2, 0.2],
+            "nodes": nodes,
+        }
     )
 
 
@@ -83,7 +89,7 @@ def test_threshold_shift_trades_recall_for_precision():
     tree = J48Tree(min_leaf=400, feature_ids=[3, 30]).fit(X, y)
     assert tree.n_leaves_ >= 3
     Xt = rng.random((n, 2)).astype(np.float32)
-    yt = (Xt[:, 0] + 0.5 * Xt[:, 1] + 0.25 * rng.standard_normal(n) > 0.9)
+    yt = Xt[:, 0] + 0.5 * Xt[:, 1] + 0.25 * rng.standard_normal(n) > 0.9
     prec, rec = [], []
     for m in np.linspace(-1, 1, 9):
         p = tree.predict(Xt, m=m).astype(bool)

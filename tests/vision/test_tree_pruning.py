@@ -40,7 +40,7 @@ def _hand_tree(labels_left, labels_right):
     y = np.array(list(labels_left) + list(labels_right), np.int64)
     X = np.array([[-1.0]] * len(labels_left) + [[1.0]] * len(labels_right), np.float32)
     idx = np.arange(len(y))
-    li, ri = idx[: len(labels_left)], idx[len(labels_left):]
+    li, ri = idx[: len(labels_left)], idx[len(labels_left) :]
     root = _Node(idx=idx, counts=_counts(y, idx), feature=0, threshold=0.0)
     root.left = _Node(idx=li, counts=_counts(y, li))
     root.right = _Node(idx=ri, counts=_counts(y, ri))

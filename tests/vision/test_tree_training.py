@@ -30,7 +30,7 @@ def setup(tmp_path):
     cfg.write_text(
         f"""
 seed: 3
-data_root: {tmp_path / 'sky'}
+data_root: {tmp_path / "sky"}
 size: 32
 n_pixels: 3000
 min_leaf: 50

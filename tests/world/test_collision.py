@@ -14,17 +14,28 @@ R_BODY = 0.3
 
 @pytest.fixture(scope="module")
 def world() -> World:
-    spec = WorldSpec.model_validate({
-        "name": "t",
-        "boxes": [
-            {"name": "block", "x": 0, "y": 100, "w": 40, "d": 20, "height": 15},
-            {"name": "turned", "x": 200, "y": 0, "w": 40, "d": 4, "height": 10, "yaw_deg": 45},
-            {"name": "on_podium", "x": -200, "y": 0, "w": 10, "d": 10, "height": 5, "z0": 20},
-        ],
-        "cylinders": [{"name": "chimney", "x": 100, "y": 0, "radius": 1.5, "height": 100}],
-        "trees": [{"name": "oak", "x": 0, "y": -100, "height": 12, "trunk_height": 4, "crown_radius": 4,
-                   "trunk_radius": 0.4}],
-    })
+    spec = WorldSpec.model_validate(
+        {
+            "name": "t",
+            "boxes": [
+                {"name": "block", "x": 0, "y": 100, "w": 40, "d": 20, "height": 15},
+                {"name": "turned", "x": 200, "y": 0, "w": 40, "d": 4, "height": 10, "yaw_deg": 45},
+                {"name": "on_podium", "x": -200, "y": 0, "w": 10, "d": 10, "height": 5, "z0": 20},
+            ],
+            "cylinders": [{"name": "chimney", "x": 100, "y": 0, "radius": 1.5, "height": 100}],
+            "trees": [
+                {
+                    "name": "oak",
+                    "x": 0,
+                    "y": -100,
+                    "height": 12,
+                    "trunk_height": 4,
+                    "crown_radius": 4,
+                    "trunk_radius": 0.4,
+                }
+            ],
+        }
+    )
     return World.from_spec(spec)
 
 
@@ -87,7 +98,9 @@ def test_box_yaw_is_clockwise(world: World):
     assert world.collide_point([200 + d, -d, 5], 0.1).obstacle == "turned"
     assert world.collide_point([200 - d, d, 5], 0.1).obstacle == "turned"
     assert world.collide_point([200 + d, d, 5], 0.1) is None
-    assert world.collide_point([200 + 15, 0, 5], 0.1) is None  # inside the unrotated box, outside the real one
+    assert (
+        world.collide_point([200 + 15, 0, 5], 0.1) is None
+    )  # inside the unrotated box, outside the real one
 
 
 def test_raised_box_can_be_passed_under(world: World):
@@ -119,7 +132,9 @@ def test_footprints(world: World):
     assert set(fps) == {"block", "turned", "on_podium", "chimney", "oak"}
     poly, top = fps["block"]
     assert poly.shape == (4, 2) and top == 15.0
-    assert np.allclose(sorted(poly[:, 0]), [-20, -20, 20, 20]) and np.allclose(sorted(poly[:, 1]), [90, 90, 110, 110])
+    assert np.allclose(sorted(poly[:, 0]), [-20, -20, 20, 20]) and np.allclose(
+        sorted(poly[:, 1]), [90, 90, 110, 110]
+    )
     chim, _ = fps["chimney"]
     assert np.allclose(np.hypot(chim[:, 0] - 100, chim[:, 1]), 1.5)
 
@@ -129,7 +144,8 @@ def test_mesh_obstacle(tmp_path: Path):
 
     trimesh.creation.box((10, 4, 30)).apply_translation((0, 0, 15)).export(tmp_path / "tower.stl")
     (tmp_path / "w.yaml").write_text(
-        "name: m\nmeshes: [{name: tower, file: tower.stl, x: 50, y: 0, yaw_deg: 90, scale: 2}]\n")
+        "name: m\nmeshes: [{name: tower, file: tower.stl, x: 50, y: 0, yaw_deg: 90, scale: 2}]\n"
+    )
     w = load_world(tmp_path / "w.yaml")
     o = w.obstacle("tower")
     assert o.kind == "mesh" and o.top_m == pytest.approx(60.0)

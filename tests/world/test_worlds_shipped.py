@@ -102,6 +102,9 @@ def test_world_from_spec_matches_yaml(tmp_path: Path):
     text = "name: s\nseed: 4\ntree_groups: [{name: g, region: [0, 0, 50, 50], count: 5}]\n"
     (tmp_path / "s.yaml").write_text(text)
     a = load_world(tmp_path / "s.yaml")
-    b = World.from_spec(WorldSpec.model_validate({"name": "s", "seed": 4, "tree_groups": [
-        {"name": "g", "region": [0, 0, 50, 50], "count": 5}]}))
+    b = World.from_spec(
+        WorldSpec.model_validate(
+            {"name": "s", "seed": 4, "tree_groups": [{"name": "g", "region": [0, 0, 50, 50], "count": 5}]}
+        )
+    )
     assert [o.spec for o in a.obstacles] == [o.spec for o in b.obstacles]
