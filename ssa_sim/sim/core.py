@@ -3,9 +3,7 @@
     sim = Simulation(cfg)                 # parts from the registries, or pass vehicle=, renderer=, segmenter=
     sim.reset(seed=3)
     while not sim.loop.done:
-        sim.step()                        # the policy decides on the pending frame, the physics runs
-                                          # camera_every ticks (dm_control's n_sub_steps), the next frame
-                                          # is rendered, segmented and detected
+        sim.step()    # policy on the pending frame, camera_every physics ticks, the next frame detected
     result = sim.result()
 
 One physics tick: mission update on the estimated position -> command (policy) -> observers' on_log at
