@@ -8,6 +8,7 @@ from typing import Literal
 from pydantic import Field
 
 from ssa_sim.config import StrictModel
+from ssa_sim.estimation.inject import InjectConfig
 
 _DEG = math.pi / 180.0
 
@@ -59,3 +60,5 @@ class EstimatorConfig(StrictModel):
     gps_position_std_vertical_m: float = Field(4.5, gt=0)
     gps_velocity_std_horizontal_mps: float = Field(0.5, gt=0)
     gps_velocity_std_vertical_mps: float = Field(0.5, gt=0)
+    # --- errors injected on the output (the sensitivity study; ssa_sim.estimation.inject): none by default
+    inject: InjectConfig = InjectConfig()

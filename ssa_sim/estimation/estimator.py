@@ -7,8 +7,12 @@ Both are filterpy filters, both handle the GPS latency with a buffer of their ow
 take the yaw from the GPS course above `course_min_speed_mps` (no magnetometer: in hover the yaw
 integrates the gyro and its reported std grows).
 
-Usage: est = Estimator(EstimatorConfig(), physics_hz); est.reset(initial_state_or_None);
+Usage: est = Estimator(EstimatorConfig(), physics_hz, seed); est.reset(initial_state_or_None);
 then every tick `nav = est.step(sensor_suite.step(tick, true_state))`.
+
+A pitot sample (Measurements.airspeed) is passed through as `pitot_airspeed_mps` (held between
+samples; None without a pitot), which the fixed-wing autopilot flies. `cfg.inject` corrupts the output
+(ssa_sim.estimation.inject) for the sensitivity study; with no injection nothing is drawn or changed.
 """
 
 from __future__ import annotations
@@ -20,6 +24,7 @@ import numpy as np
 
 from ssa_sim.estimation.attitude import PITCH, ROLL, YAW, AttitudeFilter
 from ssa_sim.estimation.config import EstimatorConfig
+from ssa_sim.estimation.inject import Injector
 from ssa_sim.estimation.ins import POS, VEL, InsFilter
 from ssa_sim.estimation.navigation import NavigationFilter
 from ssa_sim.frames import rot_enu_from_body
@@ -46,6 +51,7 @@ class EstimatedState:
     attitude_std_rad: np.ndarray
     position_std_m: np.ndarray
     velocity_std_mps: np.ndarray
+    pitot_airspeed_mps: float | None = None  # the last pitot sample, None without a pitot
 
     @property
     def height_m(self) -> float:
@@ -55,8 +61,11 @@ class EstimatedState:
 class Estimator:
     """`Estimator(cfg, physics_hz)`; `reset(initial)`; `step(meas) -> EstimatedState` every tick."""
 
-    def __init__(self, cfg: EstimatorConfig | None = None, physics_hz: float = 120.0):
+    def __init__(self, cfg: EstimatorConfig | None = None, physics_hz: float = 120.0, seed: int = 0):
         self.cfg = cfg or EstimatorConfig()
+        inj = self.cfg.inject
+        self.injector = Injector(inj, seed, physics_hz) if inj.active else None
+        self.pitot_airspeed_mps: float | None = None
         self.physics_hz = float(physics_hz)
         self.dt = 1.0 / self.physics_hz
         self.latency_ticks = delay_ticks(self.cfg.gps_latency_s, physics_hz, "gps_latency_s", "estimator")
@@ -96,11 +105,18 @@ class Estimator:
         self._yaw_hist[:] = self.att.ekf.x[YAW]
         self._n = 0
         self.gravity_updates = 0
+        if self.injector is not None:
+            self.injector.reset()
 
     def step(self, meas: Measurements) -> EstimatedState:
-        if self.ins is not None:
-            return self._step_ins(meas)
-        return self._step_decoupled(meas)
+        out = self._step_ins(meas) if self.ins is not None else self._step_decoupled(meas)
+        if meas.airspeed is not None:
+            self.pitot_airspeed_mps = float(meas.airspeed)
+        if self.pitot_airspeed_mps is not None:
+            out.pitot_airspeed_mps = self.pitot_airspeed_mps
+        if self.injector is not None:
+            self.injector.apply(out)
+        return out
 
     def _step_ins(self, meas: Measurements) -> EstimatedState:
         cfg = self.cfg

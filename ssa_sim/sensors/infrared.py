@@ -80,6 +80,9 @@ class InfraredConfig(StrictModel):
     noise_std_counts: float = Field(2.0, ge=0)
     neutral_std_rad: float = Field(0.5 * _DEG, ge=0, description="roll/pitch pair misalignment std")
     offset_std_counts: float = Field(1.0, ge=0, description="ADC neutral error std per channel")
+    # Fraction of the sky/ground contrast lost on top of the preset (a cloud deck or fog thickening, the
+    # sensitivity study's knob): C = C_preset x (1 - loss). The estimator is not told; its own errors grow.
+    contrast_loss: float = Field(0.0, ge=0.0, le=0.95)
 
 
 def ir_counts(roll: float, pitch: float, contrast: float) -> tuple[float, float, float]:
@@ -98,6 +101,8 @@ class Infrared:
         rng = child_rng(seed, "sensors.ir")
         nominal, rel_std = SKY_CONTRAST[cfg.sky_preset]
         self.nominal_contrast = cfg.contrast_counts if cfg.contrast_counts is not None else nominal
+        if cfg.contrast_loss > 0.0:
+            self.nominal_contrast *= 1.0 - cfg.contrast_loss
         s = noise_scale
         self._noise_std = cfg.noise_std_counts * s
         # Constant per-run calibration errors, drawn first so they do not depend on the block size.

@@ -19,6 +19,7 @@ from ssa_sim.rates import delay_ticks, ticks_per
 from ssa_sim.sensors.gps import Gps, GpsConfig, GpsFix
 from ssa_sim.sensors.imu import AccelConfig, Accelerometer, Gyro, GyroConfig
 from ssa_sim.sensors.infrared import Infrared, InfraredConfig
+from ssa_sim.sensors.pitot import Pitot, PitotConfig
 from ssa_sim.vehicles.state import VehicleState
 
 
@@ -30,6 +31,7 @@ class SensorsConfig(StrictModel):
     accel: AccelConfig = AccelConfig()
     ir: InfraredConfig = InfraredConfig()
     gps: GpsConfig = GpsConfig()
+    pitot: PitotConfig = PitotConfig()  # off by default (the paper's EasyStar had none)
     noise_scale: float = Field(1.0, ge=0)
 
 
@@ -47,6 +49,8 @@ def declarations(cfg: SensorsConfig) -> tuple[SensorDecl, ...]:
     """What each sensor of the suite declares."""
     s = cfg.noise_scale
     g, a, ir, gps = cfg.gyro, cfg.accel, cfg.ir, cfg.gps
+    pitot = (SensorDecl("pitot", cfg.pitot.rate_hz, 0.0, {"noise_std_pa": s * cfg.pitot.noise_std_pa,
+                                                          "offset_std_pa": s * cfg.pitot.offset_std_pa}),)  # fmt: skip
     return (
         SensorDecl("gyro", None, 0.0, {"noise_std_radps": s * g.noise_std_radps, "bias_std_radps": s * g.bias_std_radps}),
         SensorDecl("accel", None, 0.0, {"noise_std_mps2": s * a.noise_std_mps2, "bias_std_mps2": s * a.bias_std_mps2}),
@@ -55,7 +59,7 @@ def declarations(cfg: SensorsConfig) -> tuple[SensorDecl, ...]:
                    {"position_std_horizontal_m": s * gps.position_std_horizontal_m,
                     "position_std_vertical_m": s * gps.position_std_vertical_m,
                     "velocity_std_horizontal_mps": s * gps.velocity_std_horizontal_mps}),
-    )  # fmt: skip
+    ) + (pitot if cfg.pitot.enabled else ())  # fmt: skip
 
 
 @dataclass(slots=True)
@@ -65,6 +69,7 @@ class Measurements:
     gyro: (3,) rad/s body rates (FRD); accel: (3,) m/s^2 specific force (FRD); both every tick.
     ir: (3,) counts [ir_roll, ir_pitch, ir_top], or None on ticks without an IR sample.
     gps: a GpsFix, or None on ticks without a fix.
+    airspeed: pitot airspeed m/s, or None (no pitot, or a tick without a sample).
     """
 
     tick: int
@@ -73,10 +78,12 @@ class Measurements:
     accel: np.ndarray
     ir: np.ndarray | None
     gps: GpsFix | None
+    airspeed: float | None = None
 
 
 class SensorSuite:
-    """Gyros, accelerometers, IR thermopiles and GPS, each with its own seeded generator."""
+    """Gyros, accelerometers, IR thermopiles, GPS (and a pitot if enabled), each with its own seeded
+    generator."""
 
     def __init__(self, cfg: SensorsConfig, seed: int, physics_hz: float, source: str = "sensors"):
         self.cfg = cfg
@@ -94,6 +101,8 @@ class SensorSuite:
         self.accel = Accelerometer(cfg.accel, seed, self.dt_s, s)
         self.ir = Infrared(cfg.ir, seed, s)
         self.gps = Gps(cfg.gps, seed, s)
+        self.pitot = Pitot(cfg.pitot, seed, s) if cfg.pitot.enabled else None
+        self.pitot_every = self.every.get("pitot", 0)
         # ring buffer of true [position, velocity] for the GPS latency
         self._hist = np.zeros((self.gps_delay + 1, 6))
         self._next_tick = 0
@@ -122,4 +131,8 @@ class SensorSuite:
             # the slot written gps_delay ticks ago is the next one to be overwritten
             old = self._hist[(tick - self.gps_delay) % self._hist.shape[0]]
             gps = self.gps.sample(old[:3], old[3:], time_s - self.gps_delay * self.dt_s)
+        if self.pitot is not None and tick % self.pitot_every == 0:
+            return Measurements(
+                tick, time_s, gyro, accel, ir, gps, self.pitot.sample(true_state.airspeed_mps)
+            )
         return Measurements(tick, time_s, gyro, accel, ir, gps)

@@ -28,6 +28,7 @@ from ssa_sim.sensors import SensorsConfig
 from ssa_sim.sensors.infrared import SkyPreset
 from ssa_sim.sim.mission import MissionConfig, resolve_mission_data
 from ssa_sim.sim.overrides import SHORTHANDS, apply_overrides, parse_override  # noqa: F401 - re-exported
+from ssa_sim.sim.wind import WindConfig
 from ssa_sim.ssa.config import SsaConfig
 from ssa_sim.vision.registry import SegmenterConfig, check_segmenter
 
@@ -158,6 +159,8 @@ class ExperimentConfig(StrictModel):
     ssa: SsaConfig = SsaConfig()
     sensors: SensorsConfig = SensorsConfig()
     estimator: EstimatorConfig = EstimatorConfig()
+    # Steady wind, gusts and turbulence (ssa_sim.sim.wind); calm by default (the paper's still air).
+    wind: WindConfig = WindConfig()
     output: OutputConfig = OutputConfig()
 
     @field_validator("name")

@@ -2,6 +2,10 @@
 
 step(cmd, nav, dt) runs the autopilot once on `nav` (the estimated state, normally) and then
 dt * physics_hz JSBSim steps with those commands (servo and motor lags advanced every step).
+
+Wind (`set_wind`, ssa_sim.sim.wind): the steady wind and the seeded gusts are written to JSBSim's
+atmosphere (gusts every step), turbulence is JSBSim's own Milspec Dryden model, seeded per run. With a
+wind the initial and respawn states keep their AIRSPEED (the ground velocity is air + wind).
 """
 
 from __future__ import annotations
@@ -40,7 +44,8 @@ class FixedWing:
 
     def __init__(self, params: FixedWingParams, params_file: str | Path, seed: int = 0):
         self.params = params
-        self.seed = int(seed)  # no random parts yet (calm air); kept for the common interface
+        self.seed = int(seed)  # the wind field carries its own seed (set_wind); kept for the interface
+        self._wind = None  # a ssa_sim.sim.wind.WindField, or None: calm air, JSBSim's wind never touched
         xml = aircraft_xml_path(params, Path(params_file))
         self.model: AircraftModel = load_aircraft_model(xml)
         self.physics_hz = float(params.physics_hz)
@@ -75,8 +80,17 @@ class FixedWing:
         tr = self.trim_result
         self._act = [tr.pitch_cmd, 0.0, tr.motor]
         self.fdm.set_controls(*self._act)
-        self.fdm.initialise(initial.position_enu_m, initial.velocity_enu_mps, initial.roll_rad,
-                            initial.pitch_rad, initial.yaw_rad, initial.body_rates_radps)  # fmt: skip
+        w = self._wind
+        if w is None:
+            self.fdm.initialise(initial.position_enu_m, initial.velocity_enu_mps, initial.roll_rad,
+                                initial.pitch_rad, initial.yaw_rad, initial.body_rates_radps)  # fmt: skip
+        else:
+            air = w.steady_enu + w.gust_enu
+            self.fdm.initialise(initial.position_enu_m, initial.velocity_enu_mps + air, initial.roll_rad,
+                                initial.pitch_rad, initial.yaw_rad, initial.body_rates_radps, air)  # fmt: skip
+            self.fdm.set_wind(w.steady_enu)  # run_ic left steady + gust in the steady wind: split them
+            if w.has_gusts:
+                self.fdm.set_gust(w.gust_enu)
         self._t0 = float(initial.time_s)
         self._ticks = 0
         self._state = self.fdm.read_state(self._t0)
@@ -89,15 +103,33 @@ class FixedWing:
         act = self._act
         a_s, a_m = self._a_servo, self._a_motor
         fdm = self.fdm
+        gusts = self._wind if self._wind is not None and self._wind.has_gusts else None
         for _ in range(n):
             act[0] += a_s * (pitch_c - act[0])
             act[1] += a_s * (yaw_c - act[1])
             act[2] += a_m * (motor_c - act[2])
             fdm.set_controls(act[0], act[1], act[2])
+            if gusts is not None:
+                fdm.set_gust(gusts.next_gust())
             fdm.run()
         self._ticks += n
         self._state = fdm.read_state(self._t0 + self._ticks * self.dt_physics_s)
         return self._state
+
+    def set_wind(self, wind) -> None:
+        """Fly in `wind` (a ssa_sim.sim.wind.WindField) from the next reset on; None = calm air."""
+        from ssa_sim.sim.wind import JSBSIM_SEVERITY, W20_MPS
+
+        if wind is None and self._wind is None:
+            return  # calm stays calm: JSBSim's atmosphere is left exactly as loaded
+        self._wind = wind
+        if wind is None:
+            self.fdm.set_wind(np.zeros(3))
+            self.fdm.set_gust(np.zeros(3))
+            self.fdm.set_turbulence(0.0, 0, 1)
+            return
+        lvl = wind.turbulence
+        self.fdm.set_turbulence(W20_MPS[lvl], JSBSIM_SEVERITY[lvl], wind.jsbsim_seed())
 
     def teleport(self, position_enu: np.ndarray) -> VehicleState:
         """Put the aircraft at `position_enu` after a crash: same heading, wings level, trimmed attitude.
@@ -107,7 +139,8 @@ class FixedWing:
         """
         s = self.state
         stall = self.params.autopilot.stall
-        speed = float(np.linalg.norm(s.velocity_enu_mps))
+        # in wind the airspeed is what must be sane (the ground speed is airspeed + wind)
+        speed = float(np.linalg.norm(s.velocity_enu_mps)) if self._wind is None else float(s.airspeed_mps)
         speed = min(
             max(speed, stall.v_min_mps + RESPAWN_STALL_MARGIN_MPS),
             RESPAWN_MAX_TRIM_FACTOR * self.params.trim_airspeed_mps,

@@ -10,8 +10,10 @@ Structure (after Paparazzi's fixed-wing `v_ctl`/`h_ctl` loops in their airspeed 
 - stall protection: below v_min, or with the estimated angle of attack above alpha_max, the pitch
   command is lowered (down to pitch_recover_rad) and the throttle opened, until speed is back.
 
-Airspeed is taken as |nav velocity| (calm air; the paper's EasyStar had no pitot) and the angle of
-attack as theta - gamma, both from the state the autopilot is given (the estimator's, normally).
+Airspeed is the pitot's (`nav.pitot_airspeed_mps`, when the estimate carries one: flying in wind, the
+speed loop, the stall protection, the flight-path angle and the turn rate all need the AIR speed);
+without a pitot it is |nav velocity| (calm air; the paper's EasyStar had none). The angle of attack is
+theta - gamma, gamma = asin(climb rate / airspeed), from the state the autopilot is given.
 """
 
 from __future__ import annotations
@@ -60,7 +62,8 @@ class FixedWingAutopilot:
         tx, ty, tz = float(target[0]), float(target[1]), float(target[2])
 
         vh2 = vx * vx + vy * vy
-        airspeed = math.sqrt(vh2 + vz * vz)
+        pitot = getattr(nav, "pitot_airspeed_mps", None)
+        airspeed = math.sqrt(vh2 + vz * vz) if pitot is None else float(pitot)
         v_safe = airspeed if airspeed > 1.0 else 1.0
 
         # ---- vertical: height -> climb rate -> pitch ----

@@ -14,6 +14,12 @@ Per physics step (dt):
    the actual tilt. Specific force (what accelerometers read) is (thrust + drag) / m in body axes.
 The pitch excursions when speeding up and braking are thereby visible to the camera, which is what
 makes the paper's no-state-estimate condition climb too much (section 4.2.2).
+
+Wind (`set_wind`, ssa_sim.sim.wind): the drag acts on the AIR-relative velocity v - w, w = steady wind +
+gust + turbulence (ssa_sim.sim.wind.DrydenLite), so the wind drifts the helicopter and the velocity loop
+must tilt it into the wind to hold its track (with no wind estimate, the P loop keeps a ground-speed
+error of drag / (k_v + drag) x wind, 13 % with the defaults). The vertical acceleration is still
+exactly the commanded one (the thrust cancels the vertical drag), so turbulence moves it sideways only.
 """
 
 from __future__ import annotations
@@ -43,7 +49,9 @@ class Helicopter:
 
     def __init__(self, params: HelicopterParams, seed: int = 0):
         self.params = params
-        self.seed = int(seed)  # deterministic model (calm air); kept for the common interface
+        self.seed = int(seed)  # the wind field carries its own seed (set_wind); kept for the interface
+        self._wind = None  # a ssa_sim.sim.wind.WindField, or None: calm air (the original code path)
+        self._turb = None
         self.physics_hz = float(params.physics_hz)
         self.dt_physics_s = 1.0 / self.physics_hz
         self.body_radius_m = float(params.body_radius_m)
@@ -57,9 +65,17 @@ class Helicopter:
             raise RuntimeError("call reset() first")
         return self._state
 
+    def set_wind(self, wind) -> None:
+        """Fly in `wind` (a ssa_sim.sim.wind.WindField) from now on; None = calm air."""
+        self._wind = wind
+        self._turb = None if wind is None else wind.turbulence_model()
+
     def reset(self, initial: VehicleState) -> VehicleState:
         s = initial.copy()
-        s.airspeed_mps = float(np.linalg.norm(s.velocity_enu_mps))
+        if self._wind is None:
+            s.airspeed_mps = float(np.linalg.norm(s.velocity_enu_mps))
+        else:
+            s.airspeed_mps = float(np.linalg.norm(s.velocity_enu_mps - self._wind.steady_enu))
         s.alpha_rad = 0.0
         s.specific_force_body_mps2 = self._specific_force(s, np.zeros(3))
         self._t0 = float(initial.time_s)
@@ -168,7 +184,8 @@ class Helicopter:
 
         r_wb = rot_enu_from_body(roll, pitch, yaw)
         v = s.velocity_enu_mps
-        drag = -p.drag_per_s * v
+        w = None if self._wind is None else self._air_velocity(s)
+        drag = -p.drag_per_s * v if w is None else -p.drag_per_s * (v - w)
         # Thrust per unit mass along -body z, so that the vertical acceleration is the commanded one.
         up = -r_wb[2, 2]  # ENU z component of the thrust direction (-body z)
         thrust = _clip((G0 + az_c - drag[2]) / max(up, _MIN_THRUST_UP), 0.0, _MAX_THRUST_G * G0)
@@ -183,11 +200,21 @@ class Helicopter:
         )
         # Specific force in body axes: the non-gravitational acceleration, R^T (a - g).
         s.specific_force_body_mps2 = r_wb.T @ (acc + np.array([0.0, 0.0, G0]))
-        s.airspeed_mps = float(math.sqrt(float(v_new @ v_new)))
+        if w is None:
+            s.airspeed_mps = float(math.sqrt(float(v_new @ v_new)))
+        else:
+            s.airspeed_mps = float(np.linalg.norm(v_new - w))
         self._ticks += 1
         s.time_s = self._t0 + self._ticks * self.dt_physics_s
         if not (math.isfinite(s.position_enu_m.sum()) and math.isfinite(v_new.sum())):
             raise DivergedError(f"helicopter state became non-finite at t = {s.time_s:.3f} s")
+
+    def _air_velocity(self, s: VehicleState) -> np.ndarray:
+        """The air's velocity (ENU) at the helicopter on this physics step."""
+        w = self._wind.steady_enu + self._wind.next_gust()
+        if self._turb is not None:
+            w = w + self._turb.step(float(s.position_enu_m[2]), s.airspeed_mps)
+        return w
 
     def _specific_force(self, s: VehicleState, acc: np.ndarray) -> np.ndarray:
         r_wb = rot_enu_from_body(s.roll_rad, s.pitch_rad, s.yaw_rad)

@@ -124,6 +124,9 @@ class JsbsimFdm:
         self._acc_get = tuple(node(n).get_double_value for n in (
             P.UDOT_FPS2, P.VDOT_FPS2, P.WDOT_FPS2, P.PDOT_RADPS2, P.QDOT_RADPS2, P.RDOT_RADPS2))  # fmt: skip
         self._run = fdm.run
+        self._gust_set = tuple(
+            node(n).set_double_value for n in (P.GUST_NORTH_FPS, P.GUST_EAST_FPS, P.GUST_DOWN_FPS)
+        )
         self.mass_kg = float(fdm[P.MASS_SLUGS]) * SLUG_TO_KG
         self._inv_mass_lbf = LBF_TO_N / self.mass_kg
 
@@ -150,8 +153,11 @@ class JsbsimFdm:
         pitch_rad: float,
         yaw_rad: float,
         body_rates_radps: np.ndarray | None = None,
+        wind_enu_mps: np.ndarray | None = None,
     ) -> None:
-        """Set JSBSim's initial conditions to this state (calm air: airspeed = ground velocity)."""
+        """Set JSBSim's initial conditions to this state. `velocity_enu_mps` is the GROUND velocity; with
+        `wind_enu_mps` (the air's horizontal velocity) JSBSim starts in that wind (run_ic resets the
+        atmosphere's wind to the initial conditions' one), else in calm air (airspeed = ground velocity)."""
         fdm = self.fdm
         pos = np.asarray(position_enu_m, dtype=float)
         v_body = rot_ned_from_body(roll_rad, pitch_rad, yaw_rad).T @ enu_to_ned(velocity_enu_mps)
@@ -168,12 +174,47 @@ class JsbsimFdm:
         fdm[P.IC_P_RADPS] = float(rates[0])
         fdm[P.IC_Q_RADPS] = float(rates[1])
         fdm[P.IC_R_RADPS] = float(rates[2])
+        if wind_enu_mps is not None:
+            we, wn = float(wind_enu_mps[0]), float(wind_enu_mps[1])
+            # magnitude first: JSBSim turns the stored wind vector to the new direction (a zero one stays zero)
+            fdm[P.IC_WIND_MAG_FPS] = math.hypot(we, wn) * M_TO_FT
+            fdm[P.IC_WIND_DIR_DEG] = math.degrees(math.atan2(we, wn)) % 360.0
         try:
             ok = fdm.run_ic()
         except jsbsim.BaseError as exc:
             raise SimulationError(f"JSBSim refused the initial conditions: {str(exc).strip()}") from None
         if not ok:
             raise SimulationError("JSBSim refused the initial conditions (run_ic returned False)")
+
+    # ---- wind and turbulence (never called in calm air) -------------------------------------------
+    def set_wind(self, steady_enu_mps: np.ndarray) -> None:
+        """The steady wind (air velocity, ENU m/s)."""
+        fdm = self.fdm
+        fdm[P.WIND_NORTH_FPS] = float(steady_enu_mps[1]) * M_TO_FT
+        fdm[P.WIND_EAST_FPS] = float(steady_enu_mps[0]) * M_TO_FT
+        fdm[P.WIND_DOWN_FPS] = -float(steady_enu_mps[2]) * M_TO_FT
+
+    def set_gust(self, gust_enu_mps: np.ndarray) -> None:
+        """The gust on top of the steady wind (ENU m/s), set every step when there are gusts."""
+        sn, se, sd = self._gust_set
+        sn(float(gust_enu_mps[1]) * M_TO_FT)
+        se(float(gust_enu_mps[0]) * M_TO_FT)
+        sd(-float(gust_enu_mps[2]) * M_TO_FT)
+
+    def set_turbulence(self, w20_mps: float, severity: int, seed: int) -> None:
+        """JSBSim's Milspec (Dryden) turbulence at MIL-F-8785C intensity `w20_mps` (wind at 20 ft),
+        its generator seeded with `seed`; w20_mps = 0 switches turbulence off."""
+        fdm = self.fdm
+        fdm[P.TURB_RANDOM_SEED] = int(seed)
+        fdm[P.TURB_TYPE] = P.TURB_TYPE_MILSPEC if w20_mps > 0.0 else 0
+        fdm[P.TURB_W20_FPS] = float(w20_mps) * M_TO_FT
+        fdm[P.TURB_SEVERITY] = int(severity)
+
+    def total_wind_enu(self) -> np.ndarray:
+        """Steady wind + gust + turbulence JSBSim applied on the last step (ENU m/s)."""
+        fdm = self.fdm
+        n, e, d = fdm[P.TOTAL_WIND_NORTH_FPS], fdm[P.TOTAL_WIND_EAST_FPS], fdm[P.TOTAL_WIND_DOWN_FPS]
+        return np.array((e * FT_TO_M, n * FT_TO_M, -d * FT_TO_M))
 
     # ---- stepping --------------------------------------------------------------------------------
     def run(self) -> None:

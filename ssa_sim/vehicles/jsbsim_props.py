@@ -72,3 +72,21 @@ IC_PSI_RAD = "ic/psi-true-rad"
 IC_P_RADPS = "ic/p-rad_sec"
 IC_Q_RADPS = "ic/q-rad_sec"
 IC_R_RADPS = "ic/r-rad_sec"
+
+# ---- wind and turbulence (written only when the experiment has wind: calm runs never touch them) ---
+IC_WIND_DIR_DEG = "ic/vw-dir-deg"  # the direction the air moves TO, from north clockwise
+IC_WIND_MAG_FPS = "ic/vw-mag-fps"
+WIND_NORTH_FPS = "atmosphere/wind-north-fps"  # steady wind, air velocity NED
+WIND_EAST_FPS = "atmosphere/wind-east-fps"
+WIND_DOWN_FPS = "atmosphere/wind-down-fps"
+GUST_NORTH_FPS = "atmosphere/gust-north-fps"  # added to the steady wind by FGWinds
+GUST_EAST_FPS = "atmosphere/gust-east-fps"
+GUST_DOWN_FPS = "atmosphere/gust-down-fps"
+TURB_TYPE = "atmosphere/turb-type"  # 0 none, 3 Milspec (Dryden), 4 Tustin (Dryden)
+TURB_TYPE_MILSPEC = 3
+TURB_W20_FPS = "atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps"
+TURB_SEVERITY = "atmosphere/turbulence/milspec/severity"
+TURB_RANDOM_SEED = "atmosphere/randomseed"
+TOTAL_WIND_NORTH_FPS = "atmosphere/total-wind-north-fps"
+TOTAL_WIND_EAST_FPS = "atmosphere/total-wind-east-fps"
+TOTAL_WIND_DOWN_FPS = "atmosphere/total-wind-down-fps"
