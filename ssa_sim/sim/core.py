@@ -108,6 +108,7 @@ class Simulation:
         from ssa_sim.estimation import Estimator
         from ssa_sim.sensors import SensorSuite
         from ssa_sim.sim.mission import Mission
+        from ssa_sim.sim.wind import attach_wind
 
         if seed is not None and int(seed) != self.cfg.seed:
             self.cfg = self.cfg.model_copy(update={"seed": int(seed)})
@@ -116,13 +117,14 @@ class Simulation:
         cfg = self.cfg
         self.mission = Mission(cfg.mission)
         self.sensors = SensorSuite(cfg.sensors, cfg.seed, self.physics_hz)
-        self.estimator = Estimator(cfg.estimator, self.physics_hz)
+        self.estimator = Estimator(cfg.estimator, self.physics_hz, cfg.seed)  # seed: injected noise only
         self.perception.reset()
         self.effects.reset(cfg.seed)
         ctx = PolicyContext(
             cfg, self.vehicle, self.mission, self.world, self.perception, self.camera_dt_s, self.emit
         )
         self.policy = make_policy(cfg.ssa.policy, ctx, "experiment")
+        attach_wind(self.vehicle, cfg.wind, cfg.seed)  # calm air: nothing is set or drawn
         self.vehicle.reset(self.initial_state())
         state = self.vehicle.state
         self.estimator.reset(state)
