@@ -78,7 +78,19 @@ def build_summary(cfg: ExperimentConfig, res) -> dict:
         "theta_r_exceeds_max": rec.count("theta_r_exceeds_max"),
         **res.policy_summary,
         "trajectory_rows": len(t),
+        **_path_keys(traj, rec),
     }
+
+
+def _path_keys(traj: dict, rec: Recorder) -> dict:
+    """Issue 13's efficiency figures: the flown 3-D path length over the logged trajectory (respawn jumps
+    included) and the flight time, the time of the mission's `completed` event (None if not completed)."""
+    xyz = (
+        np.stack([traj["x_m"], traj["y_m"], traj["z_m"]], axis=1) if len(traj["time_s"]) else np.zeros((0, 3))
+    )
+    length = float(np.linalg.norm(np.diff(xyz, axis=0), axis=1).sum()) if len(xyz) > 1 else 0.0
+    done = rec.events_of("completed")
+    return {"path_length_m": _f(length), "flight_time_s": _f(done[0][0]) if done else None}
 
 
 def summaries_equal_ignoring_timing(a: dict, b: dict) -> bool:

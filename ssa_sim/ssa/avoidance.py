@@ -8,6 +8,11 @@ the policy about waypoints, respawns and crashes. A policy writes its own events
     POLICIES["raise_waypoint"]  fixed wing: one-way ADC link, waypoint raising, theta_r crash
                                 explanation (ssa/raise_waypoint.py)
     POLICIES["agent_steer"]     an outside agent's heading and climb (ssa/steer.py, for ssa_sim.envs)
+    POLICIES["deviate"]         rotorcraft: steer around what blocks the path, at the mission height
+    POLICIES["ascend_or_deviate"]  rotorcraft: climb when obstacles fill many directions, else deviate
+                                (both ssa/deviate.py)
+    POLICIES["envelope"]        fixed wing: climb what theta_lim allows, turn away from what it does not,
+                                slow down while an obstacle is ahead (ssa/envelope.py)
 
 `register_policy(name, cls)` adds one, from a user's script too (examples/custom_policy.py). The vehicle
 spec names its default policy; `ssa.policy` overrides it, and `cls.fits(vehicle)` says whether it can fly
@@ -130,10 +135,13 @@ def _register_shipped() -> None:
         return
     _shipped_registered = True
     from ssa_sim.ssa.ascend import AscendPolicy
+    from ssa_sim.ssa.deviate import AscendOrDeviatePolicy, DeviatePolicy
+    from ssa_sim.ssa.envelope import EnvelopePolicy
     from ssa_sim.ssa.raise_waypoint import RaiseWaypointPolicy
     from ssa_sim.ssa.steer import AgentSteerPolicy
 
-    for cls in (AscendPolicy, RaiseWaypointPolicy, AgentSteerPolicy):
+    for cls in (AscendPolicy, RaiseWaypointPolicy, AgentSteerPolicy, DeviatePolicy, AscendOrDeviatePolicy,
+                EnvelopePolicy):  # fmt: skip
         POLICIES.setdefault(cls.name, cls)
 
 
@@ -168,3 +176,32 @@ def make_policy(name: str | None, ctx: PolicyContext, source: Any = None) -> Avo
     if why is not None:
         raise ConfigError(source, "ssa.policy", f"{cls.name!r} cannot fly the {kind}: {why}")
     return cls(ctx)
+
+
+@dataclass(frozen=True)
+class VehicleLimits:
+    """What `fits` reads of a vehicle, taken from its parameters without building it (JSBSim)."""
+
+    kind: str
+    min_speed_mps: float
+    climb_rate_max_mps: float
+
+
+def vehicle_limits(kind: str, params: Any) -> VehicleLimits:
+    """The limits of a vehicle of `kind` with these parameters: a fixed-wing autopilot's stall floor and
+    climb clip, a rotorcraft's climb limit (it hovers: minimum speed 0)."""
+    ap = getattr(params, "autopilot", None)
+    if ap is not None:  # an airframe with a fixed-wing autopilot (the same fields as the vehicle's)
+        return VehicleLimits(kind, float(ap.stall.v_min_mps), float(ap.altitude.climb_max_mps))
+    return VehicleLimits(kind, 0.0, float(params.climb_max_mps))
+
+
+def check_policy_fit(cfg: Any, params: Any, source: Any = None) -> type[AvoidancePolicy]:
+    """At load: the policy `ssa.policy` names exists and fits the vehicle these params describe, else a
+    ConfigError naming the experiment file and `ssa.policy` (what make_policy checks again at build)."""
+    kind = cfg.vehicle.kind
+    cls = policy_class(cfg.ssa.policy, kind, source)
+    why = cls.fits(vehicle_limits(kind, params), cfg.ssa)
+    if why is not None:
+        raise ConfigError(source, "ssa.policy", f"{cls.name!r} cannot fly the {kind}: {why}")
+    return cls

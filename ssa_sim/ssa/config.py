@@ -70,6 +70,11 @@ class FixedWingConfig(StrictModel):
     full_scale_sb_px: float | None = Field(None, gt=0.0)
     full_scale_all_px: float | None = Field(None, gt=0.0)
 
+    # one_way: the paper's link, camera -> autopilot only; the camera has no attitude and projects the
+    # level horizon (condition no_state). two_way: the autopilot also sends its attitude estimate to the
+    # camera, which then projects the true horizon (needs condition with_state); the envelope policy then
+    # listens to the camera at any attitude (no window). Issue 13, paper section 6.
+    link: Literal["one_way", "two_way"] = "one_way"
     # theta_max(alpha) is steep in alpha (EasyStar: -25 deg at alpha -1 deg, +19 deg at 2 deg), so the
     # instantaneous angle of attack (gusts, pitch oscillation) gives a jumpy limit: the theta_r flag uses
     # alpha low-passed with this time constant (s); 0 = unfiltered.
@@ -96,6 +101,71 @@ class FixedWingConfig(StrictModel):
     def pitch_up_window_rad(self) -> float:
         up = self.attitude_window_deg if self.pitch_up_window_deg is None else self.pitch_up_window_deg
         return math.radians(up)
+
+
+class DeviateConfig(StrictModel):
+    """Rotorcraft deviation (`ssa.policy: deviate` / `ascend_or_deviate`, ssa/deviate.py; issue 13)."""
+
+    # A bin is blocked when its filtered count exceeds this (None: bin_threshold_factor x tau_b_px). Far
+    # away, the campus's skyline puts 15-30 px in every bin at 10-80 m of height (ascend-only climbs on it
+    # to ~80 m at A); only a near obstacle fills a bin beyond ~3 x tau_b (a 3.5 m chimney 30 m above the
+    # camera gives ~70 px at 100 m).
+    bin_threshold_px: float | None = Field(None, gt=0.0)
+    bin_threshold_factor: float = Field(3.0, gt=0.0)
+    # A direction is free when its bin and this many bins on either side are free (room for the body).
+    margin_bins: int = Field(1, ge=0)
+    # ascend_or_deviate climbs instead of deviating when at least this fraction of the bins is blocked
+    # ("obstacles in many directions") or no free direction is left in view; its climb rule (ssa/policy.py)
+    # runs on the blocking threshold (centre bins) and on S_all > many_fraction x B x that threshold.
+    many_fraction: float = Field(0.6, gt=0.0, le=1.0)
+    # Horizontal speed while flying a deviation heading (slower: more frames per metre to react).
+    deviate_speed_mps: float = Field(4.0, gt=0.0)
+    # The steering target is this far ahead along the chosen heading (deviating) or along the leg.
+    lookahead_m: float = Field(40.0, gt=0.0)
+    # A chosen deviation heading is kept at least this long while its direction stays free (no chatter as
+    # the view turns with the yaw).
+    hold_s: float = Field(1.5, ge=0.0)
+    # No free direction (pure deviate): hover and yaw this far towards the emptier side, then look again.
+    search_turn_deg: float = Field(45.0, gt=0.0, le=180.0)
+    # Thin-structure cue: a periodic height dither of this amplitude (m) and period (s) in cruise, so that
+    # a top level with the camera rises above its horizon for part of each period; 0 = off.
+    dither_m: float = Field(0.0, ge=0.0)
+    dither_period_s: float = Field(4.0, gt=0.0)
+
+    @property
+    def search_turn_rad(self) -> float:
+        return math.radians(self.search_turn_deg)
+
+
+class EnvelopeConfig(StrictModel):
+    """The fixed wing's envelope policy (`ssa.policy: envelope`, ssa/envelope.py; issue 13)."""
+
+    # Airspeed while an obstacle is ahead; None: the stall protection's v_min times slow_margin.
+    slow_airspeed_mps: float | None = Field(None, gt=0.0)
+    slow_margin: float = Field(1.15, ge=1.0)
+    # Keep the slow airspeed this long after the last detection.
+    slow_hold_s: float = Field(3.0, ge=0.0)
+    # Turn away when theta_r >= theta_lim - margin (theta_lim: theta_max(alpha) and the autopilot's climb
+    # angle asin(climb_max / V), whichever is lower).
+    margin_deg: float = Field(2.0, ge=0.0)
+    # A turn-away changes the heading by this much towards the emptier side of the image...
+    turn_deg: float = Field(60.0, gt=0.0, le=180.0)
+    # ...and holds it at least turn_min_s, and until nothing has triggered for clear_s.
+    turn_min_s: float = Field(6.0, ge=0.0)
+    clear_s: float = Field(3.0, ge=0.0)
+    # The steering point of a turn-away lies this far ahead along the new heading.
+    lookahead_m: float = Field(200.0, gt=0.0)
+    # A turn-away only from this many consecutive triggered frames with theta_r over the limit (a single
+    # frame of a gusty pitch is no reason to leave the path).
+    confirm_frames: int = Field(3, ge=1)
+
+    @property
+    def margin_rad(self) -> float:
+        return math.radians(self.margin_deg)
+
+    @property
+    def turn_rad(self) -> float:
+        return math.radians(self.turn_deg)
 
 
 class SsaConfig(StrictModel):
@@ -141,6 +211,8 @@ class SsaConfig(StrictModel):
     # at 100 m: tau_b = 15 px is ~4 m above); f < 1 climbs on until the top is close to the horizon.
     climb_stop_fraction: float = Field(1.0, gt=0.0, le=1.0)
     fixed_wing: FixedWingConfig = FixedWingConfig()
+    deviate: DeviateConfig = DeviateConfig()
+    envelope: EnvelopeConfig = EnvelopeConfig()
 
     @model_validator(mode="after")
     def _check_centre_bins(self) -> SsaConfig:
@@ -153,6 +225,14 @@ class SsaConfig(StrictModel):
             bad = [b for b in cb if not 0 <= b < self.n_bins]
             if bad:
                 raise ValueError(f"centre_bins {bad} outside 0..{self.n_bins - 1}")
+        return self
+
+    @model_validator(mode="after")
+    def _check_link(self) -> SsaConfig:
+        if self.fixed_wing.link == "two_way" and not self.use_state:
+            raise ValueError(
+                "fixed_wing.link two_way sends the attitude to the camera: set condition: with_state"
+            )
         return self
 
     @property

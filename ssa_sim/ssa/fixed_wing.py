@@ -78,6 +78,21 @@ class AdcLink:
         sb = detection.s_b_max_any if self.cfg.sb_source == "all" else detection.s_b_max
         return self.encode_values(sb, detection.s_all)
 
+    def encode_ratio(self, value: float, lo: float, hi: float) -> int:
+        """A further channel (the envelope policy's theta_r and left/right balance): value in [lo, hi]
+        mapped linearly to 0..Vref and sampled like the others."""
+        return self.counts(self.cfg.adc_vref_v * min(1.0, max(0.0, (float(value) - lo) / (hi - lo))))
+
+    def decode_ratio(self, counts: int, lo: float, hi: float) -> float:
+        return lo + (hi - lo) * float(counts) / self.cfg.adc_max_counts
+
+    def encode_angle(self, angle_rad: float) -> int:
+        """An elevation in [-90, 90] deg as counts (0.18 deg per count with 10 bits)."""
+        return self.encode_ratio(angle_rad, -math.pi / 2, math.pi / 2)
+
+    def decode_angle(self, counts: int) -> float:
+        return self.decode_ratio(counts, -math.pi / 2, math.pi / 2)
+
     def counts_to_px(self, counts: float, channel: str = "sb") -> float:
         """Pixel value of a count (e.g. to draw the threshold on a pixel plot)."""
         fs = self.full_scale_sb_px if channel == "sb" else self.full_scale_all_px

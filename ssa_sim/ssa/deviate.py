@@ -1,0 +1,285 @@
+"""`ssa.policy: deviate` and `ascend_or_deviate` — the rotorcraft steers around what blocks its path
+(paper section 4.1's future work, issue 13).
+
+Each bin is an interval of relative yaw (earth bins: in a plane parallel to the ground; body bins: image
+columns), so the filtered bin counts say in which directions something protrudes above the camera's
+horizon. A bin is blocked when its count exceeds ssa.deviate.bin_threshold_px (default tau_b_px); a
+direction is free when its bin and margin_bins neighbours on either side are free.
+
+Steering, every camera frame: the goal is a point lookahead_m ahead on the active leg (the projection of
+the position on the previous-waypoint -> target line, clipped at the target), so that the vehicle rejoins
+the A -> B line once clear. If the centre bins are free and the goal's direction is free (or outside the
+view), it flies to the goal at cruise speed; otherwise it flies, at deviate_speed_mps, the free direction
+in view closest to the goal's direction (ties: the least turn), keeping that heading at least hold_s while
+it stays free. No free direction in view: `deviate` hovers and yaws search_turn_deg towards the emptier
+side; `ascend_or_deviate` climbs (the ascend-only rule of ssa/policy.py on the blocking threshold, with
+its hold height), and also climbs whenever that rule fires and at least many_fraction of the bins are
+blocked ("ascend if there are
+obstacles in many different directions and deviate if there are only obstacles in the flight path").
+
+Thin structures level with the camera (dither_m > 0): in cruise the held height gets a sinusoidal dither
+of dither_m over dither_period_s, so a top at camera height rises above the horizon for half a period.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import math
+
+import numpy as np
+
+from ssa_sim.frames import forward_enu, wrap_pi
+from ssa_sim.ssa.avoidance import AvoidancePolicy, FrameInput, FrameOutcome, PolicyContext
+from ssa_sim.ssa.policy import CLEAR, Decision, RotorcraftPolicy
+from ssa_sim.vehicles.state import NavCommand
+
+NAN = math.nan
+_NOT_ARMED = Decision(False, CLEAR)
+
+# steering modes
+GOAL = "goal"  # flying the leg
+DEVIATE = "deviate"  # flying a free heading beside the obstacle
+SEARCH = "search"  # nothing free in view: hover and yaw
+CLIMB = "climb"  # ascend_or_deviate: the ascend-only rule
+
+
+def bin_yaws_rad(camera, n_bins: int) -> np.ndarray:
+    """(B,) relative yaw of each bin's centre, positive to the right (heading is clockwise from north):
+    bins are W/B px of horizon each, centred on the image centre, so the centre of bin b lies
+    (b + 0.5 - B/2) W/B px from it, i.e. at atan(offset / fx)."""
+    offset = (np.arange(n_bins) + 0.5 - 0.5 * n_bins) * (camera.width / n_bins)
+    return np.arctan2(offset, camera.fx)
+
+
+def free_directions(blocked: np.ndarray, margin: int) -> np.ndarray:
+    """(B,) bool: bin b is free and so are margin bins on either side (bins beyond the image count as
+    free: what the camera cannot see there is judged when the vehicle turns towards it)."""
+    n = blocked.size
+    free = ~blocked
+    out = free.copy()
+    for k in range(1, margin + 1):
+        out[k:] &= free[:-k] if k < n else True
+        out[:-k] &= free[k:] if k < n else True
+    return out
+
+
+def choose_bin(free: np.ndarray, yaws: np.ndarray, goal_rel_rad: float) -> int | None:
+    """The free bin closest to the goal's direction; ties go to the least turn. None if nothing is free."""
+    idx = np.flatnonzero(free)
+    if idx.size == 0:
+        return None
+    cost = np.abs(yaws[idx] - goal_rel_rad) + 1e-3 * np.abs(yaws[idx])
+    return int(idx[int(np.argmin(cost))])
+
+
+class DeviatePolicy(AvoidancePolicy):
+    """Steer around obstacles at the mission's height (never climbs)."""
+
+    name = "deviate"
+    climbs = False
+
+    def __init__(self, ctx: PolicyContext):
+        super().__init__(ctx)
+        cfg = ctx.cfg.ssa
+        self.dcfg = d = cfg.deviate
+        self.threshold = (
+            d.bin_threshold_px if d.bin_threshold_px is not None else d.bin_threshold_factor * cfg.tau_b_px
+        )
+        # the climb rule on the blocking threshold: near obstacles, not the far skyline
+        rule_cfg = cfg.model_copy(
+            update={"tau_b_px": self.threshold, "tau_all_px": d.many_fraction * cfg.n_bins * self.threshold}
+        )
+        self.rule = RotorcraftPolicy(rule_cfg)
+        self._decision = _NOT_ARMED
+        self.n_bins = cfg.n_bins
+        self.yaws = bin_yaws_rad(ctx.cfg.camera.ssa_model(), cfg.n_bins)
+        self.half_fov = float(np.max(np.abs(self.yaws)))
+        self.centre = np.array(cfg.centre_bins_resolved, dtype=int)
+        self.mode = GOAL
+        self._heading = NAN  # the committed world heading of a deviation or search turn
+        self._since_s = -math.inf
+        self._time_s = 0.0
+        self.deviations = 0
+        self.searches = 0
+        self.climb_decisions = 0
+        self._path_m = 0.0
+
+    @classmethod
+    def fits(cls, vehicle, ssa_cfg) -> str | None:
+        if vehicle.min_speed_mps > ssa_cfg.slow_speed_mps:
+            return (f"it hovers and yaws in place to look around (its minimum speed is "
+                    f"{vehicle.min_speed_mps:g} m/s)")  # fmt: skip
+        return None
+
+    @property
+    def command_each_tick(self) -> bool:  # a climb follows the estimated height every tick
+        return self.mode == CLIMB
+
+    # ---- geometry ----------------------------------------------------------------------------------
+    def goal_xy(self, pos_xy: np.ndarray) -> np.ndarray:
+        """The point lookahead_m ahead of the position's projection on the active leg (clipped at the
+        target): flying to it rejoins the line between the waypoints."""
+        m = self.ctx.mission
+        i = min(m.target_index, m.n_waypoints - 1)
+        b = m.xy[i]
+        if i == 0:
+            return b.copy()
+        a = m.xy[i - 1]
+        leg = b - a
+        length = float(np.hypot(*leg))
+        if length < 1e-6:
+            return b.copy()
+        u = leg / length
+        s = float(np.dot(pos_xy - a, u)) + self.dcfg.lookahead_m
+        return b.copy() if s >= length else a + max(s, 0.0) * u
+
+    def _steer(self, frame: FrameInput, det) -> tuple[str, float]:
+        """(mode, world heading) for this frame; heading NaN = fly to the goal."""
+        est, t = frame.est, frame.time_s
+        yaw = float(est.yaw_rad)
+        pos = np.asarray(est.position_enu_m, dtype=float)[:2]
+        g = self.goal_xy(pos) - pos
+        goal_rel = float(wrap_pi(math.atan2(g[0], g[1]) - yaw))
+        blocked = np.asarray(det.bins) > self.threshold
+        free = free_directions(blocked, self.dcfg.margin_bins)
+        centre_free = not blocked[self.centre].any()
+        # the goal's bin; outside the view, the outermost bin on its side (turning towards it shows more)
+        goal_bin = int(np.argmin(np.abs(self.yaws - goal_rel)))
+        self._blocked_fraction = float(blocked.mean())
+        self._no_free = not free.any()
+        if centre_free and free[goal_bin]:
+            return GOAL, NAN
+        # a committed heading is kept while it is young and its direction still free in view
+        if self.mode in (DEVIATE, SEARCH) and t - self._since_s < self.dcfg.hold_s:
+            rel = float(wrap_pi(self._heading - yaw))
+            if abs(rel) > self.half_fov or free[int(np.argmin(np.abs(self.yaws - rel)))]:
+                return self.mode, self._heading
+        b = choose_bin(free, self.yaws, goal_rel)
+        if b is None:
+            left, right = (
+                float(np.sum(det.bins[: self.n_bins // 2])),
+                float(np.sum(det.bins[self.n_bins // 2 :])),
+            )
+            side = -1.0 if left < right else 1.0
+            return SEARCH, float(wrap_pi(yaw + side * self.dcfg.search_turn_rad))
+        return DEVIATE, float(wrap_pi(yaw + self.yaws[b]))
+
+    def _near(self, det):
+        """The detection with its threshold flags re-taken on the blocking threshold (the detector's own
+        flags use tau_b / tau_all, which the far skyline exceeds)."""
+        rc = self.rule.cfg
+        above_all = det.s_all > rc.tau_all_px
+        above_centre = det.s_b_max > rc.tau_b_px
+        return dataclasses.replace(det, above_all=bool(above_all), above_centre=bool(above_centre),
+                                   above_threshold=bool(above_all or above_centre))  # fmt: skip
+
+    # ---- hooks -------------------------------------------------------------------------------------
+    def _arbitrate(self, frame: FrameInput, d: Decision, mode: str) -> str:
+        """pure deviation: the steering mode as it is."""
+        return mode
+
+    def on_frame(self, frame: FrameInput) -> FrameOutcome:
+        det = frame.detection
+        self._time_s = frame.time_s
+        theta_r = det.theta_r_centre_rad if det.theta_r_centre_rad is not None else NAN
+        if not frame.armed:
+            self._decision, self.mode = _NOT_ARMED, GOAL
+            return FrameOutcome(theta_r_rad=theta_r)
+        d = self.rule.decide(self._near(det), frame.est.roll_rad, frame.est.pitch_rad)
+        prev = self.mode
+        mode, heading = self._steer(frame, det)
+        mode = self._arbitrate(frame, d, mode)
+        if mode != prev or (mode in (DEVIATE, SEARCH) and heading != self._heading):
+            self._since_s = frame.time_s
+        if mode != prev:
+            p = frame.state.position_enu_m
+            if mode == DEVIATE:
+                self.deviations += 1
+                self.ctx.emit(
+                    frame.time_s,
+                    "deviate_start",
+                    p,
+                    f"{math.degrees(wrap_pi(heading - frame.est.yaw_rad)):.0f} deg",
+                )
+            elif mode == SEARCH:
+                self.searches += 1
+                self.ctx.emit(frame.time_s, "deviate_search", p, "")
+            elif prev in (DEVIATE, SEARCH) and mode == GOAL:
+                self.ctx.emit(frame.time_s, "deviate_stop", p, "")
+        self.mode, self._heading = mode, heading
+        self._decision = d if mode == CLIMB else Decision(False, CLEAR)
+        if mode == CLIMB and prev != CLIMB:
+            self.climb_decisions += 1
+        return FrameOutcome(mode == CLIMB, d.refused_uncertain, d.gated, None, theta_r)
+
+    def preview(self, frame: FrameInput) -> bool:
+        """Whether this frame would make the policy avoid (deviate, search or climb), leaving it as it is."""
+        if not frame.armed:
+            return False
+        twin = copy.copy(self)
+        twin.rule = copy.deepcopy(self.rule)
+        twin.ctx = copy.copy(self.ctx)
+        twin.ctx.emit = lambda *a, **k: None  # noqa: ARG005 - a preview records nothing
+        d = twin.rule.decide(self._near(frame.detection), frame.est.roll_rad, frame.est.pitch_rad)
+        mode, _ = twin._steer(frame, frame.detection)
+        return twin._arbitrate(frame, d, mode) != GOAL
+
+    def command(self, target_enu_m: np.ndarray, est, cruise_speed_mps: float) -> NavCommand:
+        pos = np.asarray(est.position_enu_m, dtype=float)
+        wp = np.asarray(target_enu_m, dtype=float)
+        if self.climbs:
+            base = self.rule.nav_command(self._decision, wp, float(pos[2]), cruise_speed_mps)
+        else:
+            base = NavCommand(wp.copy(), cruise_speed_mps, None)
+        z, speed, rate = float(base.target_enu_m[2]), base.speed_mps, base.climb_rate_mps
+        if self.mode in (DEVIATE, SEARCH):
+            xy = pos[:2] + self.dcfg.lookahead_m * forward_enu(self._heading)[:2]
+            speed = min(speed, self.dcfg.deviate_speed_mps if self.mode == DEVIATE else 0.0)
+        elif self.mode == CLIMB:
+            xy = wp[:2]
+        else:
+            xy = self.goal_xy(pos[:2])
+            if np.hypot(*(wp[:2] - xy)) < 1e-6:
+                xy = wp[:2]  # the waypoint itself: the mission reaches it
+        if rate is None and self.dcfg.dither_m > 0.0:  # thin-structure cue in cruise
+            z += self.dcfg.dither_m * math.sin(2.0 * math.pi * self._time_s / self.dcfg.dither_period_s)
+        if self.mode == SEARCH:
+            # hover: a target 1 m ahead on the search heading turns the nose without advancing (speed 0)
+            xy = pos[:2] + 2.0 * forward_enu(self._heading)[:2]
+        return NavCommand(np.array([xy[0], xy[1], z]), float(speed), rate)
+
+    def height_ref_m(self, cmd: NavCommand | None) -> float:
+        return math.nan if cmd is None else float(cmd.target_enu_m[2])
+
+    def on_waypoint(self, index: int, forced_height: bool) -> None:
+        if forced_height:
+            self.rule.release_hold()  # a star forces the height back down
+
+    def on_respawn(self, height_m: float) -> None:
+        # keep the new height, or it would fly straight back down into the obstacle
+        self.rule.hold_height_m = max(self.rule.hold_height_m or -math.inf, height_m)
+        self.mode = GOAL
+
+    def summary(self) -> dict:
+        return {
+            "deviations": self.deviations,
+            "deviate_searches": self.searches,
+            "climb_decisions": self.climb_decisions,
+        }
+
+
+class AscendOrDeviatePolicy(DeviatePolicy):
+    """The paper's arbitration: climb when obstacles fill many directions, deviate when only the path is
+    blocked."""
+
+    name = "ascend_or_deviate"
+    climbs = True
+
+    def _arbitrate(self, frame: FrameInput, d: Decision, mode: str) -> str:
+        if not d.ascend:
+            return mode if mode != SEARCH else GOAL  # below the ascend thresholds: nothing urgent ahead
+        if self.mode == CLIMB:
+            return CLIMB  # a climb runs until the rule ends it (no switch to a deviation half-way up)
+        many = self._blocked_fraction >= self.dcfg.many_fraction or self._no_free
+        return CLIMB if many or mode == SEARCH else mode
