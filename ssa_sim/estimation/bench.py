@@ -4,7 +4,8 @@ The pattern (`PATTERNS`) is a list of legs, each holding one NavCommand for a wh
 turns, speed changes (accelerations), climbs and descents and, for the helicopter, the SSA slow-down
 to 0.2 m/s with a climb rate. Targets are far away (a direction, not a point to reach) so the leg's
 heading is held. Errors are estimate minus truth, sampled every tick after a settling
-time.
+time. `wind` (a ssa_sim.sim.wind.WindConfig) flies the pattern in wind and turbulence; the fixed wing
+then carries its pitot (sensors.pitot.enabled), as it must to fly its airspeed.
 """
 
 from __future__ import annotations
@@ -90,6 +91,7 @@ def fly_pattern(
     est_cfg: EstimatorConfig | None = None,
     progress=None,
     max_s: float | None = None,
+    wind=None,
 ) -> BenchResult:
     """Fly PATTERNS[kind] once with the real vehicle model, closed loop on the estimate.
 
@@ -106,9 +108,18 @@ def fly_pattern(
     dt = 1.0 / hz
     legs = PATTERNS[kind]
     start = initial_state(vehicle, kind, legs[0].height_m)
+    sensors_cfg = sensors_cfg or SensorsConfig()
+    if wind is not None and not wind.calm:
+        from ssa_sim.sim.wind import attach_wind
+
+        attach_wind(vehicle, wind, seed)
+        if kind == "fixed_wing" and not sensors_cfg.pitot.enabled:
+            sensors_cfg = sensors_cfg.model_copy(
+                update={"pitot": sensors_cfg.pitot.model_copy(update={"enabled": True})}
+            )
     state = vehicle.reset(start)
-    suite = SensorSuite(sensors_cfg or SensorsConfig(), seed, hz)
-    est = Estimator(est_cfg or EstimatorConfig(), hz)
+    suite = SensorSuite(sensors_cfg, seed, hz)
+    est = Estimator(est_cfg or EstimatorConfig(), hz, seed)
     est.reset(state)
     errs = []
     t_sens = t_est = 0.0

@@ -17,6 +17,12 @@ def register_bench(bench_sub) -> None:
     p.add_argument("--vehicle", choices=["fixed_wing", "helicopter"], default="fixed_wing")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--repeats", type=int, default=3, help="runs with consecutive seeds (default 3)")
+    p.add_argument("--wind", type=float, default=0.0, metavar="MPS", help="steady wind speed (default 0)")
+    p.add_argument("--wind-from", type=float, default=270.0, metavar="DEG",
+                   help="where the wind blows from, deg clockwise from north (default 270)")  # fmt: skip
+    p.add_argument("--gust", type=float, default=0.0, metavar="MPS", help="gust std per axis (default 0)")
+    p.add_argument("--turbulence", choices=["none", "light", "moderate", "severe"], default="none",
+                   help="MIL-F-8785C level (fixed wing: JSBSim Milspec); with wind the fixed wing flies its pitot")  # fmt: skip
     p.set_defaults(func=_bench_estimator)
 
 
@@ -29,15 +35,28 @@ def _bench_estimator(args: argparse.Namespace) -> int:
 
     if args.repeats < 1:
         raise InputError("--repeats", None, f"must be at least 1 (got {args.repeats})")
+    from ssa_sim.config import parse_model
+    from ssa_sim.sim.wind import WindConfig
+
+    raw = {
+        "speed_mps": args.wind,
+        "from_deg": args.wind_from,
+        "gust_mps": args.gust,
+        "turbulence": args.turbulence,
+    }
+    wind = parse_model(WindConfig, raw, "bench estimator")
     results = []
     total = pattern_ticks(args.vehicle, 120.0) * args.repeats
     with tqdm(total=total, desc=f"bench estimator {args.vehicle}", unit="tick", leave=False) as bar:
         for i in range(args.repeats):
-            results.append(fly_pattern(args.vehicle, args.seed + i, progress=bar))
+            results.append(fly_pattern(args.vehicle, args.seed + i, progress=bar, wind=wind))
     print(
         f"vehicle {args.vehicle}  seeds {args.seed}..{args.seed + args.repeats - 1}  "
         f"duration {results[0].duration_s:.0f} s each"
     )
+    if not wind.calm:
+        print(f"wind {wind.speed_mps:g} m/s from {wind.from_deg:g} deg, gusts {wind.gust_mps:g} m/s, "
+              f"turbulence {wind.turbulence}")  # fmt: skip
     print(
         f"{'seed':>5} {'roll':>6} {'pitch':>6} {'att':>6} {'yaw':>6} {'h_mean':>7} {'h_std':>6} {'h_rms':>6} "
         f"{'xy_rms':>6} {'sens_us':>7} {'est_us':>7}"

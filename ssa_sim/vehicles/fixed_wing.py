@@ -51,8 +51,10 @@ class FixedWing:
         self.physics_hz = float(params.physics_hz)
         self.dt_physics_s = 1.0 / self.physics_hz
         self.body_radius_m = float(params.body_radius_m)
+        self._xml = xml
         self.fdm = JsbsimFdm(xml, self.dt_physics_s, params.origin)
         self.trim_result: TrimResult = trim(self.fdm, params.trim_airspeed_mps)
+        self._turbulence_flown = False  # JSBSim's Dryden filters keep their state across run_ic
         log.debug("trim at %.1f m/s: %s", params.trim_airspeed_mps, self.trim_result)
         self.autopilot = FixedWingAutopilot(params.autopilot, self.trim_result)
         act = params.autopilot.actuators
@@ -89,8 +91,7 @@ class FixedWing:
             self.fdm.initialise(initial.position_enu_m, initial.velocity_enu_mps + air, initial.roll_rad,
                                 initial.pitch_rad, initial.yaw_rad, initial.body_rates_radps, air)  # fmt: skip
             self.fdm.set_wind(w.steady_enu)  # run_ic left steady + gust in the steady wind: split them
-            if w.has_gusts:
-                self.fdm.set_gust(w.gust_enu)
+            self.fdm.set_gust(w.gust_enu)  # JSBSim never clears its gust channel: always write it
         self._t0 = float(initial.time_s)
         self._ticks = 0
         self._state = self.fdm.read_state(self._t0)
@@ -122,6 +123,11 @@ class FixedWing:
 
         if wind is None and self._wind is None:
             return  # calm stays calm: JSBSim's atmosphere is left exactly as loaded
+        if self._turbulence_flown:
+            # A fresh FDM (trimmed as in __init__), so that the same seed flies the same turbulence again.
+            self.fdm = JsbsimFdm(self._xml, self.dt_physics_s, self.params.origin)
+            self.trim_result = trim(self.fdm, self.params.trim_airspeed_mps)
+            self._turbulence_flown = False
         self._wind = wind
         if wind is None:
             self.fdm.set_wind(np.zeros(3))
@@ -130,6 +136,7 @@ class FixedWing:
             return
         lvl = wind.turbulence
         self.fdm.set_turbulence(W20_MPS[lvl], JSBSIM_SEVERITY[lvl], wind.jsbsim_seed())
+        self._turbulence_flown = lvl != "none"
 
     def teleport(self, position_enu: np.ndarray) -> VehicleState:
         """Put the aircraft at `position_enu` after a crash: same heading, wings level, trimmed attitude.

@@ -17,8 +17,10 @@ makes the paper's no-state-estimate condition climb too much (section 4.2.2).
 
 Wind (`set_wind`, ssa_sim.sim.wind): the drag acts on the AIR-relative velocity v - w, w = steady wind +
 gust + turbulence (ssa_sim.sim.wind.DrydenLite), so the wind drifts the helicopter and the velocity loop
-must tilt it into the wind to hold its track (with no wind estimate, the P loop keeps a ground-speed
-error of drag / (k_v + drag) x wind, 13 % with the defaults). The vertical acceleration is still
+must tilt it into the wind to hold its track. The P velocity loop alone would keep a ground-speed error
+of drag / (k_v + drag) x wind (13 %, 0.65 m/s of drift in 5 m/s); in wind the autopilot adds an integral
+term (ki_wind_per_s2: the trim tilt that holds the track, as a real rotorcraft autopilot learns it). It is
+off in calm air, where the paper-table runs must stay bit-identical. The vertical acceleration is still
 exactly the commanded one (the thrust cancels the vertical drag), so turbulence moves it sideways only.
 """
 
@@ -36,6 +38,8 @@ from ssa_sim.vehicles.state import NavCommand, VehicleState
 
 _MIN_THRUST_UP = 0.2  # thrust-axis up component floor: no infinite thrust when tilted near 90 deg
 _MAX_THRUST_G = 2.5  # thrust limit per unit mass, in g
+# Velocity-loop integral gain in wind: s^2 + (k_v + drag) s + ki, critically damped-ish (zeta ~1.2) at 0.15
+KI_WIND_PER_S2 = 0.15
 
 
 def _clip(v: float, lo: float, hi: float) -> float:
@@ -52,6 +56,7 @@ class Helicopter:
         self.seed = int(seed)  # the wind field carries its own seed (set_wind); kept for the interface
         self._wind = None  # a ssa_sim.sim.wind.WindField, or None: calm air (the original code path)
         self._turb = None
+        self._i_vel = np.zeros(2)  # velocity-loop integral (m/s^2, ENU), used only in wind
         self.physics_hz = float(params.physics_hz)
         self.dt_physics_s = 1.0 / self.physics_hz
         self.body_radius_m = float(params.body_radius_m)
@@ -69,6 +74,7 @@ class Helicopter:
         """Fly in `wind` (a ssa_sim.sim.wind.WindField) from now on; None = calm air."""
         self._wind = wind
         self._turb = None if wind is None else wind.turbulence_model()
+        self._i_vel = np.zeros(2)
 
     def reset(self, initial: VehicleState) -> VehicleState:
         s = initial.copy()
@@ -81,6 +87,8 @@ class Helicopter:
         self._t0 = float(initial.time_s)
         self._ticks = 0
         self._state = s
+        if self._wind is not None:
+            self._i_vel = np.zeros(2)
         return s
 
     def teleport(self, position_enu: np.ndarray) -> VehicleState:
@@ -117,14 +125,14 @@ class Helicopter:
     # ---- stepping ------------------------------------------------------------------------------
     def step(self, cmd: NavCommand, nav, dt_s: float) -> VehicleState:
         n = steps_in(dt_s, self.physics_hz) if dt_s != self.dt_physics_s else 1
-        a_c, climb_c, yaw_rate_c = self._guidance(cmd, nav)
+        a_c, climb_c, yaw_rate_c = self._guidance(cmd, nav, dt_s)
         self._state = self.state.copy()  # every step returns a new state object, as the fixed wing does
         nav_yaw = float(nav.yaw_rad)
         for _ in range(n):
             self._integrate(a_c, climb_c, yaw_rate_c, nav_yaw, self.dt_physics_s)
         return self._state
 
-    def _guidance(self, cmd: NavCommand, nav) -> tuple[tuple[float, float], float, float]:
+    def _guidance(self, cmd: NavCommand, nav, dt_s: float) -> tuple[tuple[float, float], float, float]:
         """(wanted horizontal acceleration ENU, climb-rate command, yaw-rate command) from `nav`."""
         p = self.params
         pos, vel = nav.position_enu_m, nav.velocity_enu_mps
@@ -145,6 +153,14 @@ class Helicopter:
         a_lim = G0 * math.tan(p.tilt_max_rad)
         ax = p.k_velocity_per_s * (speed * ux - vx) + p.drag_per_s * speed * ux
         ay = p.k_velocity_per_s * (speed * uy - vy) + p.drag_per_s * speed * uy
+        if self._wind is not None:  # the integral term that learns the tilt holding the track in wind
+            iv = self._i_vel
+            iv[0] += KI_WIND_PER_S2 * (speed * ux - vx) * dt_s
+            iv[1] += KI_WIND_PER_S2 * (speed * uy - vy) * dt_s
+            n_i = float(iv @ iv)
+            if n_i > a_lim * a_lim:  # anti-windup: never more than the tilt limit
+                iv *= a_lim / math.sqrt(n_i)
+            ax, ay = ax + float(iv[0]), ay + float(iv[1])
         a = math.hypot(ax, ay)
         if a > a_lim:
             ax, ay = ax * a_lim / a, ay * a_lim / a
