@@ -117,6 +117,19 @@ SET_KEYS = [
     "seed.",
     "..x",
     "sensors.gps.bias_std_vertical_m",
+    # issue 14: wind and estimate injection (ranges in ssa_sim.sim.wind / ssa_sim.estimation.inject)
+    "wind.speed_mps",
+    "wind.from_deg",
+    "wind.gust_mps",
+    "wind.turbulence",
+    "wind",
+    "estimator.inject.attitude_bias_deg",
+    "estimator.inject.attitude_noise_deg",
+    "estimator.inject.attitude_lag_s",
+    "estimator.inject.height_bias_m",
+    "estimator.inject.height_noise_m",
+    "sensors.ir.contrast_loss",
+    "sensors.pitot.enabled",
 ]
 SET_VALUES = st.one_of(
     st.sampled_from(
@@ -145,6 +158,9 @@ SET_VALUES = st.one_of(
             "/nonexistent.yaml",
             "simple",
             "complex",
+            "light",
+            "severe",
+            "stormy",
             "c",
             ": :",
         ]
