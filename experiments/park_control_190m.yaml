@@ -1,6 +1,8 @@
 # Paper section 5, control: the park experiment with every waypoint at 190 m (the paper: no climb above 190 m).
 name: park_control_190m
 description: Fixed wing in the park at 190 m (control of section 5).
+# The park experiments of section 5 are the paper's own settings, not the campus-validated ones.
+defaults: paper
 seed: 0
 world: worlds/park.yaml
 vehicle:

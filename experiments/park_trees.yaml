@@ -5,6 +5,8 @@
 # height over time, like Figure 15. Control: park_control_190m.yaml.
 name: park_trees
 description: Fixed wing in the park, 30 m, ordered down to 0 m towards the trees (section 5, Fig. 15).
+# The park experiments of section 5 are the paper's own settings, not the campus-validated ones.
+defaults: paper
 seed: 0
 world: worlds/park.yaml
 vehicle:

@@ -134,6 +134,9 @@ class ExperimentConfig(StrictModel):
 
     name: str
     description: str = ""
+    # What a key left out means (ssa_sim.sim.presets): `flown`, the settings validated in the loop, or
+    # `paper`, the paper's literal model defaults.
+    defaults: Literal["flown", "paper"] = "flown"
     seed: int = Field(0, ge=0, le=MAX_SEED)
     world: str
     vehicle: VehicleConfig
@@ -196,10 +199,13 @@ def experiment_from_dict(data: dict, source: str | Path, overrides: Sequence[str
     data = apply_overrides(data, overrides)
     if "mission" not in data:
         raise ConfigError(source, "mission", "required key is missing")
-    data["mission"] = resolve_mission_data(data["mission"], source)
     for key, inner in SHORTHANDS.items():
         if key != "mission" and isinstance(data.get(key), str):
             data[key] = {inner: data[key]}
+    from ssa_sim.sim.presets import apply_defaults
+
+    data = apply_defaults(data, source)
+    data["mission"] = resolve_mission_data(data["mission"], source)
     _sync_condition(data, source)
     if data.get("sky") == "random":  # domain randomisation: one concrete sky per run seed
         from ssa_sim.render.sky import resolve_sky

@@ -51,6 +51,7 @@ def experiment(
     path = SHIPPED_OPEN_FIELD if world == "open_field" else worlds / f"{world}.yaml"
     data = {
         "name": f"smoke_{world}_{vehicle}_{condition}",
+        "defaults": extra.pop("defaults", "paper"),  # these tests pin the paper's thresholds
         "world": str(path),
         "vehicle": vehicle,
         "condition": condition,
