@@ -77,6 +77,10 @@ def parse_model(model_cls: type[M], data: Any, source: str | Path, prefix: str =
             msg = "unknown key"
         elif err.get("type") == "missing":
             msg = "required key is missing"
+        elif err.get("type") == "union_tag_invalid":  # a tagged union's `kind:` names no member
+            ctx = err.get("ctx") or {}
+            loc = f"{loc}.kind" if loc != "(top level)" else "kind"
+            msg = f"unknown kind {ctx.get('tag')!r} (one of {ctx.get('expected_tags', '?')})"
         inp = err.get("input")
         if err.get("type") not in ("missing", "extra_forbidden") and not isinstance(inp, (dict, list)):
             msg = f"{msg} (got {inp!r})"

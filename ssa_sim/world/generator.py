@@ -1,4 +1,4 @@
-"""Seeded procedural content: grid cities (`generators:`) and tree scatters (`tree_groups:`).
+"""Seeded procedural content: grid cities and obstacle courses (`generators:`), tree scatters (`tree_groups:`).
 
 Both expand into the plain specs of ssa_sim.world.schema, so the rest of the code sees one kind of box
 and one kind of tree whatever made them.
@@ -11,7 +11,14 @@ import math
 import numpy as np
 
 from ssa_sim.rng import child_rng
-from ssa_sim.world.schema import BoxSpec, CityBlocksSpec, TreeGroupSpec, TreeSpec
+from ssa_sim.world.schema import (
+    BoxSpec,
+    CityBlocksSpec,
+    CylinderSpec,
+    ObstacleCourseSpec,
+    TreeGroupSpec,
+    TreeSpec,
+)
 
 
 def _inside_any(
@@ -113,3 +120,61 @@ def expand_tree_group(spec: TreeGroupSpec, world_seed: int) -> list[TreeSpec]:
             )
         )
     return trees
+
+
+def _gantry(name: str, x: float, top: float, thickness: float, span: float) -> list[BoxSpec]:
+    """Two posts at y = +-span/2 and a beam across the x axis between them, its top at `top`."""
+    post = {"w": 0.6, "d": 0.6, "height": round(top, 3), "material": "metal"}
+    return [
+        BoxSpec(name=f"{name}_post_s", x=x, y=-span / 2, **post),
+        BoxSpec(name=f"{name}_post_n", x=x, y=span / 2, **post),
+        BoxSpec(
+            name=f"{name}_beam",
+            x=x,
+            y=0.0,
+            w=0.4,
+            d=span,
+            height=round(thickness, 3),
+            z0=round(top - thickness, 3),
+            material="metal",
+        ),
+    ]
+
+
+def expand_obstacle_course(spec: ObstacleCourseSpec) -> tuple[list[BoxSpec], list[CylinderSpec]]:
+    """A gantry `gantry_from_end_m` from each end and `obstacles` random structures between them."""
+    rng = child_rng(spec.seed, f"world.generator.{spec.name}")
+    boxes: list[BoxSpec] = []
+    cylinders: list[CylinderSpec] = []
+    n = spec.name
+
+    def beam_top() -> tuple[float, float]:
+        return spec.flight_height_m + float(rng.uniform(*spec.beam_band_m)), float(
+            rng.uniform(*spec.beam_thickness_m)
+        )
+
+    for i, x in enumerate((spec.gantry_from_end_m, spec.length_m - spec.gantry_from_end_m)):
+        top, t = beam_top()
+        boxes += _gantry(f"{n}_gantry{i}", x, top, t, span=float(rng.uniform(20.0, 40.0)))
+    lo, hi = spec.gantry_from_end_m + 30.0, spec.length_m - spec.gantry_from_end_m - 30.0
+    xs = np.sort(rng.uniform(lo, hi, spec.obstacles)) if hi > lo else np.zeros(0)
+    for i, x in enumerate(xs):
+        # Draw the same numbers for every kind, so one obstacle's kind does not reshuffle the rest.
+        u_kind, u_y, u_h, u_w, u_d, u_yaw = rng.random(6)
+        y = float((u_y - 0.5) * 24.0)  # on the line or beside it (the vehicle's view is 90 deg wide)
+        name = f"{n}_o{i}"
+        if u_kind < 0.35:  # a building
+            h = 8.0 + 22.0 * u_h
+            boxes.append(BoxSpec(name=name, x=float(x), y=y, w=10 + 20 * u_w, d=10 + 20 * u_d, height=round(h, 2),
+                                 yaw_deg=round(90 * u_yaw, 1), material="brick"))  # fmt: skip
+        elif u_kind < 0.55:  # a tower
+            h = 30.0 + 40.0 * u_h
+            boxes.append(BoxSpec(name=name, x=float(x), y=y, w=5 + 5 * u_w, d=5 + 5 * u_d, height=round(h, 2),
+                                 yaw_deg=round(90 * u_yaw, 1), material="concrete"))  # fmt: skip
+        elif u_kind < 0.8:  # a chimney
+            cylinders.append(CylinderSpec(name=name, x=float(x), y=y, radius=round(0.8 + 1.2 * u_w, 2),
+                                          height=round(20.0 + 40.0 * u_h, 2)))  # fmt: skip
+        else:  # a gantry anywhere in height: some are met at a climbed height
+            top = spec.flight_height_m + 25.0 * u_h
+            boxes += _gantry(name, float(x), top, 0.3 + 0.3 * u_d, span=20.0 + 20.0 * u_w)
+    return boxes, cylinders

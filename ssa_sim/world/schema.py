@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import Field, field_validator, model_validator
+from pydantic import Discriminator, Field, Tag, field_validator, model_validator
 
 from ssa_sim.config import StrictModel
 
@@ -201,6 +201,48 @@ class CityBlocksSpec(StrictModel):
         return self
 
 
+class ObstacleCourseSpec(StrictModel):
+    """Seeded course along the x axis from (0, 0) to (length_m, 0), for flying worlds never seen before:
+    buildings, towers and chimneys on and beside the line, and gantries (two posts and a thin horizontal
+    beam across the line) whose beam top lies within `beam_band_m` of `flight_height_m`, i.e. level with
+    the camera. One gantry stands `gantry_from_end_m` from each end, where a vehicle at a star's height meets it."""
+
+    kind: Literal["obstacle_course"]
+    name: Name = "course"
+    seed: Seed = 0
+    length_m: Annotated[float, Field(ge=200.0, le=20_000.0)] = 600.0
+    flight_height_m: Annotated[float, Field(ge=2.0, le=500.0)] = 10.0
+    beam_band_m: tuple[Annotated[float, Field(ge=-5.0, le=5.0)], Annotated[float, Field(ge=-5.0, le=5.0)]] = (
+        -0.4,
+        0.6,
+    )
+    beam_thickness_m: tuple[Size, Size] = (0.3, 0.6)
+    gantry_from_end_m: Annotated[float, Field(ge=40.0, le=1000.0)] = 80.0
+    obstacles: Annotated[int, Field(ge=0, le=500)] = 8  # in the middle stretch, besides the two gantries
+    clear_m: Annotated[float, Field(ge=20.0, le=1000.0)] = 40.0  # nothing within this of either end
+
+    @model_validator(mode="after")
+    def _ranges(self) -> ObstacleCourseSpec:
+        for key in ("beam_band_m", "beam_thickness_m"):
+            lo, hi = getattr(self, key)
+            if lo > hi:
+                raise ValueError(f"{key} must be (low, high) with low <= high")
+        if self.gantry_from_end_m < self.clear_m or 2 * self.gantry_from_end_m + 40.0 > self.length_m:
+            raise ValueError("gantry_from_end_m must lie between clear_m and the middle of the course")
+        return self
+
+
+def _generator_kind(v: object) -> str:
+    return v.get("kind", "city_blocks") if isinstance(v, dict) else getattr(v, "kind", "city_blocks")
+
+
+# `kind` may be left out for a city (worlds written before the course existed).
+Generator = Annotated[
+    Annotated[CityBlocksSpec, Tag("city_blocks")] | Annotated[ObstacleCourseSpec, Tag("obstacle_course")],
+    Discriminator(_generator_kind),
+]
+
+
 class WorldSpec(StrictModel):
     name: Name
     seed: Seed = 0
@@ -212,4 +254,4 @@ class WorldSpec(StrictModel):
     trees: list[TreeSpec] = []
     tree_groups: list[TreeGroupSpec] = []
     meshes: list[MeshSpec] = []
-    generators: list[CityBlocksSpec] = []
+    generators: list[Generator] = []

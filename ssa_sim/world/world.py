@@ -29,7 +29,7 @@ from ssa_sim.world.collision import (
     VerticalCylinder,
     sweep_world,
 )
-from ssa_sim.world.generator import expand_city_blocks, expand_tree_group
+from ssa_sim.world.generator import expand_city_blocks, expand_obstacle_course, expand_tree_group
 from ssa_sim.world.materials import BUILTIN_MATERIALS
 from ssa_sim.world.schema import (
     BoxSpec,
@@ -259,6 +259,14 @@ def _build(spec: WorldSpec, source: str, base_dir: Path) -> World:
         add(Obstacle(s.name, "mesh", prim.top_m, s, prim, material(s.material, where), mesh), where)
     for i, g in enumerate(spec.generators):
         where = f"generators[{i}]"
+        if g.kind == "obstacle_course":
+            boxes, cylinders = expand_obstacle_course(g)
+            for s in boxes:
+                add_box(s, where)
+            for c in cylinders:
+                prim = VerticalCylinder(c.name, "cylinder", c.x, c.y, c.radius, c.z0, c.z0 + c.height)
+                add(Obstacle(c.name, "cylinder", c.height, c, prim, material(c.material, where)), where)
+            continue
         for m in g.materials:
             if m not in materials:
                 raise ConfigError(source, f"{where}.materials", f"unknown material {m!r}")

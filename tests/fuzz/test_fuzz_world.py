@@ -59,7 +59,8 @@ BASE_WORLD = {
             "block_m": 60,
             "street_m": 15,
             "lots_per_side": [1, 2],
-        }
+        },
+        {"kind": "obstacle_course", "name": "course", "seed": 2, "length_m": 300, "obstacles": 3},
     ],
 }
 
