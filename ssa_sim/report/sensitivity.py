@@ -5,8 +5,9 @@
         --img docs/img
 
 Per cell: the runs complete so far, and for crashes per run, the mean height and the false climb (the
-final height above the control's 250 m) the mean with a 95 % interval over seeds (Student t, n - 1
-degrees of freedom; none with one seed). Writes docs/img/sensitivity_attitude.png (false climb against
+run's mean height above the control's 250 m: a false climb is undone at the next waypoint, so the mean,
+the paper's control figure, is what counts it) the mean with a 95 % interval over seeds (Student t,
+n - 1 degrees of freedom; none with one seed). Writes docs/img/sensitivity_attitude.png (false climb against
 the injected attitude error, per vehicle, with the no-state reference as a band) and
 sensitivity_wind.png, and prints the tables as markdown, with the runs' summed wall time.
 """
@@ -38,7 +39,8 @@ class Cell:
         row = {
             "crashes": float(summary["crashes"]),
             "height_mean_m": float(summary["height_mean_m"]),
-            "false_climb_m": float(summary["height_final_m"]) - CONTROL_HEIGHT_M,
+            "false_climb_m": float(summary["height_mean_m"]) - CONTROL_HEIGHT_M,
+            "climbs": float(summary.get("climbs") or 0),
         }
         for k, v in row.items():
             self.values.setdefault(k, []).append(v)
@@ -60,11 +62,14 @@ class Cell:
 
 def read_cells(out_dir: str | Path) -> tuple[list[Cell], int]:
     """Cells of a sweep folder in grid order, and its number of planned runs."""
+    from ssa_sim.sweep.execute import read_summary
+
     man = json.loads((Path(out_dir) / "manifest.json").read_text(encoding="utf-8"))
     cells: dict[str, Cell] = {}
     for rec in man["runs"]:
         c = cells.setdefault(rec["cell"], Cell(dict(rec["levels"])))
-        summ = rec.get("summary")
+        # a run kept by --resume ("skipped") has its summary on disk only
+        summ = rec.get("summary") or read_summary(Path(out_dir) / rec["dir"], rec.get("config_hash"))
         if rec.get("status") in ("ok", "skipped") and summ:
             c.add(summ, int(rec["seed"]))
     return list(cells.values()), int(man.get("n_runs", len(man["runs"])))
@@ -78,11 +83,12 @@ def _fmt(mean_half: tuple[float, float], digits: int = 1) -> str:
 
 
 def table(cells: list[Cell], axes: list[str]) -> str:
-    head = [*axes, "runs", "crashes / run", "mean height (m)", "false climb (m)"]
+    head = [*axes, "runs", "crashes / run", "climbs / run", "mean height (m)", "false climb (m)"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for c in cells:
         row = [c.levels.get(a, "") for a in axes]
-        row += [str(c.n), _fmt(c.ci("crashes"), 2), _fmt(c.ci("height_mean_m")), _fmt(c.ci("false_climb_m"))]
+        row += [str(c.n), _fmt(c.ci("crashes"), 2), _fmt(c.ci("climbs"), 0), _fmt(c.ci("height_mean_m")),
+                _fmt(c.ci("false_climb_m"))]  # fmt: skip
         lines.append("| " + " | ".join(row) + " |")
     return "\n".join(lines)
 
@@ -121,7 +127,7 @@ def plot_attitude(path: Path, att: list[Cell], ref: list[Cell], axis: str, xlabe
                 if math.isfinite(h):
                     ax.axhspan(m - h, m + h, color=col, alpha=0.12)
     ax.set_xlabel(xlabel)
-    ax.set_ylabel("false climb: final height - 250 m (m)")
+    ax.set_ylabel("false climb: mean height - 250 m (m)")
     ax.set_title("250 m control, 300 s: mean and 95 % interval over seeds")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
