@@ -87,8 +87,9 @@ def table(cells: list[Cell], axes: list[str]) -> str:
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for c in cells:
         row = [c.levels.get(a, "") for a in axes]
+        control = c.levels.get("path", "control_250m") == "control_250m"  # a false climb only means one there
         row += [str(c.n), _fmt(c.ci("crashes"), 2), _fmt(c.ci("climbs"), 0), _fmt(c.ci("height_mean_m")),
-                _fmt(c.ci("false_climb_m"))]  # fmt: skip
+                _fmt(c.ci("false_climb_m")) if control else "-"]  # fmt: skip
         lines.append("| " + " | ".join(row) + " |")
     return "\n".join(lines)
 
