@@ -19,7 +19,9 @@ DEFAULT_PRESET = "flown"
 _FLOWN: dict[str, dict[str, Any]] = {
     "helicopter": {
         "duration_s": 3600.0,
-        "ssa": {"filter_tau_s": 1.0, "filter_rise_tau_s": 0.2, "tau_b_px": 15.0, "clearance_m": 2.0},
+        # clearance 4 m, not the paper-table files' 2 m: those fly a bias-free GPS, the default GPS
+        # wanders ~2 m (1 sigma) in height, and a top just cleared is then clipped (docs/defaults.md).
+        "ssa": {"filter_tau_s": 1.0, "filter_rise_tau_s": 0.2, "tau_b_px": 15.0, "clearance_m": 4.0},
         "camera": {"offset_body_m": [0.15, 0.0, 0.45]},
     },
     "fixed_wing": {
@@ -32,7 +34,6 @@ _FLOWN: dict[str, dict[str, Any]] = {
                 "raise_mode": "to_aircraft_height",
                 "raise_min_lead_m": 10.0,
                 "raise_lead_max_m": 20.0,
-                "pitch_up_window_deg": 20.0,
                 "attitude_settle_s": 1.0,
             }
         },

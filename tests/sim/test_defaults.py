@@ -44,14 +44,14 @@ def test_flown_is_the_default_and_paper_is_the_model():
     flown = experiment_from_dict(_minimal(), "t")
     paper = experiment_from_dict(_minimal(defaults="paper"), "t")
     assert flown.defaults == "flown" and paper.defaults == "paper"
-    assert flown.ssa.tau_b_px == 15.0 and flown.ssa.clearance_m == 2.0 and flown.ssa.filter_rise_tau_s == 0.2
+    assert flown.ssa.tau_b_px == 15.0 and flown.ssa.clearance_m == 4.0 and flown.ssa.filter_rise_tau_s == 0.2
     assert flown.camera.offset_body_m == (0.15, 0.0, 0.45)
     assert paper.ssa == SsaConfig() and paper.camera.offset_body_m == (0.15, 0.0, 0.0)
 
 
 def test_the_files_own_keys_and_set_win_over_the_preset():
     cfg = experiment_from_dict(_minimal(ssa={"tau_b_px": 22}), "t", ["camera.offset_body_m=[0.1,0,0.2]"])
-    assert cfg.ssa.tau_b_px == 22 and cfg.ssa.clearance_m == 2.0
+    assert cfg.ssa.tau_b_px == 22 and cfg.ssa.clearance_m == 4.0
     assert cfg.camera.offset_body_m == (0.1, 0.0, 0.2)
 
 
