@@ -229,12 +229,12 @@ def experiment_from_dict(data: dict, source: str | Path, overrides: Sequence[str
 def _check_parts(cfg: ExperimentConfig, source: str | Path) -> None:
     """Values parsed by other packages, checked at load so that a bad one names the experiment's field and
     a sweep fails before any run starts (not on the workers)."""
-    from ssa_sim.ssa.avoidance import policy_class
+    from ssa_sim.ssa.avoidance import check_policy_fit, policy_class
     from ssa_sim.vehicles.params import load_vehicle_params
     from ssa_sim.vehicles.registry import VEHICLES
 
     check_segmenter(cfg.segmenter, source)
-    policy_class(cfg.ssa.policy, cfg.vehicle.kind, source)  # fit to the vehicle is checked when it is built
+    policy_class(cfg.ssa.policy, cfg.vehicle.kind, source)  # an unknown name before the params' errors
     kind = cfg.vehicle.kind
     try:
         params = load_vehicle_params(
@@ -243,6 +243,7 @@ def _check_parts(cfg: ExperimentConfig, source: str | Path) -> None:
     except ConfigError as exc:
         field = f"vehicle.params.{exc.field}" if exc.field else "vehicle.params"
         raise ConfigError(source, field, exc.message) from None
+    check_policy_fit(cfg, params, source)
     physics_hz = cfg.rates.physics_hz or float(params.physics_hz)
     for field, rate in (
         ("rates.camera_hz", cfg.rates.camera_hz),

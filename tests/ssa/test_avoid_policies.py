@@ -157,12 +157,12 @@ def _params(cfg):
 )  # fmt: skip
 def test_fit_check_at_load_names_file_and_field(exp, policy, ok):
     path = ROOT / "experiments" / exp
-    cfg = load_experiment(path, [f"ssa.policy={policy}"])
     if ok:
+        cfg = load_experiment(path, [f"ssa.policy={policy}"])
         assert check_policy_fit(cfg, _params(cfg), path).name == policy
         return
-    with pytest.raises(ConfigError) as e:
-        check_policy_fit(cfg, _params(cfg), path)
+    with pytest.raises(ConfigError) as e:  # at load, before anything is built
+        load_experiment(path, [f"ssa.policy={policy}"])
     line = e.value.one_line()
     assert line.startswith(f"{path}: ssa.policy: '{policy}' cannot fly the") and "\n" not in line
 
