@@ -244,10 +244,13 @@ def _build(spec: WorldSpec, source: str, base_dir: Path) -> World:
 
     for i, s in enumerate(spec.boxes):
         add_box(s, f"boxes[{i}]")
-    for i, s in enumerate(spec.cylinders):
-        where = f"cylinders[{i}]"
+
+    def add_cylinder(s: CylinderSpec, where: str) -> None:
         prim = VerticalCylinder(s.name, "cylinder", s.x, s.y, s.radius, s.z0, s.z0 + s.height)
         add(Obstacle(s.name, "cylinder", s.z0 + s.height, s, prim, material(s.material, where)), where)
+
+    for i, s in enumerate(spec.cylinders):
+        add_cylinder(s, f"cylinders[{i}]")
     for i, s in enumerate(spec.trees):
         add_tree(s, f"trees[{i}]")
     for i, g in enumerate(spec.tree_groups):
@@ -264,8 +267,7 @@ def _build(spec: WorldSpec, source: str, base_dir: Path) -> World:
             for s in boxes:
                 add_box(s, where)
             for c in cylinders:
-                prim = VerticalCylinder(c.name, "cylinder", c.x, c.y, c.radius, c.z0, c.z0 + c.height)
-                add(Obstacle(c.name, "cylinder", c.height, c, prim, material(c.material, where)), where)
+                add_cylinder(c, where)
             continue
         for m in g.materials:
             if m not in materials:
