@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import math
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass
+from bisect import bisect_right
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -23,13 +24,49 @@ _INERTIA = {"SLUG*FT2": SLUGFT2_TO_KGM2, "KG*M2": 1.0}
 RHO_SEA_LEVEL = 1.225  # kg/m^3, ISA
 
 
+def _interp(v: float, xp: list[float], fp: list[float]) -> float:
+    """np.interp(v, xp, fp) for one value, bit for bit, without numpy's per-call overhead.
+
+    The steady-climb solver calls the thrust table ~300 times per theta_max (docs/profile.md).
+    Same branches as numpy's arr_interp: NaN passes, clamps at the ends, a knot returns its value.
+    """
+    if v != v:
+        return v
+    if v < xp[0]:
+        return fp[0]
+    n = len(xp)
+    if v > xp[n - 1]:
+        return fp[n - 1]
+    j = bisect_right(xp, v) - 1
+    if j == n - 1 or xp[j] == v:
+        return fp[j]
+    slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j])
+    r = slope * (v - xp[j]) + fp[j]
+    if r != r:
+        r = slope * (v - xp[j + 1]) + fp[j + 1]
+        if r != r and fp[j] == fp[j + 1]:
+            r = fp[j]
+    return r
+
+
+def _increasing(a: np.ndarray) -> bool:
+    return bool(a.ndim == 1 and np.all(np.diff(a) > 0))
+
+
 @dataclass(frozen=True)
 class Table1D:
     x: np.ndarray
     y: np.ndarray
+    _xy: tuple | None = field(default=None, init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        if _increasing(self.x):  # numpy's binary search and bisect agree only on strictly increasing keys
+            object.__setattr__(self, "_xy", (self.x.astype(float).tolist(), self.y.astype(float).tolist()))
 
     def __call__(self, v: float) -> float:
-        return float(np.interp(v, self.x, self.y))
+        if self._xy is None:
+            return float(np.interp(v, self.x, self.y))
+        return _interp(float(v), *self._xy)
 
 
 @dataclass(frozen=True)
@@ -37,11 +74,33 @@ class Table2D:
     rows: np.ndarray
     cols: np.ndarray
     data: np.ndarray  # (len(rows), len(cols))
+    _lists: tuple | None = field(default=None, init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        if _increasing(self.rows) and _increasing(self.cols):
+            cols_data = [self.data[:, j].astype(float).tolist() for j in range(len(self.cols))]
+            lists = (self.rows.astype(float).tolist(), self.cols.astype(float).tolist(), cols_data)
+            object.__setattr__(self, "_lists", lists)
 
     def __call__(self, r: float, c: float) -> float:
         # Bilinear with clamping at the edges, as JSBSim tables do.
-        col = np.array([np.interp(r, self.rows, self.data[:, j]) for j in range(len(self.cols))])
-        return float(np.interp(c, self.cols, col))
+        if self._lists is None:
+            col = np.array([np.interp(r, self.rows, self.data[:, j]) for j in range(len(self.cols))])
+            return float(np.interp(c, self.cols, col))
+        rows, cols, cols_data = self._lists
+        r, c = float(r), float(c)
+        if c != c:
+            return c
+        # Only the two columns around c enter numpy's result, so only those are interpolated.
+        if c <= cols[0]:
+            return _interp(r, rows, cols_data[0])
+        if c >= cols[-1]:
+            return _interp(r, rows, cols_data[-1])
+        j = bisect_right(cols, c) - 1
+        if cols[j] == c:
+            return _interp(r, rows, cols_data[j])
+        pair = [_interp(r, rows, cols_data[j]), _interp(r, rows, cols_data[j + 1])]
+        return _interp(c, cols[j : j + 2], pair)
 
 
 @dataclass(frozen=True)
