@@ -10,29 +10,30 @@
 name: avoidance
 base: ../simple_path.yaml
 seeds: {start: 0, count: 10}
+# cells in the order they matter (runs go roughly in this order): the new policies first, deviate last
 cells:
-  # helicopter, ascend-only (the paper's policy; its campus cells are docs/results.md's)
-  - {levels: {policy: ascend, vehicle: helicopter, path: simple}, base: ../simple_path.yaml}
-  - {levels: {policy: ascend, vehicle: helicopter, path: complex}, base: ../complex_path.yaml}
-  - {levels: {policy: ascend, vehicle: helicopter, path: control_250m}, base: ../control_250m.yaml}
-  - {levels: {policy: ascend, vehicle: helicopter, path: city}, base: ../avoidance/city_blocks.yaml}
-  # helicopter, the paper's arbitration
-  - {levels: {policy: ascend_or_deviate, vehicle: helicopter, path: simple}, base: ../avoidance/simple_path_ascend_or_deviate.yaml}
-  - {levels: {policy: ascend_or_deviate, vehicle: helicopter, path: complex}, base: ../avoidance/complex_path_ascend_or_deviate.yaml}
-  - {levels: {policy: ascend_or_deviate, vehicle: helicopter, path: control_250m}, base: ../avoidance/control_250m_ascend_or_deviate.yaml}
-  - {levels: {policy: ascend_or_deviate, vehicle: helicopter, path: city}, base: ../avoidance/city_blocks_ascend_or_deviate.yaml}
-  # helicopter, deviation only
-  - {levels: {policy: deviate, vehicle: helicopter, path: simple}, base: ../simple_path.yaml, set: {ssa.policy: deviate}}
-  - {levels: {policy: deviate, vehicle: helicopter, path: complex}, base: ../complex_path.yaml, set: {ssa.policy: deviate}}
-  - {levels: {policy: deviate, vehicle: helicopter, path: control_250m}, base: ../control_250m.yaml, set: {ssa.policy: deviate}}
-  - {levels: {policy: deviate, vehicle: helicopter, path: city}, base: ../avoidance/city_blocks.yaml, set: {ssa.policy: deviate}}
-  # fixed wing, waypoint raising (the paper's policy; docs/results.md)
-  - {levels: {policy: raise_waypoint, vehicle: fixed_wing, path: simple}, base: ../simple_path_fixed_wing.yaml}
-  - {levels: {policy: raise_waypoint, vehicle: fixed_wing, path: complex}, base: ../complex_path_fixed_wing.yaml}
-  - {levels: {policy: raise_waypoint, vehicle: fixed_wing, path: control_250m}, base: ../control_250m_fixed_wing.yaml}
   # fixed wing, the envelope policy over the one-way link
   - {levels: {policy: envelope, vehicle: fixed_wing, path: simple}, base: ../avoidance/simple_path_envelope.yaml}
   - {levels: {policy: envelope, vehicle: fixed_wing, path: complex}, base: ../avoidance/complex_path_envelope.yaml}
   - {levels: {policy: envelope, vehicle: fixed_wing, path: control_250m}, base: ../avoidance/control_250m_envelope.yaml}
   # fixed wing, the envelope policy over the two-way link (camera projects the true horizon)
   - {levels: {policy: envelope_two_way, vehicle: fixed_wing, path: simple}, base: ../avoidance/simple_path_envelope_two_way.yaml}
+  # fixed wing, waypoint raising (the paper's policy; docs/results.md)
+  - {levels: {policy: raise_waypoint, vehicle: fixed_wing, path: simple}, base: ../simple_path_fixed_wing.yaml}
+  - {levels: {policy: raise_waypoint, vehicle: fixed_wing, path: complex}, base: ../complex_path_fixed_wing.yaml}
+  - {levels: {policy: raise_waypoint, vehicle: fixed_wing, path: control_250m}, base: ../control_250m_fixed_wing.yaml}
+  # helicopter, the paper's arbitration
+  - {levels: {policy: ascend_or_deviate, vehicle: helicopter, path: simple}, base: ../avoidance/simple_path_ascend_or_deviate.yaml}
+  - {levels: {policy: ascend_or_deviate, vehicle: helicopter, path: complex}, base: ../avoidance/complex_path_ascend_or_deviate.yaml}
+  - {levels: {policy: ascend_or_deviate, vehicle: helicopter, path: control_250m}, base: ../avoidance/control_250m_ascend_or_deviate.yaml}
+  - {levels: {policy: ascend_or_deviate, vehicle: helicopter, path: city}, base: ../avoidance/city_blocks_ascend_or_deviate.yaml}
+  # helicopter, ascend-only (the paper's policy; its campus cells are docs/results.md's)
+  - {levels: {policy: ascend, vehicle: helicopter, path: simple}, base: ../simple_path.yaml}
+  - {levels: {policy: ascend, vehicle: helicopter, path: complex}, base: ../complex_path.yaml}
+  - {levels: {policy: ascend, vehicle: helicopter, path: control_250m}, base: ../control_250m.yaml}
+  - {levels: {policy: ascend, vehicle: helicopter, path: city}, base: ../avoidance/city_blocks.yaml}
+  # helicopter, deviation only (it never leaves A on the campus at 10 m: the complex cell is cut at 1200 s)
+  - {levels: {policy: deviate, vehicle: helicopter, path: simple}, base: ../simple_path.yaml, set: {ssa.policy: deviate}}
+  - {levels: {policy: deviate, vehicle: helicopter, path: complex}, base: ../complex_path.yaml, set: {ssa.policy: deviate, duration_s: 1200}}
+  - {levels: {policy: deviate, vehicle: helicopter, path: control_250m}, base: ../control_250m.yaml, set: {ssa.policy: deviate}}
+  - {levels: {policy: deviate, vehicle: helicopter, path: city}, base: ../avoidance/city_blocks.yaml, set: {ssa.policy: deviate}}

@@ -11,14 +11,14 @@ import math
 import numpy as np
 
 from ssa_sim.ssa.avoidance import AvoidancePolicy, FrameInput, FrameOutcome, PolicyContext
-from ssa_sim.ssa.policy import AGENT, CLEAR, Decision, RotorcraftPolicy
+from ssa_sim.ssa.policy import AGENT, CLEAR, Decision, RotorcraftPolicy, RuleHooks
 from ssa_sim.vehicles.state import NavCommand
 
 NAN = math.nan
 _NOT_ARMED = Decision(False, CLEAR)
 
 
-class AscendPolicy(AvoidancePolicy):
+class AscendPolicy(RuleHooks, AvoidancePolicy):
     name = "ascend"
 
     def __init__(self, ctx: PolicyContext):
@@ -66,14 +66,3 @@ class AscendPolicy(AvoidancePolicy):
         return self.rule.nav_command(
             self._decision, target_enu_m, float(est.position_enu_m[2]), cruise_speed_mps
         )
-
-    def height_ref_m(self, cmd: NavCommand | None) -> float:
-        return math.nan if cmd is None else float(cmd.target_enu_m[2])
-
-    def on_waypoint(self, index: int, forced_height: bool) -> None:
-        if forced_height:
-            self.rule.release_hold()  # a star forces the height back down
-
-    def on_respawn(self, height_m: float) -> None:
-        # keep the new height, or it would fly straight back down into the obstacle
-        self.rule.hold_height_m = max(self.rule.hold_height_m or -math.inf, height_m)

@@ -31,7 +31,7 @@ import numpy as np
 
 from ssa_sim.frames import forward_enu, wrap_pi
 from ssa_sim.ssa.avoidance import AvoidancePolicy, FrameInput, FrameOutcome, PolicyContext
-from ssa_sim.ssa.policy import CLEAR, Decision, RotorcraftPolicy
+from ssa_sim.ssa.policy import CLEAR, Decision, RotorcraftPolicy, RuleHooks
 from ssa_sim.vehicles.state import NavCommand
 
 NAN = math.nan
@@ -73,7 +73,7 @@ def choose_bin(free: np.ndarray, yaws: np.ndarray, goal_rel_rad: float) -> int |
     return int(idx[int(np.argmin(cost))])
 
 
-class DeviatePolicy(AvoidancePolicy):
+class DeviatePolicy(RuleHooks, AvoidancePolicy):
     """Steer around obstacles at the mission's height (never climbs)."""
 
     name = "deviate"
@@ -104,6 +104,8 @@ class DeviatePolicy(AvoidancePolicy):
         self.searches = 0
         self.climb_decisions = 0
         self._path_m = 0.0
+        self.floor_m = -math.inf  # height floor of deviations (ssa.deviate.rise_m), until a star
+        self._ref_z = NAN  # the last commanded height before that floor
 
     @classmethod
     def fits(cls, vehicle, ssa_cfg) -> str | None:
@@ -192,6 +194,9 @@ class DeviatePolicy(AvoidancePolicy):
         mode = self._arbitrate(frame, d, mode)
         if mode != prev or (mode in (DEVIATE, SEARCH) and heading != self._heading):
             self._since_s = frame.time_s
+        if mode in (DEVIATE, SEARCH) and prev not in (DEVIATE, SEARCH):
+            ref = self._ref_z if math.isfinite(self._ref_z) else float(frame.est.position_enu_m[2])
+            self.floor_m = max(self.floor_m, ref + self.dcfg.rise_m)  # on the reference: no ratchet
         if mode != prev:
             p = frame.state.position_enu_m
             if mode == DEVIATE:
@@ -242,6 +247,8 @@ class DeviatePolicy(AvoidancePolicy):
             xy = self.goal_xy(pos[:2])
             if np.hypot(*(wp[:2] - xy)) < 1e-6:
                 xy = wp[:2]  # the waypoint itself: the mission reaches it
+        self._ref_z = z
+        z = max(z, self.floor_m)
         if rate is None and self.dcfg.dither_m > 0.0:  # thin-structure cue in cruise
             z += self.dcfg.dither_m * math.sin(2.0 * math.pi * self._time_s / self.dcfg.dither_period_s)
         if self.mode == SEARCH:
@@ -249,16 +256,13 @@ class DeviatePolicy(AvoidancePolicy):
             xy = pos[:2] + 2.0 * forward_enu(self._heading)[:2]
         return NavCommand(np.array([xy[0], xy[1], z]), float(speed), rate)
 
-    def height_ref_m(self, cmd: NavCommand | None) -> float:
-        return math.nan if cmd is None else float(cmd.target_enu_m[2])
-
     def on_waypoint(self, index: int, forced_height: bool) -> None:
+        super().on_waypoint(index, forced_height)
         if forced_height:
-            self.rule.release_hold()  # a star forces the height back down
+            self.floor_m = -math.inf
 
     def on_respawn(self, height_m: float) -> None:
-        # keep the new height, or it would fly straight back down into the obstacle
-        self.rule.hold_height_m = max(self.rule.hold_height_m or -math.inf, height_m)
+        super().on_respawn(height_m)
         self.mode = GOAL
 
     def summary(self) -> dict:

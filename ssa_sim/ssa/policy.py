@@ -22,6 +22,7 @@ ended because the view became uncertain (thin obstacles such as the chimneys hav
 from __future__ import annotations
 
 import logging
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -138,3 +139,21 @@ class RotorcraftPolicy:
         if cfg.clearance_m > 0.0 and est_height_m < self.hold_height_m - cfg.clearance_tolerance_m:
             return NavCommand(np.array([wp[0], wp[1], z]), cfg.slow_speed_mps, cfg.climb_rate_mps)
         return NavCommand(np.array([wp[0], wp[1], z]), cruise_speed_mps, None)
+
+
+class RuleHooks:
+    """The loop hooks shared by the policies that drive a RotorcraftPolicy as `self.rule`."""
+
+    rule: RotorcraftPolicy
+
+    def height_ref_m(self, cmd: NavCommand | None) -> float:
+        return math.nan if cmd is None else float(cmd.target_enu_m[2])
+
+    def on_waypoint(self, index: int, forced_height: bool) -> None:
+        if forced_height:
+            self.rule.release_hold()  # a star forces the height back down
+
+    def on_respawn(self, height_m: float) -> None:
+        # keep the new height, or it would fly straight back down into the obstacle
+        self.rule.hold_height_m = max(self.rule.hold_height_m or -math.inf, height_m)
+

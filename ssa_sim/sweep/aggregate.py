@@ -26,7 +26,8 @@ from ssa_sim.sweep.paper import PaperFigure, paper_figure
 
 log = logging.getLogger(__name__)
 
-METRICS = ("crashes", "height_mean_m", "height_std_m")
+METRICS = ("crashes", "height_mean_m", "height_std_m", "path_length_m", "flight_time_s")
+PAPER_METRICS = METRICS[:3]  # the paper states no path length or flight time
 
 
 @dataclass
@@ -97,14 +98,14 @@ def table_csv(axes: list[str], cells: list[CellStats]) -> str:
     head = ["cell", *axes, "n_runs", "n_ok", "n_failed", "n_missing"]
     for m in METRICS:
         head += [f"{m}_mean", f"{m}_std"]
-    head += [f"paper_{m}" for m in METRICS]
+    head += [f"paper_{m}" for m in PAPER_METRICS]
     w.writerow(head)
     for c in cells:
         row = [c.cell, *[c.levels.get(a, "") for a in axes], c.n_runs, c.n_ok, c.n_failed, c.n_missing]
         for m in METRICS:
             mu, sd = c.mean_std(m)
             row += [_num(mu, 4), _num(sd, 4)]
-        row += [_num(getattr(c.paper, m), 2) if c.paper else "" for m in METRICS]
+        row += [_num(getattr(c.paper, m), 2) if c.paper else "" for m in PAPER_METRICS]
         w.writerow(row)
     return buf.getvalue()
 
@@ -122,10 +123,12 @@ def table_md(name: str, cells: list[CellStats]) -> str:
         "",
         "Mean ± std over seeds (sample std; a single seed shows the value alone). Height mean and height "
         "std are taken over each run's trajectory (true height); the paper's σ(h) is the same within-run "
-        "statistic. Paper figures from section 4 of de Croon et al., where the text states one.",
+        "statistic. Paper figures from section 4 of de Croon et al., where the text states one. Path length: "
+        "the logged 3-D track; flight time: the mission's completed event, over the runs that completed.",
         "",
-        "| cell | runs ok / total | failed | crashes | paper | height mean (m) | paper | height std (m) | paper |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| cell | runs ok / total | failed | crashes | paper | height mean (m) | paper | height std (m) | paper "
+        "| path length (m) | flight time (s) | completed |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for c in cells:
         p = c.paper
@@ -139,6 +142,9 @@ def table_md(name: str, cells: list[CellStats]) -> str:
             _num(p.height_mean_m, 1) if p and p.height_mean_m is not None else "—",
             _pm(*c.mean_std("height_std_m"), 2),
             _num(p.height_std_m, 2) if p and p.height_std_m is not None else "—",
+            _pm(*c.mean_std("path_length_m"), 0),
+            _pm(*c.mean_std("flight_time_s"), 0),
+            f"{sum(v is not None for v in c.values['flight_time_s'])} / {c.n_ok}",
         ]
         lines.append("| " + " | ".join(row) + " |")
     return "\n".join(lines) + "\n"
