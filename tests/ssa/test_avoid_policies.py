@@ -111,6 +111,26 @@ def test_dither_moves_the_cruise_height_only():
     assert math.isclose(pol.command(wp, sim.loop.est, 10.0).target_enu_m[2], 29.5)
 
 
+@pytest.mark.parametrize("policy", ["deviate", "ascend_or_deviate"])
+def test_a_deviation_raises_the_height_floor_once_until_a_star(policy):
+    sim = Simulation(cfg_for(policy, "helicopter", deviate={"rise_m": 3.0}))
+    sim.reset()
+    pol = sim.policy
+    wp = np.array([0.0, 500.0, 30.0])
+    near = 4 * pol.threshold
+    path_blocked = [0, 0, 0, near, near, near, 0, 0, 0, 0]
+    assert pol.command(wp, sim.loop.est, 10.0).target_enu_m[2] == 30.0  # cruise: the reference
+    for _ in range(3):  # deviations one after another: the floor stays reference + rise, no ratchet
+        pol.on_frame(_frame_with_bins(sim, path_blocked))
+        assert pol.mode == DEVIATE
+        assert math.isclose(pol.command(wp, sim.loop.est, 10.0).target_enu_m[2], 33.0)
+        pol.on_frame(_frame_with_bins(sim, [0] * 10))
+        assert pol.mode == GOAL
+        assert math.isclose(pol.command(wp, sim.loop.est, 10.0).target_enu_m[2], 33.0)  # kept on the leg
+    pol.on_waypoint(1, forced_height=True)  # a star forces the height down
+    assert pol.command(wp, sim.loop.est, 10.0).target_enu_m[2] == 30.0
+
+
 def test_envelope_limit_folds_in_the_autopilot_climb_clip():
     sim = Simulation(cfg_for("envelope", "fixed_wing", condition="no_state"))
     sim.reset()
