@@ -128,8 +128,8 @@ class DeviateConfig(StrictModel):
     # No free direction (pure deviate): hover and yaw this far towards the emptier side, then look again.
     search_turn_deg: float = Field(45.0, gt=0.0, le=180.0)
     # A deviation flies over ground the camera never saw from above, where a roof level with the camera
-    # is invisible (below its horizon): on entering one, the height floor becomes the height then plus
-    # this, kept until a star forces the height down (docs/avoidance.md, "roofs level with the camera").
+    # is invisible (below its horizon): on entering one, the height floor becomes the commanded reference
+    # plus this, kept until a star forces the height down (docs/avoidance.md, "Height floor on deviations").
     rise_m: float = Field(3.0, ge=0.0)
     # Thin-structure cue: a periodic height dither of this amplitude (m) and period (s) in cruise, so that
     # a top level with the camera rises above its horizon for part of each period; 0 = off.

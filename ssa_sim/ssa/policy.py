@@ -156,4 +156,3 @@ class RuleHooks:
     def on_respawn(self, height_m: float) -> None:
         # keep the new height, or it would fly straight back down into the obstacle
         self.rule.hold_height_m = max(self.rule.hold_height_m or -math.inf, height_m)
-
