@@ -146,6 +146,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"interrupted ({Interrupted.signal_name(signum)}): finished results kept, "
               "nothing half-written left", file=sys.stderr)  # fmt: skip
         return 128 + signum
+    except BrokenPipeError:  # stdout's reader went away (`--dry-run | head`): stop as a shell tool does
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # so the exit flush cannot raise again
+        return 141
 
 
 if __name__ == "__main__":

@@ -148,12 +148,14 @@ def plot_wind(path: Path, wind: list[Cell]) -> Path:
     levels = list(dict.fromkeys(c.levels["wind"] for c in wind))
     x = np.arange(len(levels))
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10.0, 4.0))
-    for cond, col in (("with_state", "tab:orange"), ("no_state", "tab:red")):
+    for cond, window, col, label in (("with_state", "-", "tab:orange", "with state"),
+                                     ("no_state", "5", "tab:red", "no state, 5 deg window (paper)"),
+                                     ("no_state", "1.3", "tab:purple", "no state, 1.3 deg window")):  # fmt: skip
         cs = [c for lv in levels for c in wind if c.levels["wind"] == lv and c.levels["vehicle"] == "fixed_wing"
-              and c.levels["condition"] == cond and c.n]  # fmt: skip
+              and c.levels["condition"] == cond and c.levels.get("window_deg", "-") == window and c.n]  # fmt: skip
         if cs:
             _errorbar(a1, [levels.index(c.levels["wind"]) for c in cs], cs, "height_mean_m", color=col,
-                      label=f"fixed wing, {cond.replace('_', ' ')}")  # fmt: skip
+                      label=f"fixed wing, {label}")  # fmt: skip
     a1.axhline(CONTROL_HEIGHT_M, color="k", lw=0.8)
     a1.set_ylabel("mean height on the 250 m control (m)")
     hs = [
@@ -218,7 +220,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.wind:
         cells, planned = read_cells(args.wind)
         print(f"## wind ({sum(c.n for c in cells)} of {planned} runs)\n\n"
-              f"{table(cells, ['vehicle', 'condition', 'path', 'wind'])}\n")  # fmt: skip
+              f"{table(cells, ['vehicle', 'condition', 'window_deg', 'path', 'wind'])}\n")  # fmt: skip
         print(f"wrote {plot_wind(args.img / 'sensitivity_wind.png', cells)}\n")
         total_wall += sum(c.wall_s for c in cells)
         total_runs += sum(c.n for c in cells)

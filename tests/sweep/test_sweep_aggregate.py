@@ -27,8 +27,15 @@ def _fake_sweep(out, cells):
 
 
 def test_table_has_mean_std_over_seeds_failures_and_paper_figures(tmp_path):
-    s = lambda c, h, sd, t=None: {"crashes": c, "height_mean_m": h, "height_std_m": sd,  # noqa: E731
-                                  "path_length_m": 100.0 * h, "flight_time_s": t}
+    def s(c, h, sd, t=None):
+        return {
+            "crashes": c,
+            "height_mean_m": h,
+            "height_std_m": sd,
+            "path_length_m": 100.0 * h,
+            "flight_time_s": t,
+        }
+
     lv = lambda p: {"vehicle": "fixed_wing", "condition": "no_state", "path": p}  # noqa: E731
     _fake_sweep(tmp_path, {
         "fw-simple": (lv("simple"), [s(0, 20.0, 1.0, 300.0), s(1, 22.0, 2.0, 320.0), s(2, 27.0, 3.0)]),
@@ -45,6 +52,9 @@ def test_table_has_mean_std_over_seeds_failures_and_paper_figures(tmp_path):
     assert (b["paper_height_mean_m"], b["paper_height_std_m"]) == ("252.30", "0.70")
     md = (tmp_path / "table.md").read_text()
     assert (a["path_length_m_mean"], a["flight_time_s_mean"]) == ("2300.0000", "310.0000")  # completed only
-    assert "| fw-simple | 3 / 3 | 0 | 1.00 ± 1.00 | 2 | 23.0 ± 3.6 | — | 2.00 ± 1.00 | — | 2300 ± 361 | 310 ± 14 | 2 / 3 |" in md
+    assert (
+        "| fw-simple | 3 / 3 | 0 | 1.00 ± 1.00 | 2 | 23.0 ± 3.6 | — | 2.00 ± 1.00 | — | 2300 ± 361 | 310 ± 14 | 2 / 3 |"
+        in md
+    )
     assert "| fw-control | 1 / 3 (1 missing) | 1 | 0.00 | — | 251.0 | 252.3 | 0.50 | 0.70 |" in md
     assert (tmp_path / "plots" / "tracks_fixed_wing-no_state.png").exists()
