@@ -239,7 +239,17 @@ class CameraEffects:
         self.active = p != PRESETS["ideal"]
         self._shape: tuple[int, int] | None = None
         self._luts: dict[tuple[int, int], np.ndarray] = {}
+        self._geometry: dict[tuple[int, int], tuple] = {}  # per frame size: vignette, lens maps
         self._fx_override: float | None = None
+        # per-run constants of apply (the same expressions it used to evaluate per frame)
+        target = min(p["ae_target"] * 2.0 ** (p["ev_bias"] / _GAMMA), 0.99)
+        self._log_target = math.log(target)
+        self._lg_max = math.log(p["ae_max_gain"])
+        self._colour = p["saturation"] != 1.0 or p["wb_drift"] > 0 or p["wb_warmth"] != 0
+        sat = p["saturation"]
+        self._sat_matrix = (sat * np.eye(3) + (1.0 - sat) * np.tile(_LUMA, (3, 1))).astype(np.float32)
+        self._jpeg_params = [int(cv2.IMWRITE_JPEG_QUALITY), int(p["jpeg_quality"])]
+        self._dt_s: float | None = None  # the dt of the cached per-dt factors below
         self.reset(seed)
 
     # ---- life cycle -----------------------------------------------------------------------------
@@ -249,59 +259,70 @@ class CameraEffects:
         self._log_gain: float | None = None
         self.gain = 1.0
         self._rng = None
-        self._wb = np.zeros(2)
+        self._wb = (0.0, 0.0)  # R and B log-gain drift
         self._bank = None
         self._shape = None
         if not self.active:
             return  # ideal: no random numbers at all
         self._rng = child_rng(self.seed, "camera.effects")
         p = self.params
-        self._wb = self._rng.normal(0.0, p["wb_drift"], 2) if p["wb_drift"] > 0 else np.zeros(2)
+        if p["wb_drift"] > 0:
+            wb = self._rng.normal(0.0, p["wb_drift"], 2)
+            self._wb = (float(wb[0]), float(wb[1]))
 
     def _setup(self, h: int, w: int) -> None:
-        """Per-size tables: noise bank, lens maps, vignette; drawn from the run's stream once."""
+        """The run's noise bank (drawn from its stream on the first frame) and the per-size tables."""
         p = self.params
         self._shape = (h, w)
         sigma = math.hypot(p["shot_noise_dn"], p["read_noise_dn"])
         if sigma > 0:
-            z = self._noise_field(h, w, p) * sigma
-            # positive and negative parts as uint8: add one, subtract the other (saturating, 2 cheap ops)
-            zi = np.clip(np.rint(z), -255, 255).astype(np.int16)
-            self._bank_pos = np.maximum(zi, 0).astype(np.uint8)
-            self._bank_neg = np.maximum(-zi, 0).astype(np.uint8)
+            z = self._noise_field(h, w, p)
+            z *= sigma
+            # rounded and clipped to +-255 (float32 holds these integers exactly), then its positive and
+            # negative parts as uint8: add one, subtract the other (saturating, 2 cheap ops per frame)
+            np.rint(z, out=z)
+            np.clip(z, -255.0, 255.0, out=z)
+            self._bank_pos = np.maximum(z, 0.0).astype(np.uint8)
+            np.negative(z, out=z)
+            self._bank_neg = np.maximum(z, 0.0).astype(np.uint8)
             self._bank = True
         else:
             self._bank = None
+        geometry = self._geometry.get((h, w))
+        if geometry is None:
+            geometry = self._geometry[(h, w)] = self._lens_tables(h, w, p)
+        self._vig, self._base_x, self._base_y, self._maps = geometry
+        self._last_maps = self._maps
+
+    @staticmethod
+    def _lens_tables(h: int, w: int, p: dict) -> tuple:
+        """Vignette (HxWx3 uint8, or None) and the lens remap: base maps (float32) and fixed maps."""
         u = (np.arange(w, dtype=np.float64) - (w - 1) / 2) / (w / 2)
         v = (np.arange(h, dtype=np.float64) - (h - 1) / 2) / (w / 2)
         uu, vv = np.meshgrid(u, v)
         r2 = uu**2 + vv**2
         r2c = float(r2.max())
+        vig = None
         if p["vignetting"] > 0:
             # linear fall-off 1 - a (r / r_corner)^2 (cos^4 to second order), applied to encoded values
             lin = 1.0 - p["vignetting"] * r2 / r2c
             enc = np.clip(lin, 1e-3, 1.0) ** (1.0 / _GAMMA)
-            self._vig = np.repeat((enc * 255.0 + 0.5).astype(np.uint8)[..., None], 3, axis=2)
-        else:
-            self._vig = None
+            vig = np.repeat((enc * 255.0 + 0.5).astype(np.uint8)[..., None], 3, axis=2)
         k1 = p["distortion_k1"]
-        self._base_x = self._base_y = None
-        self._maps = None
+        base_x = base_y = maps = None
         if k1 != 0.0:
             # output (distorted) pixel -> source (pinhole) pixel: x_s = s x_d (1 + k1 r_d^2); s keeps the
             # corners at the corners, so no border appears and the diagonal field of view is unchanged
             s = 1.0 / (1.0 + k1 * r2c)
             f = s * (1.0 + k1 * r2)
-            self._base_x = (uu * f * (w / 2) + (w - 1) / 2).astype(np.float32)
-            self._base_y = (vv * f * (w / 2) + (h - 1) / 2).astype(np.float32)
+            base_x = (uu * f * (w / 2) + (w - 1) / 2).astype(np.float32)
+            base_y = (vv * f * (w / 2) + (h - 1) / 2).astype(np.float32)
         elif p["line_jitter_px"] > 0:
-            self._base_x = np.broadcast_to(np.arange(w, dtype=np.float32), (h, w)).copy()
-            self._base_y = np.broadcast_to(np.arange(h, dtype=np.float32)[:, None], (h, w)).copy()
-        if self._base_x is not None and p["line_jitter_px"] == 0:
-            self._maps = cv2.convertMaps(self._base_x, self._base_y, cv2.CV_16SC2)
-        self._last_maps = self._maps
-        sat = p["saturation"]
-        self._sat_matrix = (sat * np.eye(3) + (1.0 - sat) * np.tile(_LUMA, (3, 1))).astype(np.float32)
+            base_x = np.broadcast_to(np.arange(w, dtype=np.float32), (h, w)).copy()
+            base_y = np.broadcast_to(np.arange(h, dtype=np.float32)[:, None], (h, w)).copy()
+        if base_x is not None and p["line_jitter_px"] == 0:
+            maps = cv2.convertMaps(base_x, base_y, cv2.CV_16SC2)
+        return vig, base_x, base_y, maps
 
     def _noise_field(self, h: int, w: int, p: dict) -> np.ndarray:
         """Unit-variance noise for _NOISE_BANK_FRAMES frames, flat (frames*h*w*3,): a common (luma) part and
@@ -316,7 +337,10 @@ class CameraEffects:
             common /= max(float(common.std()), 1e-6)
             chroma /= max(float(chroma.std()), 1e-6)
         c = p["noise_chroma"]
-        return (math.sqrt(1.0 - c) * common + math.sqrt(c) * chroma).reshape(-1)
+        chroma *= math.sqrt(c)  # sqrt(1 - c) common + sqrt(c) chroma, in place
+        common *= math.sqrt(1.0 - c)
+        chroma += common
+        return chroma.reshape(-1)
 
     def set_focal(self, fx_px: float) -> None:
         """The renderer camera's focal length in pixels (motion blur converts rad/s to px/s with it)."""
@@ -344,17 +368,17 @@ class CameraEffects:
         if self._shape != (h, w):
             self._setup(h, w)
         rng = self._rng
+        if dt_s != self._dt_s:
+            self._set_dt(dt_s)
         # 1. auto-exposure: meter the incoming light, lag the log-gain
         mean = cv2.mean(rgb)
         luma = (0.299 * mean[0] + 0.587 * mean[1] + 0.114 * mean[2]) / 255.0
-        target = min(p["ae_target"] * 2.0 ** (p["ev_bias"] / _GAMMA), 0.99)
-        lg_max = math.log(p["ae_max_gain"])
-        want = _GAMMA * (math.log(target) - math.log(max(luma, 1e-3)))  # linear gain that maps luma to target
-        want = min(max(want, -lg_max), lg_max)
+        want = _GAMMA * (self._log_target - math.log(max(luma, 1e-3)))  # linear gain that maps luma to target
+        want = min(max(want, -self._lg_max), self._lg_max)
         if self._log_gain is None or p["ae_tau_s"] <= 0:
             self._log_gain = want
         else:
-            self._log_gain += (1.0 - math.exp(-max(dt_s, 0.0) / p["ae_tau_s"])) * (want - self._log_gain)
+            self._log_gain += self._ae_step * (want - self._log_gain)
         self.gain = math.exp(self._log_gain)
         img = rgb
         # 2. lens geometry (+ line jitter)
@@ -365,21 +389,23 @@ class CameraEffects:
         self._last_maps = maps
         if maps is not None:
             img = cv2.remap(img, maps[0], maps[1], cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
-        img = self._motion_blur(img, p, body_rates_radps, velocity_body_mps, depth_m)
+        if p["exposure_time_s"] > 0:
+            img = self._motion_blur(img, p, body_rates_radps, velocity_body_mps, depth_m)
         if self._vig is not None:
             img = cv2.multiply(img, self._vig, scale=1.0 / 255.0)
         # 3. white balance + saturation in one matrix
-        self._step_wb(p, dt_s)
-        if p["saturation"] != 1.0 or p["wb_drift"] > 0 or p["wb_warmth"] != 0:
+        if self._wb_step is not None:
+            a, s = self._wb_step  # Ornstein-Uhlenbeck in log-gain: stationary std wb_drift, time wb_tau_s
+            z = rng.standard_normal(2)
+            self._wb = (a * self._wb[0] + s * float(z[0]), a * self._wb[1] + s * float(z[1]))
+        if self._colour:
             wr, wb = self._wb[0] + p["wb_warmth"], self._wb[1] - p["wb_warmth"]
             gains = np.array([[math.exp(wr / _GAMMA)], [1.0], [math.exp(wb / _GAMMA)]], np.float32)
             img = cv2.transform(img, gains * self._sat_matrix)
         # 4. noise, before the gain
         if self._bank is not None:
             n = h * w * 3
-            o = (
-                int(rng.integers(0, n * (_NOISE_BANK_FRAMES - 1) // 3)) * 3
-            )  # whole pixels: channels stay apart
+            o = int(rng.integers(0, n * (_NOISE_BANK_FRAMES - 1) // 3)) * 3  # whole pixels: channels apart
             img = cv2.add(img, self._bank_pos[o : o + n].reshape(h, w, 3))
             cv2.subtract(img, self._bank_neg[o : o + n].reshape(h, w, 3), dst=img)  # img is ours by now
         # 5. exposure gain, flare, shoulder
@@ -404,7 +430,7 @@ class CameraEffects:
         if p["noise_band_rate"] > 0 or p["dropout_prob"] > 0:
             img = self._analog_faults(img, p, rng)
         if p["compression"] == "jpeg":
-            ok, buf = cv2.imencode(".jpg", img, [int(cv2.IMWRITE_JPEG_QUALITY), int(p["jpeg_quality"])])
+            ok, buf = cv2.imencode(".jpg", img, self._jpeg_params)
             img = cv2.imdecode(buf, cv2.IMREAD_UNCHANGED)  # channel order is irrelevant to the codec
         return img
 
@@ -418,12 +444,15 @@ class CameraEffects:
         return out.astype(bool) if mask.dtype == bool else out
 
     # ---- stages -----------------------------------------------------------------------------------
-    def _step_wb(self, p: dict, dt_s: float) -> None:
-        if p["wb_drift"] <= 0 or dt_s <= 0:
-            return
-        # Ornstein-Uhlenbeck in log-gain: stationary std wb_drift, correlation time wb_tau_s
-        a = math.exp(-dt_s / p["wb_tau_s"])
-        self._wb = a * self._wb + math.sqrt(1.0 - a * a) * p["wb_drift"] * self._rng.standard_normal(2)
+    def _set_dt(self, dt_s: float) -> None:
+        """The factors of the exposure lag and of the white-balance drift for frames dt_s apart."""
+        p = self.params
+        self._dt_s = dt_s
+        self._ae_step = 1.0 - math.exp(-max(dt_s, 0.0) / p["ae_tau_s"]) if p["ae_tau_s"] > 0 else 0.0
+        self._wb_step = None
+        if p["wb_drift"] > 0 and dt_s > 0:
+            a = math.exp(-dt_s / p["wb_tau_s"])
+            self._wb_step = (a, math.sqrt(1.0 - a * a) * p["wb_drift"])
 
     def _motion_blur(self, img, p, rates, vel, depth) -> np.ndarray:
         t = p["exposure_time_s"]
@@ -435,6 +464,14 @@ class CameraEffects:
         _, vy, vz = (float(x) for x in vel)
         d = math.inf
         if depth is not None and (vy != 0.0 or vz != 0.0):
+            # The median depth (0.1 ms) only matters if the blur may reach half a pixel: the nearest depth
+            # bounds the translational flow, |du| <= |fx r| + |fx vy| / near, and most frames stay under
+            # the threshold with that bound (near nan or <= 0: no bound, the exact way below).
+            near = float(depth.min())
+            bound_u = abs(fx * rr) + abs(fx * vy) / near if near > 0.0 else math.inf
+            bound_v = abs(fx * qr) + abs(fx * vz) / near if near > 0.0 else math.inf
+            if t * math.hypot(bound_u, bound_v, abs(pr) * w / 3.0) < 0.499:
+                return img
             finite = depth[np.isfinite(depth)]
             if finite.size:
                 d = float(np.median(finite))
