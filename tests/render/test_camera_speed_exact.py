@@ -52,12 +52,15 @@ def digest(
     cam = CameraEffects(cfg, seed)
     if fx is not None:
         cam.set_focal(fx)
+    last = None
     for k, (img, sky, depth, rates, vel, dt) in enumerate(inputs(seed, rate_std, vel_std, spread)):
         if k == FRAMES // 2 + 5:
             cam.reset(seed + 1)
         src = img.copy()
         out = cam.apply(src, dt_s=dt, body_rates_radps=rates, velocity_body_mps=vel, depth_m=depth)
         assert np.array_equal(src, img)  # the rendered frame is not written to
+        assert last is None or not np.shares_memory(out, last)  # the caller may keep its frames
+        last = out
         h.update(np.ascontiguousarray(out).tobytes())
         h.update(np.ascontiguousarray(cam.warp_mask(sky)).tobytes())
         h.update(np.ascontiguousarray(cam.warp_mask(sky.astype(np.uint8) * 255)).tobytes())
