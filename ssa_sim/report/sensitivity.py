@@ -97,7 +97,9 @@ def table(cells: list[Cell], axes: list[str]) -> str:
 def _errorbar(ax, xs, cells, metric, **kw):
     m = np.array([c.ci(metric)[0] for c in cells])
     h = np.array([c.ci(metric)[1] for c in cells])
-    ax.errorbar(xs, m, yerr=np.where(np.isfinite(h), h, 0.0), capsize=3, marker="o", **kw)
+    h = np.where(np.isfinite(h), h, 0.0)
+    low = np.minimum(h, m) if metric == "crashes" else h  # a count cannot go below zero
+    ax.errorbar(xs, m, yerr=np.vstack([low, h]), capsize=3, marker="o", **kw)
 
 
 def plot_attitude(path: Path, att: list[Cell], ref: list[Cell], axis: str, xlabel: str) -> Path:
