@@ -4,7 +4,8 @@
 # with state flies the simple path (its obstacles; crashes count), the fixed wing the 250 m control with
 # and without state (false climbs count), carrying its pitot; all runs 300 s. The fourth cell is the
 # no-state fixed wing with its attitude window narrowed to the 1.3 deg that its thresholds imply
-# (docs/sensitivity.md, "the window"): the paper's 5 deg lets turbulence put ground above the level line.
+# (docs/sensitivity.md): the paper's 5 deg lets turbulence put ground above the level line; 1.3 deg
+# stops that, but blinds it to real obstacles (sensitivity_window.yaml).
 #
 #   python -m ssa_sim sweep experiments/sweeps/sensitivity_wind.yaml --workers 1 --out results/sweeps/sensitivity_wind
 #
