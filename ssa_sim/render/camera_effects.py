@@ -389,8 +389,7 @@ class CameraEffects:
         self._last_maps = maps
         if maps is not None:
             img = cv2.remap(img, maps[0], maps[1], cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
-        if p["exposure_time_s"] > 0:
-            img = self._motion_blur(img, p, body_rates_radps, velocity_body_mps, depth_m)
+        img = self._motion_blur(img, p, body_rates_radps, velocity_body_mps, depth_m)
         if self._vig is not None:
             img = cv2.multiply(img, self._vig, scale=1.0 / 255.0)
         # 3. white balance + saturation in one matrix
