@@ -235,6 +235,13 @@ class HorizonBinner:
             bin_step_x_px=self.bin_step_x_px(hz),
         )
 
+    def flat_world_sky(self, roll_rad: float, pitch_rad: float) -> np.ndarray:
+        """(H, W) bool sky mask of a flat, open world at this attitude: sky exactly above its horizon."""
+        hz = self.horizon(roll_rad, pitch_rad)
+        if hz.at_infinity:
+            return np.full(self.shape, hz.sky_everywhere)
+        return (self._coefficients(hz)[0] @ self._p > 0.0).reshape(self.shape)
+
     def capacity(self, roll_rad: float = 0.0, pitch_rad: float = 0.0) -> np.ndarray:
         """(B,) pixels above the horizon per bin at this attitude (the largest value each S_b can take)."""
         return self.measure(np.zeros(self.shape, dtype=bool), None, roll_rad, pitch_rad).counts

@@ -65,6 +65,12 @@ class FixedWingConfig(StrictModel):
     # Which bins the camera takes the maximum S_b over: all bins (the text of section 5.1) or the centre
     # bins (the rotorcraft rule).
     sb_source: Literal["all", "centre"] = "all"
+    # Autopilot side of the one-way link: subtract from the max-S_b channel the ground that the
+    # level-horizon camera sees at the autopilot's own attitude estimate over flat, open ground
+    # (low-passed like the camera's bin sums). Turbulence rolls and pitches the aircraft within the
+    # window, putting ground above the level line; the autopilot knows its attitude, the camera does
+    # not (docs/sensitivity.md, "Attitude compensation"). False = the paper.
+    attitude_compensation: bool = False
     # Full scale (pixels mapped to adc_vref_v). None: the number of pixels above the level horizon in the
     # largest bin (max S_b) / in all bins (S_all), so that the signals always fall in range.
     full_scale_sb_px: float | None = Field(None, gt=0.0)

@@ -7,6 +7,10 @@ can never leave the range: by default the number of pixels above the level horiz
 The autopilot samples them with a 10-bit ADC as integers 0..1024 (counts = round(1024 V / Vref)); a
 user-set smaller full scale saturates at 1024.
 
+Optionally (`attitude_compensation`) the autopilot subtracts from the max-S_b channel, in counts, the
+ground that this camera sees at the autopilot's attitude estimate over flat, open land
+(`LevelHorizonGround`): in turbulence that ground, not an obstacle, is what crosses the threshold.
+
 Autopilot side (`FixedWingPolicy`): no slow-down. When the max-S_b channel exceeds the threshold and the
 autopilot's roll estimate is within +-attitude_window_deg and its pitch estimate within
 [-attitude_window_deg, +pitch_up_window_deg] (the paper's [-5, 5] deg when pitch_up_window_deg = 5 or
@@ -28,7 +32,7 @@ import numpy as np
 
 from ssa_sim.ssa.bins import HorizonBinner
 from ssa_sim.ssa.config import FixedWingConfig, SsaConfig
-from ssa_sim.ssa.detector import Detection
+from ssa_sim.ssa.detector import Detection, Detector
 
 log = logging.getLogger(__name__)
 
@@ -97,6 +101,40 @@ class AdcLink:
         """Pixel value of a count (e.g. to draw the threshold on a pixel plot)."""
         fs = self.full_scale_sb_px if channel == "sb" else self.full_scale_all_px
         return float(counts) / self.cfg.adc_max_counts * fs
+
+
+class LevelHorizonGround:
+    """The autopilot's model of what the level-horizon camera sees of flat, open ground at an attitude:
+    the pixels above the level line and below the true horizon, per bin, low-passed with the camera's
+    own filter (ssa.fixed_wing.attitude_compensation). No obstacle is in it, so subtracting it from the
+    received max-S_b channel leaves what stands above the true horizon.
+
+    binner: the camera's binner (the autopilot knows the camera's geometry). cfg: the SsaConfig.
+    """
+
+    def __init__(self, binner: HorizonBinner, cfg: SsaConfig):
+        self.binner = binner
+        self.detector = Detector(cfg)
+        self._centre = cfg.fixed_wing.sb_source == "centre"
+
+    def reset(self) -> None:
+        self.detector.reset()
+
+    def update(self, est_roll_rad: float, est_pitch_rad: float, dt_s: float) -> float:
+        """One camera frame at the estimated attitude: the expected max S_b (pixels, filtered) over the
+        bins the link's max-S_b channel takes."""
+        sky = self.binner.flat_world_sky(est_roll_rad, est_pitch_rad)
+        det = self.detector.update(self.binner.measure(sky, None, 0.0, 0.0), dt_s)
+        return det.s_b_max if self._centre else det.s_b_max_any
+
+    def compensate(self, link: AdcLink, adc: tuple[int, int], est_roll_rad: float, est_pitch_rad: float,
+                   dt_s: float) -> tuple[int, int]:  # fmt: skip
+        """The received (max S_b, S_all) counts with the expected ground taken off the max-S_b channel
+        (in counts, as the autopilot only has counts); S_all is left as received."""
+        expected = link.counts(
+            link.volts(self.update(est_roll_rad, est_pitch_rad, dt_s), link.full_scale_sb_px)
+        )
+        return max(0, adc[0] - expected), adc[1]
 
 
 class FixedWingPolicy:

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ssa_sim.ssa.avoidance import AvoidancePolicy, FrameInput, FrameOutcome, PolicyContext
-from ssa_sim.ssa.fixed_wing import AdcLink, FixedWingPolicy
+from ssa_sim.ssa.fixed_wing import AdcLink, FixedWingPolicy, LevelHorizonGround
 
 NAN = math.nan
 
@@ -50,6 +50,12 @@ class RaiseWaypointPolicy(AvoidancePolicy):
         # the part of the mount tilt the SSA side does not know: theta_r must be relative to the real mount
         self._tilt_unknown_rad = cfg.camera.model().tilt_rad - cfg.camera.ssa_model().tilt_rad
         self._use_state = cfg.ssa.use_state
+        # with state the camera projects the estimated horizon itself: nothing to compensate
+        self._ground = (
+            LevelHorizonGround(ctx.perception.binner, cfg.ssa)
+            if self.fw_cfg.attitude_compensation and not self._use_state
+            else None
+        )
         n_hist = int(math.ceil(self.fw_cfg.explain_window_s / ctx.camera_dt_s)) + 1
         self._hist: collections.deque[_FrameRecord] = collections.deque(maxlen=n_hist)
         self._flag = False
@@ -59,7 +65,7 @@ class RaiseWaypointPolicy(AvoidancePolicy):
     def on_frame(self, frame: FrameInput) -> FrameOutcome:
         det, est, state, rule = frame.detection, frame.est, frame.state, self.rule
         dt = self.ctx.camera_dt_s
-        adc = self.link.encode(det)
+        adc = self._signal(det, est, self._ground)
         alpha_f = rule.filter_alpha(state.alpha_rad, dt)  # theta_max(alpha) is steep in alpha
         theta_max = rule.theta_max_rad(alpha_f)
         theta_r, flag = NAN, False
@@ -93,11 +99,19 @@ class RaiseWaypointPolicy(AvoidancePolicy):
             mission.set_height_ref(new_z)
         return FrameOutcome(climbing=raised, gated=not raised and triggered, adc=adc, theta_r_rad=theta_r)
 
+    def _signal(self, det, est, ground: LevelHorizonGround | None) -> tuple[int, int]:
+        """The two channels as the rule reads them: received, less the expected ground (if compensating)."""
+        adc = self.link.encode(det)
+        if ground is None:
+            return adc
+        return ground.compensate(self.link, adc, est.roll_rad, est.pitch_rad, self.ctx.camera_dt_s)
+
     def preview(self, frame: FrameInput) -> bool:
         """Whether the rule would raise the waypoint on this frame, leaving the policy as it is."""
         if not frame.armed:
             return False
-        adc, est = self.link.encode(frame.detection), frame.est
+        est = frame.est
+        adc = self._signal(frame.detection, est, copy.deepcopy(self._ground))
         return copy.deepcopy(self.rule).update(adc[0], adc[1], est.roll_rad, est.pitch_rad, self.ctx.mission.height_ref_m,
                                                float(est.position_enu_m[2]), self.ctx.camera_dt_s)[1]  # fmt: skip
 

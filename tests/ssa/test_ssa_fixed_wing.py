@@ -309,3 +309,49 @@ def test_attitude_settle_after_a_bank():
     assert FixedWingPolicy(FixedWingConfig(threshold_counts=100, attitude_settle_s=1.0)).update(
         300, 0, 0.0, 0.0, 0.0, 10.0
     )[1]  # without dt_s no settle time is applied
+
+
+def test_flat_world_ground_above_the_level_line():
+    """Nose down, the true horizon lies above the level line: the ground between them per bin is the
+    level capacity less the capacity at that attitude; level or nose up there is none."""
+    from ssa_sim.ssa.fixed_wing import LevelHorizonGround
+
+    cfg = SsaConfig(use_state=False, bin_mode="body", filter_tau_s=0.0)
+    binner = HorizonBinner.from_config(CAM, cfg)
+    sky = binner.flat_world_sky(0.0, 0.0)
+    assert sky[: H // 2].all() and not sky[H // 2 :].any()
+    ground = LevelHorizonGround(binner, cfg)
+    assert ground.update(0.0, 0.0, 1 / 30) == 0.0
+    assert ground.update(2 * DEG, 6 * DEG, 1 / 30) == 0.0  # nose up: the true horizon is below the line
+    fill = binner.capacity(0, 0) - binner.capacity(2 * DEG, -3 * DEG)
+    assert fill.min() > 0
+    assert ground.update(2 * DEG, -3 * DEG, 1 / 30) == pytest.approx(fill.max())
+    centre = LevelHorizonGround(
+        binner, cfg.model_copy(update={"fixed_wing": FixedWingConfig(sb_source="centre")})
+    )
+    assert centre.update(2 * DEG, -3 * DEG, 1 / 30) == pytest.approx(
+        fill[list(cfg.centre_bins_resolved)].max()
+    )
+
+
+@pytest.mark.parametrize("roll_deg, pitch_deg", [(3.0, -2.0), (-4.5, 0.5), (0.0, -4.0)])
+def test_attitude_compensation_drops_ground_and_keeps_an_obstacle(roll_deg, pitch_deg):
+    """The no-state camera over open land, banked or nose down within the 5 deg window: the ground above
+    its level line crosses the threshold, the compensated channel does not; a tower above the true
+    horizon in the middle of the view still does."""
+    from ssa_sim.ssa.fixed_wing import LevelHorizonGround
+
+    cfg = SsaConfig(use_state=False, bin_mode="body", filter_tau_s=0.0)
+    cam_side = SsaPerception(CAM, cfg)
+    link = AdcLink.for_binner(cfg.fixed_wing, cam_side.binner)
+    ground = LevelHorizonGround(cam_side.binner, cfg)
+    rule = FixedWingPolicy(cfg)
+    roll, pitch = roll_deg * DEG, pitch_deg * DEG
+    open_land = cam_side.binner.flat_world_sky(roll, pitch)
+    raw = link.encode(cam_side.process(open_land, None, roll, pitch, 1 / 30))
+    assert rule.triggered(*raw)
+    assert not rule.triggered(*ground.compensate(link, raw, roll, pitch, 1 / 30))
+    tower = open_land.copy()
+    tower[10:, 76:84] = False  # 8 columns from row 10 down: far above any horizon of these attitudes
+    raw = link.encode(cam_side.process(tower, None, roll, pitch, 1 / 30))
+    assert rule.triggered(*ground.compensate(link, raw, roll, pitch, 1 / 30))
