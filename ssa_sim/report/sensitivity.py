@@ -150,11 +150,14 @@ def plot_wind(path: Path, wind: list[Cell]) -> Path:
     levels = list(dict.fromkeys(c.levels["wind"] for c in wind))
     x = np.arange(len(levels))
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10.0, 4.0))
-    for cond, window, col, label in (("with_state", "-", "tab:orange", "with state"),
-                                     ("no_state", "5", "tab:red", "no state, 5 deg window (paper)"),
-                                     ("no_state", "1.3", "tab:purple", "no state, 1.3 deg window")):  # fmt: skip
+    for cond, window, path_, col, label in (
+            ("with_state", "-", "control_250m", "tab:orange", "with state"),
+            ("no_state", "5", "control_250m", "tab:red", "no state, 5 deg window (paper)"),
+            ("no_state", "1.3", "control_250m", "tab:purple", "no state, 1.3 deg window"),
+            ("no_state", "5", "control_250m_compensated", "tab:green", "no state, 5 deg, attitude compensation")):  # fmt: skip
         cs = [c for lv in levels for c in wind if c.levels["wind"] == lv and c.levels["vehicle"] == "fixed_wing"
-              and c.levels["condition"] == cond and c.levels.get("window_deg", "-") == window and c.n]  # fmt: skip
+              and c.levels["condition"] == cond and c.levels.get("window_deg", "-") == window
+              and c.levels.get("path") == path_ and c.n]  # fmt: skip
         if cs:
             _errorbar(a1, [levels.index(c.levels["wind"]) for c in cs], cs, "height_mean_m", color=col,
                       label=f"fixed wing, {label}")  # fmt: skip
