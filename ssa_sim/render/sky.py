@@ -52,12 +52,21 @@ class SkyPreset:
     cloud_fade_width: float = 0.1  # ... over this width (small: clouds reach down to the horizon)
     glare: float = 0.0  # lens bloom around the sun, over sky AND geometry (fraction of white)
     veil: float = 0.0  # veiling glare over the whole frame when the sun is near the optical axis
+    # fine sky texture (issue 12): thin cloud, cirrus and haze structure down to the pixel scale, which the
+    # cloud layer's pre-blurred levels cannot carry; a relative brightness modulation of sky pixels
+    texture: float = 0.0  # std of the modulation over clear sky (0: off, the first presets' look)
+    texture_cloud: float = 0.0  # added in proportion to the cloud cover of the pixel
+    texture_fade: float = 0.15  # sin(elevation) over which the texture fades in above the horizon
+    texture_patches: float = 1.0  # fraction of the sky with texture (patches of ~1/4 tile; 1: everywhere)
 
     @property
     def sun_dir_enu(self) -> np.ndarray:
         az, el = math.radians(self.sun_azimuth_deg), math.radians(self.sun_elevation_deg)
         return np.array([math.sin(az) * math.cos(el), math.cos(az) * math.cos(el), math.sin(el)])
 
+
+#: the fine sky texture of the flight-footage skies (chosen on horizon_uav/train, docs/rendering.md)
+_FLIGHT_TEXTURE = dict(texture=0.01, texture_cloud=0.1, texture_patches=0.75)
 
 PRESETS: dict[str, SkyPreset] = {
     "clear": SkyPreset("clear", zenith=(0.24, 0.43, 0.76), horizon=(0.74, 0.82, 0.92)),
@@ -132,6 +141,7 @@ PRESETS: dict[str, SkyPreset] = {
         sun_light=0.5,
         sky_light=0.8,
         sky_tint=(0.97, 0.98, 1.02),
+        **_FLIGHT_TEXTURE,
     ),
     "grey_overcast": SkyPreset(  # uniform mid-grey deck, flat light
         "grey_overcast",
@@ -155,6 +165,7 @@ PRESETS: dict[str, SkyPreset] = {
         sky_light=0.85,
         sun_tint=(1, 1, 1),
         sky_tint=(1, 1, 1.02),
+        **_FLIGHT_TEXTURE,
     ),
     "dark_overcast": SkyPreset(  # low, dark rain clouds
         "dark_overcast",
@@ -178,6 +189,7 @@ PRESETS: dict[str, SkyPreset] = {
         sky_light=0.55,
         sun_tint=(1, 1, 1),
         sky_tint=(0.98, 1, 1.03),
+        **_FLIGHT_TEXTURE,
     ),
     "dusk": SkyPreset(  # sun just above the horizon behind haze: orange band, dark zenith, dim ground
         "dusk",
@@ -201,6 +213,7 @@ PRESETS: dict[str, SkyPreset] = {
         sky_tint=(0.80, 0.85, 1.05),
         glare=0.10,
         veil=0.05,
+        **_FLIGHT_TEXTURE,
     ),
     "sun_glare": SkyPreset(  # sun low in front: a bright bloom over sky and buildings, veiling glare
         "sun_glare",
@@ -221,6 +234,7 @@ PRESETS: dict[str, SkyPreset] = {
         sun_tint=(1.0, 0.90, 0.78),
         glare=0.35,
         veil=0.12,
+        **_FLIGHT_TEXTURE,
     ),
     "fog_1km": SkyPreset(  # radiation fog: grey-white sky, ground gone within a kilometre
         "fog_1km",
@@ -236,6 +250,7 @@ PRESETS: dict[str, SkyPreset] = {
         sky_light=0.85,
         sun_tint=(1, 1, 1),
         sky_tint=(1, 1, 1),
+        **_FLIGHT_TEXTURE,
     ),
     "fog_3km": SkyPreset(  # mist / thick haze, 3 km
         "fog_3km",
@@ -253,6 +268,7 @@ PRESETS: dict[str, SkyPreset] = {
         sun_light=0.3,
         sky_light=0.8,
         sky_tint=(1, 1, 1.02),
+        **_FLIGHT_TEXTURE,
     ),
     "low_clouds": SkyPreset(  # broken cumulus on a low layer, reaching down to the horizon
         "low_clouds",
@@ -273,6 +289,7 @@ PRESETS: dict[str, SkyPreset] = {
         haze_scale_height_m=1000.0,
         sun_light=0.5,
         sky_light=0.75,
+        **_FLIGHT_TEXTURE,
     ),
 }
 
@@ -317,6 +334,10 @@ N_ELEV = 256  # LUT rows: dz = sin(elevation) from -1 to 1
 N_SUN = 512  # LUT columns: sin(angle to sun / 2) from 0 to 1 (fine near the sun, where it matters)
 CLOUD_TEX = 256  # power of two: wrap by bit-mask; small, so that random gathers stay in cache
 CLOUD_SIGMAS = (0.0, 1.5, 4.0, 12.0, math.inf)  # blur (texels) of each cloud texture level
+SKY_TEX = 256  # fine-texture tile (texels), sampled by the stereographic direction of the ray
+SKY_TEX_PER_UNIT = 100.0  # texels per stereographic unit: ~1 texel per pixel at the horizon (90 deg camera)
+SKY_TEX_BASE = 8  # coarsest octave: 8 cycles per tile (~32 px), finest: 1 cycle per 2 texels
+SKY_TEX_PERSISTENCE = 0.5  # amplitude ratio between octaves (0.5: smooth; 1: white)
 
 
 def _fbm_tiling(rng: np.random.Generator, size: int, octaves: int = 6, base: int = 4) -> np.ndarray:
@@ -331,6 +352,37 @@ def _fbm_tiling(rng: np.random.Generator, size: int, octaves: int = 6, base: int
         up = cv2.resize(g, ((n + 4) * cell, (n + 4) * cell), interpolation=cv2.INTER_CUBIC)
         acc += amp * up[2 * cell : 2 * cell + size, 2 * cell : 2 * cell + size]
         amp *= 0.55
+    return acc
+
+
+def _sky_texture(rng: np.random.Generator, patches: float = 1.0) -> np.ndarray:
+    """Zero-mean, unit-std tiling fBm (SKY_TEX x SKY_TEX float32) from SKY_TEX_BASE cycles per tile down to
+    two texels per cycle, octave amplitudes falling by SKY_TEX_PERSISTENCE; with patches < 1, zero outside
+    that fraction of the tile (a coarse fBm thresholded by rank, soft edges; unit std inside)."""
+    acc = np.zeros((SKY_TEX, SKY_TEX), np.float32)
+    amp, n = 1.0, SKY_TEX_BASE
+    while n <= SKY_TEX // 2:
+        g = np.pad(rng.standard_normal((n, n)).astype(np.float32), 2, mode="wrap")
+        cell = SKY_TEX // n
+        up = cv2.resize(g, ((n + 4) * cell, (n + 4) * cell), interpolation=cv2.INTER_CUBIC)
+        acc += amp * up[2 * cell : 2 * cell + SKY_TEX, 2 * cell : 2 * cell + SKY_TEX]
+        amp *= SKY_TEX_PERSISTENCE
+        n *= 2
+    acc -= acc.mean()
+    acc /= max(float(acc.std()), 1e-6)
+    if patches < 1.0:
+        coarse = np.zeros_like(acc)
+        amp, n = 1.0, 2
+        while n <= 8:
+            g = np.pad(rng.standard_normal((n, n)).astype(np.float32), 2, mode="wrap")
+            cell = SKY_TEX // n
+            up = cv2.resize(g, ((n + 4) * cell, (n + 4) * cell), interpolation=cv2.INTER_CUBIC)
+            coarse += amp * up[2 * cell : 2 * cell + SKY_TEX, 2 * cell : 2 * cell + SKY_TEX]
+            amp *= 0.5
+            n *= 2
+        rank = np.empty(coarse.size, np.float32)
+        rank[np.argsort(coarse, axis=None)] = np.linspace(0, 1, coarse.size, dtype=np.float32)
+        acc *= np.clip((rank.reshape(acc.shape) - (1.0 - patches)) / 0.1, 0.0, 1.0)
     return acc
 
 
@@ -408,6 +460,15 @@ class SkyModel:
         level = np.minimum(level, len(CLOUD_SIGMAS) - 1)
         self._cloud_level = (level * CLOUD_TEX * CLOUD_TEX).astype(np.int32)  # offset into the stack
         self._haze_k = np.float32(3.0 / p.visibility_m)
+        # fine sky texture: unit-std fBm (flat) and the amplitude over the LUT rows (fades in above the horizon)
+        self._tex = None
+        if p.texture > 0.0 or p.texture_cloud > 0.0:
+            self._tex = _sky_texture(
+                child_rng(seed, f"render.sky.texture.{p.name}"), p.texture_patches
+            ).reshape(-1)
+            ramp = np.clip(dz / max(p.texture_fade, 1e-3), 0.0, 1.0).astype(np.float32)
+            self._tex_amp = (p.texture * ramp).astype(np.float32)
+            self._tex_amp_cloud = (p.texture_cloud * ramp).astype(np.float32)
         # static per-pixel factors
         rays = camera.pixel_rays.reshape(-1, 3).astype(np.float32)
         self._rays = rays
@@ -477,6 +538,8 @@ class SkyModel:
             a = cl[:, :, 3] * np.take(self._cloud_fade_255, iel).reshape(r1 - r0, w)
             a[hit[sl].reshape(r1 - r0, w)] = 0.0
             bg[r0:r1] = cv2.blendLinear(bg[r0:r1], cv2.cvtColor(cl, cv2.COLOR_RGBA2RGB), 1.0 - a, a)
+        if self._tex is not None:
+            self._texture(bg, d4, ie, hit, h, w, a if len(sky_rows) else None)
         # aerial perspective: haze fraction from the range along the ray (z-depth / ray z)
         if self.preset.haze_scale_height_m > 0.0:
             f = self._layered_haze(flat_depth, dz, float(cam_pos[2]))
@@ -489,6 +552,30 @@ class SkyModel:
         if self.preset.glare > 0.0 or self.preset.veil > 0.0:
             out = self._bloom(out, d4[:, 3], float(r_world_from_cam[:, 2] @ self.sun))
         return out, ~hit.reshape(h, w)
+
+    def _texture(self, bg, d4, ie, hit, h, w, cloud_alpha) -> None:
+        """Fine sky texture, in place on the sky rows of `bg`: bg *= 1 + a n, n the unit-std tile at the
+        ray's stereographic direction (x, y) / (1 + z) (anchored to the world, not to the camera), a the
+        preset's amplitude (clear sky + cloud cover x texture_cloud), faded in above the horizon."""
+        rows = np.flatnonzero(~hit.reshape(h, w).all(axis=1))
+        if not len(rows):
+            return
+        r0, r1 = int(rows[0]), int(rows[-1]) + 1
+        sl = slice(r0 * w, r1 * w)
+        d = d4[sl]
+        k = SKY_TEX_PER_UNIT / np.maximum(1.0 + d[:, 2], 0.05)
+        tu = (d[:, 0] * k + 4096.0).astype(np.int32) & (SKY_TEX - 1)  # offset: truncation = floor
+        tv = (d[:, 1] * k + 4096.0).astype(np.int32) & (SKY_TEX - 1)
+        n = np.take(self._tex, tv * SKY_TEX + tu)
+        iel = ie[sl]
+        amp = np.take(self._tex_amp, iel)
+        if cloud_alpha is not None and self.preset.texture_cloud > 0.0:
+            # the cloud band and this one are the same rows (both: the rows that contain sky)
+            amp = amp + cloud_alpha.reshape(-1) * np.take(self._tex_amp_cloud, iel)
+        g = 1.0 + amp * n
+        g[hit[sl]] = 1.0
+        band = bg[r0:r1].astype(np.float32) * g.reshape(r1 - r0, w, 1)
+        bg[r0:r1] = np.clip(band + 0.5, 0.0, 255.0).astype(np.uint8)
 
     def _layered_haze(self, flat_depth: np.ndarray, dz: np.ndarray, z0: float) -> np.ndarray:
         """Haze fraction with density exp(-z / H) relative to the ground: the optical depth along a ray

@@ -76,6 +76,38 @@ def test_new_presets_keep_old_fields_default():
             0.02,
             0.1,
         )
+        assert (p.texture, p.texture_cloud) == (0.0, 0.0)  # no fine sky texture: the first look
+
+
+def _sky_detail(rgb: np.ndarray, sky: np.ndarray) -> float:
+    """Mean |Laplacian| of the grey image over the sky (away from the horizon): pixel-scale structure."""
+    y = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY).astype(np.float32)
+    inner = cv2.erode(sky.astype(np.uint8), np.ones((5, 5), np.uint8)).astype(bool)
+    return float(np.abs(cv2.Laplacian(y, cv2.CV_32F))[inner].mean())
+
+
+@pytest.mark.parametrize("name", ["grey_overcast", "low_clouds"])
+def test_fine_sky_texture(name):
+    # the texture adds pixel-scale structure to the sky only, seeded; the mask does not change
+    base = skymod.PRESETS[name]
+    assert base.texture > 0.0 and base.texture_cloud > 0.0
+    flat = skymod.with_overrides(base, texture=0.0, texture_cloud=0.0)
+    cam = CameraModel()
+    from ssa_sim.frames import camera_pose_enu
+
+    rgb = np.full((120, 160, 3), 60, np.uint8)
+    depth = np.full((120, 160), 300.0, np.float32)
+    depth[:70] = 0.0  # sky above row 70
+    r, pos = camera_pose_enu(np.array([0.0, 0.0, 50.0]), 0.0, math.radians(15), 0.3, np.zeros(3), 0.0)
+    with_tex, mask = skymod.SkyModel(base, 0, cam).composite(rgb, depth, r, pos)
+    again, _ = skymod.SkyModel(base, 0, cam).composite(rgb, depth, r, pos)
+    without, mask0 = skymod.SkyModel(flat, 0, cam).composite(rgb, depth, r, pos)
+    assert np.array_equal(with_tex, again)
+    assert np.array_equal(mask, mask0)
+    assert np.array_equal(with_tex[~mask], without[~mask])  # geometry untouched
+    assert not np.array_equal(with_tex[mask], without[mask])
+    if name == "grey_overcast":  # a flat deck: the texture is most of its pixel-scale structure
+        assert _sky_detail(with_tex, mask) > 1.1 * _sky_detail(without, mask)
 
 
 def test_fog_and_layered_haze():
