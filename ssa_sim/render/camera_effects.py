@@ -138,21 +138,21 @@ PRESETS: dict[str, dict] = {
         ae_target=0.85,
         ae_tau_s=0.25,
         ae_max_gain=8.0,
-        flare=0.15,
-        highlight_knee=0.45,
-        saturation=1.4,
+        flare=0.09,
+        highlight_knee=0.6,
+        saturation=1.3,
         contrast=2.0,
-        sharpen=0.8,
-        shot_noise_dn=2.5,
+        sharpen=0.1,
+        shot_noise_dn=4.0,
         read_noise_dn=2.0,
         noise_grain_px=0.0,
-        noise_chroma=0.2,
+        noise_chroma=0.0,
         vignetting=0.55,
-        wb_warmth=0.15,
+        wb_warmth=0.125,
         wb_drift=0.05,
         wb_tau_s=20.0,
         compression="jpeg",
-        jpeg_quality=45,
+        jpeg_quality=30,
     ),
     "analog_link": dict(
         _IDEAL,
@@ -183,13 +183,13 @@ PRESETS: dict[str, dict] = {
 
 PRESET_HELP = {
     "ideal": "the renderer's frames unchanged (the paper table's camera)",
-    "uav_cmos": "a small digital camera: auto-exposure for the ground (sky near white), flare, punchy colour, noise, sharpening, JPEG q45",
+    "uav_cmos": "a small digital camera: auto-exposure for the ground (sky near white), flare, punchy colour, noise, light sharpening, JPEG q30",
     "analog_link": "a 2010 FPV video link: barrel lens, strong noise, line jitter, chroma smear, bands, dropouts",
 }
 
 _GAMMA = 2.2  # the renderer's frames are treated as gamma-2.2 encoded
 _LUMA = np.array([0.299, 0.587, 0.114])
-_NOISE_BANK_FRAMES = 6
+_NOISE_BANK_FRAMES = 3
 
 
 def resolve(cfg: CameraEffectsConfig) -> dict:
@@ -248,6 +248,13 @@ class CameraEffects:
         self._colour = p["saturation"] != 1.0 or p["wb_drift"] > 0 or p["wb_warmth"] != 0
         sat = p["saturation"]
         self._sat_matrix = (sat * np.eye(3) + (1.0 - sat) * np.tile(_LUMA, (3, 1))).astype(np.float32)
+        # JPEG takes BGR. When the colour matrix runs and no later stage mixes channels (noise, tone,
+        # sharpening and the analogue faults treat R, G and B alike; the chroma smear does not), the
+        # matrix writes B, G, R directly and the codec needs no conversion; otherwise one cvtColor.
+        self._jpeg = p["compression"] == "jpeg"
+        self._bgr = self._jpeg and self._colour and p["chroma_smear_px"] == 0
+        if self._bgr:
+            self._sat_matrix = np.ascontiguousarray(self._sat_matrix[::-1])
         self._jpeg_params = [int(cv2.IMWRITE_JPEG_QUALITY), int(p["jpeg_quality"])]
         self._dt_s: float | None = None  # the dt of the cached per-dt factors below
         self.reset(seed)
@@ -328,8 +335,8 @@ class CameraEffects:
         """Unit-variance noise for _NOISE_BANK_FRAMES frames, flat (frames*h*w*3,): a common (luma) part and
         a per-channel part, each blurred by `noise_grain_px` and renormalised."""
         rows = h * _NOISE_BANK_FRAMES
-        common = self._rng.standard_normal((rows, w, 1)).astype(np.float32)
-        chroma = self._rng.standard_normal((rows, w, 3)).astype(np.float32)
+        common = self._rng.standard_normal((rows, w, 1), dtype=np.float32)
+        chroma = self._rng.standard_normal((rows, w, 3), dtype=np.float32)
         g = p["noise_grain_px"]
         if g > 0:
             common = cv2.GaussianBlur(common, (0, 0), g)[..., None]
@@ -400,6 +407,8 @@ class CameraEffects:
         if self._colour:
             wr, wb = self._wb[0] + p["wb_warmth"], self._wb[1] - p["wb_warmth"]
             gains = np.array([[math.exp(wr / _GAMMA)], [1.0], [math.exp(wb / _GAMMA)]], np.float32)
+            if self._bgr:
+                gains = gains[::-1]  # rows of the matrix are the output channels: B, G, R
             img = cv2.transform(img, gains * self._sat_matrix)
         # 4. noise, before the gain
         if self._bank is not None:
@@ -428,9 +437,13 @@ class CameraEffects:
             img = self._chroma_smear(img, p["chroma_smear_px"])
         if p["noise_band_rate"] > 0 or p["dropout_prob"] > 0:
             img = self._analog_faults(img, p, rng)
-        if p["compression"] == "jpeg":
-            ok, buf = cv2.imencode(".jpg", img, self._jpeg_params)
-            img = cv2.imdecode(buf, cv2.IMREAD_UNCHANGED)  # channel order is irrelevant to the codec
+        if self._jpeg:
+            # the codec takes BGR (its luma weights and its Cb / Cr planes must see the right channels);
+            # it decodes to RGB directly
+            ok, buf = cv2.imencode(
+                ".jpg", img if self._bgr else cv2.cvtColor(img, cv2.COLOR_RGB2BGR), self._jpeg_params
+            )
+            img = cv2.imdecode(buf, cv2.IMREAD_COLOR_RGB)
         return img
 
     def warp_mask(self, mask: np.ndarray) -> np.ndarray:

@@ -201,3 +201,34 @@ def test_analog_link_faults_happen():
     # dropout rows are snow: grey-level with no colour and high row-to-row variance
     snowy = sum(int(np.abs(np.diff(o[-5:, :, 0].astype(int), axis=1)).mean() > 40) for o in out)
     assert 5 <= snowy <= 35
+
+
+def _jpeg_reference(rgb: np.ndarray, quality: int) -> np.ndarray:
+    import cv2
+
+    ok, buf = cv2.imencode(
+        ".jpg", cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR), [int(cv2.IMWRITE_JPEG_QUALITY), quality]
+    )
+    return cv2.cvtColor(cv2.imdecode(buf, cv2.IMREAD_COLOR), cv2.COLOR_BGR2RGB)
+
+
+def test_jpeg_sees_rgb_as_rgb():
+    # the codec takes BGR: a saturated red and a blue patch must come back as red and blue (with the
+    # channels swapped, the luma weights of R and B are exchanged and the 4:2:0 chroma bleeds wrongly)
+    img = scene(4)
+    img[:30, :80] = (230, 20, 20)
+    img[:30, 80:] = (20, 20, 230)
+    out = run(only(compression="jpeg", jpeg_quality=60), [img])[0]
+    assert np.array_equal(out, _jpeg_reference(img, 60))
+    assert out[5:25, 5:75, 0].mean() > 200 and out[5:25, 85:155, 2].mean() > 200
+
+
+def test_jpeg_after_the_colour_matrix_needs_no_conversion():
+    # with the colour stage on, the matrix writes B, G, R for the codec: the same bytes as converting
+    import cv2
+
+    img = scene(5)
+    sat = 1.3
+    out = run(only(compression="jpeg", jpeg_quality=50, saturation=sat), [img])[0]
+    m = (sat * np.eye(3) + (1 - sat) * np.tile(ce._LUMA, (3, 1))).astype(np.float32)
+    assert np.array_equal(out, _jpeg_reference(cv2.transform(img, m), 50))

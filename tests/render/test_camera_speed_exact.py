@@ -1,6 +1,12 @@
 """The camera model's speed-ups (issue 12) changed no output byte and no random draw.
 
-The golden digests were computed at 886dfa5, before the speed-ups: sha256 over every `apply` output
+The golden digests were computed at 886dfa5, before the first speed-ups, and recomputed once, on
+purpose, when the output changed (issue 12, camera realism round 2): JPEG now receives BGR (it had been
+given RGB, so its luma weights and chroma planes saw swapped channels), the noise bank holds three
+frames of float32 normals instead of six of float64 (the draws differ), and the uav_cmos preset was
+re-tuned on horizon_uav/train. `ideal` and `ideal_blur_vignette_wb` (no noise, no JPEG) kept their
+digests. Cases with noise or JPEG are to be recomputed only for such a deliberate change, from the
+code that makes it: sha256 over every `apply` output
 (the image bytes), both `warp_mask` outputs (bool and uint8), the exposure gain (float64 bytes) and,
 after the last frame, one more draw from the effects' stream (so the draws were the same, in the
 same order). Inputs: seeded synthetic 160x120 frames (sky above a tilted horizon, textured ground,
@@ -8,7 +14,7 @@ depth inf in the sky) with one 96x64 frame in the middle (the per-size tables ar
 and velocities that switch the motion blur off, near the half-pixel threshold and on, dt 1/30 with
 some 0 and 1/15 steps, a reset in the middle. Computed with OpenCV 5.1.0 (libjpeg-turbo 3.1.2) and
 NumPy 2.4.6; another JPEG codec may encode differently, and then these digests have to be recomputed
-from the code at 886dfa5, not from the current one.
+from the code of the last deliberate change, not from a speed-up.
 """
 
 from __future__ import annotations
@@ -109,12 +115,12 @@ CASES = {
 
 GOLDEN = {
     "ideal": "9c146dc7afe2cdc4",
-    "uav_cmos": "91944dfdb0a09acf",
-    "uav_cmos_blur_threshold": "13a3c5f79da4bb0b",
-    "uav_cmos_fast": "520259012bd92930",
-    "uav_cmos_no_jpeg_grain_lens": "564e0ea305125696",
-    "analog_link": "b2a9ab72cb3a0138",
-    "analog_link_faults_jpeg": "455c262a1fe5675b",
+    "uav_cmos": "c3659e2cb9b3c37a",
+    "uav_cmos_blur_threshold": "60dccb8921026a9c",
+    "uav_cmos_fast": "38926fc44a456005",
+    "uav_cmos_no_jpeg_grain_lens": "3391b3eb02e745bf",
+    "analog_link": "fd5a7e8ec65b0e86",
+    "analog_link_faults_jpeg": "9831a98ae05a9b1c",
     "ideal_blur_vignette_wb": "c72d2431d7ab0351",
 }
 
