@@ -5,13 +5,11 @@
 # and without state (false climbs count), carrying its pitot; all runs 300 s. The fourth cell is the
 # no-state fixed wing with its attitude window narrowed to the 1.3 deg that its thresholds imply
 # (docs/sensitivity.md): the paper's 5 deg lets turbulence put ground above the level line; 1.3 deg
-# stops that, but blinds it to real obstacles (sensitivity_window.yaml). The fifth keeps 5 deg and has
-# the autopilot subtract the ground the level-horizon camera sees at its attitude estimate
-# (ssa.fixed_wing.attitude_compensation; sensitivity_compensation.yaml for the paths).
+# stops that, but blinds it to real obstacles (sensitivity_window.yaml).
 #
 #   python -m ssa_sim sweep experiments/sweeps/sensitivity_wind.yaml --workers 1 --out results/sweeps/sensitivity_wind
 #
-# 5 cells x 6 wind levels x 10 seeds = 300 runs of 300 simulated seconds.
+# 4 cells x 6 wind levels x 10 seeds = 240 runs of 300 simulated seconds.
 name: sensitivity_wind
 base: ../simple_path.yaml
 seeds: {start: 0, count: 10}
@@ -22,8 +20,6 @@ cells:
   - {levels: {vehicle: fixed_wing, condition: no_state, path: control_250m, window_deg: '5'}, base: ../control_250m_fixed_wing.yaml}
   - {levels: {vehicle: fixed_wing, condition: no_state, path: control_250m, window_deg: '1.3'}, base: ../control_250m_fixed_wing.yaml,
      set: {ssa.fixed_wing.attitude_window_deg: 1.3}}
-  - {levels: {vehicle: fixed_wing, condition: no_state, path: control_250m_compensated, window_deg: '5'}, base: ../control_250m_fixed_wing.yaml,
-     set: {ssa.fixed_wing.attitude_compensation: true}}
 grid:
   wind:
     calm: {wind.speed_mps: 0, wind.turbulence: none}

@@ -2,7 +2,7 @@
 
     python -m ssa_sim.report.sensitivity --attitude results/sweeps/sensitivity_attitude \
         --reference results/sweeps/sensitivity_reference --wind results/sweeps/sensitivity_wind \
-        --img docs/img
+        results/sweeps/sensitivity_wind_compensated --img docs/img
 
 Per cell: the runs complete so far, and for crashes per run, the mean height and the false climb (the
 run's mean height above the control's 250 m: a false climb is undone at the next waypoint, so the mean,
@@ -87,7 +87,7 @@ def table(cells: list[Cell], axes: list[str]) -> str:
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for c in cells:
         row = [c.levels.get(a, "") for a in axes]
-        control = c.levels.get("path", "control_250m") == "control_250m"  # a false climb only means one there
+        control = c.levels.get("path", "control_250m").startswith("control_250m")  # a false climb only there
         row += [str(c.n), _fmt(c.ci("crashes"), 2), _fmt(c.ci("climbs"), 0), _fmt(c.ci("height_mean_m")),
                 _fmt(c.ci("false_climb_m")) if control else "-"]  # fmt: skip
         lines.append("| " + " | ".join(row) + " |")
@@ -193,7 +193,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--attitude", type=Path, help="sweep folder of sensitivity_attitude.yaml")
     p.add_argument("--noise", type=Path, help="sweep folder of sensitivity_noise.yaml")
     p.add_argument("--reference", type=Path, help="sweep folder of sensitivity_reference.yaml")
-    p.add_argument("--wind", type=Path, help="sweep folder of sensitivity_wind.yaml")
+    p.add_argument("--wind", type=Path, nargs="+",
+                   help="sweep folder(s) of sensitivity_wind.yaml (and sensitivity_wind_compensated.yaml)")  # fmt: skip
     p.add_argument("--img", type=Path, default=Path("docs/img"))
     args = p.parse_args(argv)
     ref: list[Cell] = []
@@ -223,7 +224,10 @@ def main(argv: list[str] | None = None) -> int:
             total_wall += sum(c.wall_s for c in cells)
             total_runs += sum(c.n for c in cells)
     if args.wind:
-        cells, planned = read_cells(args.wind)
+        cells, planned = [], 0
+        for folder in args.wind:  # the cells of several sweeps of the same air, in one table and plot
+            more, n = read_cells(folder)
+            cells, planned = cells + more, planned + n
         print(f"## wind ({sum(c.n for c in cells)} of {planned} runs)\n\n"
               f"{table(cells, ['vehicle', 'condition', 'window_deg', 'path', 'wind'])}\n")  # fmt: skip
         print(f"wrote {plot_wind(args.img / 'sensitivity_wind.png', cells)}\n")

@@ -57,3 +57,19 @@ def test_reads_resumed_runs_and_writes_the_plots(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "| helicopter | 2 | 2 |" in out and "4 runs" in out
     assert (tmp_path / "img" / "sensitivity_attitude.png").stat().st_size > 1000
+
+
+def test_wind_cells_of_two_sweeps_share_one_table_and_plot(tmp_path, capsys):
+    """The compensated cell runs in its own sweep; `--wind A B` pools the cells of both."""
+    lv = {"vehicle": "fixed_wing", "condition": "no_state", "window_deg": "5"}
+    paper = _sweep(tmp_path, "wind", [({**lv, "path": "control_250m", "wind": "calm"}, 250.0, "ok"),
+                                      ({**lv, "path": "control_250m", "wind": "5_light"}, 300.0, "ok")])  # fmt: skip
+    comp = _sweep(
+        tmp_path, "comp", [({**lv, "path": "control_250m_compensated", "wind": "5_light"}, 250.5, "ok")]
+    )
+    assert main(["--wind", str(paper), str(comp), "--img", str(tmp_path / "img")]) == 0
+    out = capsys.readouterr().out
+    assert "## wind (3 of 3 runs)" in out
+    assert "| control_250m | 5_light | 1 | 0.00 | 1 | 300.0 | 50.0 |" in out
+    assert "| control_250m_compensated | 5_light | 1 | 0.00 | 1 | 250.5 | 0.5 |" in out
+    assert (tmp_path / "img" / "sensitivity_wind.png").stat().st_size > 1000
