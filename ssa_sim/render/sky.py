@@ -340,18 +340,29 @@ SKY_TEX_BASE = 8  # coarsest octave: 8 cycles per tile (~32 px), finest: 1 cycle
 SKY_TEX_PERSISTENCE = 0.5  # amplitude ratio between octaves (0.5: smooth; 1: white)
 
 
-def _fbm_tiling(rng: np.random.Generator, size: int, octaves: int = 6, base: int = 4) -> np.ndarray:
+def _fbm_tiling(
+    rng: np.random.Generator,
+    size: int,
+    octaves: int = 6,
+    base: int = 4,
+    persistence: float = 0.55,
+    normal: bool = False,
+) -> np.ndarray:
+    """Tiling fBm (size x size float32): octaves of base, 2 base, ... cycles per tile (at most size),
+    each a wrap-padded random grid (uniform, or standard normal) upsampled bicubically, amplitudes
+    falling by `persistence`."""
     acc = np.zeros((size, size), np.float32)
     amp = 1.0
     for k in range(octaves):
         n = base << k
         if n > size:
             break
-        g = np.pad(rng.random((n, n)).astype(np.float32), 2, mode="wrap")
+        grid = rng.standard_normal((n, n)) if normal else rng.random((n, n))
+        g = np.pad(grid.astype(np.float32), 2, mode="wrap")
         cell = size // n
         up = cv2.resize(g, ((n + 4) * cell, (n + 4) * cell), interpolation=cv2.INTER_CUBIC)
         acc += amp * up[2 * cell : 2 * cell + size, 2 * cell : 2 * cell + size]
-        amp *= 0.55
+        amp *= persistence
     return acc
 
 
@@ -359,27 +370,13 @@ def _sky_texture(rng: np.random.Generator, patches: float = 1.0) -> np.ndarray:
     """Zero-mean, unit-std tiling fBm (SKY_TEX x SKY_TEX float32) from SKY_TEX_BASE cycles per tile down to
     two texels per cycle, octave amplitudes falling by SKY_TEX_PERSISTENCE; with patches < 1, zero outside
     that fraction of the tile (a coarse fBm thresholded by rank, soft edges; unit std inside)."""
-    acc = np.zeros((SKY_TEX, SKY_TEX), np.float32)
-    amp, n = 1.0, SKY_TEX_BASE
-    while n <= SKY_TEX // 2:
-        g = np.pad(rng.standard_normal((n, n)).astype(np.float32), 2, mode="wrap")
-        cell = SKY_TEX // n
-        up = cv2.resize(g, ((n + 4) * cell, (n + 4) * cell), interpolation=cv2.INTER_CUBIC)
-        acc += amp * up[2 * cell : 2 * cell + SKY_TEX, 2 * cell : 2 * cell + SKY_TEX]
-        amp *= SKY_TEX_PERSISTENCE
-        n *= 2
+    finest = SKY_TEX // 2  # octaves up to two texels per cycle
+    octaves = (finest // SKY_TEX_BASE).bit_length()
+    acc = _fbm_tiling(rng, SKY_TEX, octaves, SKY_TEX_BASE, SKY_TEX_PERSISTENCE, normal=True)
     acc -= acc.mean()
     acc /= max(float(acc.std()), 1e-6)
     if patches < 1.0:
-        coarse = np.zeros_like(acc)
-        amp, n = 1.0, 2
-        while n <= 8:
-            g = np.pad(rng.standard_normal((n, n)).astype(np.float32), 2, mode="wrap")
-            cell = SKY_TEX // n
-            up = cv2.resize(g, ((n + 4) * cell, (n + 4) * cell), interpolation=cv2.INTER_CUBIC)
-            coarse += amp * up[2 * cell : 2 * cell + SKY_TEX, 2 * cell : 2 * cell + SKY_TEX]
-            amp *= 0.5
-            n *= 2
+        coarse = _fbm_tiling(rng, SKY_TEX, 3, 2, 0.5, normal=True)  # 2, 4, 8 cycles per tile
         rank = np.empty(coarse.size, np.float32)
         rank[np.argsort(coarse, axis=None)] = np.linspace(0, 1, coarse.size, dtype=np.float32)
         acc *= np.clip((rank.reshape(acc.shape) - (1.0 - patches)) / 0.1, 0.0, 1.0)
