@@ -520,9 +520,11 @@ class SkyModel:
         bg = cv2.cvtColor(
             np.take(self._lut_rgba, row * N_SUN + ia).view(np.uint8).reshape(h, w, 4), cv2.COLOR_RGBA2RGB
         )
-        sky_rows = np.flatnonzero(~hit.reshape(h, w).all(axis=1)) if self.has_clouds else ()
-        if len(sky_rows):
-            # clouds only on the band of rows that contains sky (often half the image)
+        # clouds and texture only on the band of rows that contains sky (often half the image)
+        need_rows = self.has_clouds or self._tex is not None
+        sky_rows = np.flatnonzero(~hit.reshape(h, w).all(axis=1)) if need_rows else ()
+        a = None  # the cloud cover of the band, when there are clouds
+        if self.has_clouds and len(sky_rows):
             r0, r1 = int(sky_rows[0]), int(sky_rows[-1]) + 1
             sl = slice(r0 * w, r1 * w)
             d, iel = d4[sl], ie[sl]
@@ -535,8 +537,8 @@ class SkyModel:
             a = cl[:, :, 3] * np.take(self._cloud_fade_255, iel).reshape(r1 - r0, w)
             a[hit[sl].reshape(r1 - r0, w)] = 0.0
             bg[r0:r1] = cv2.blendLinear(bg[r0:r1], cv2.cvtColor(cl, cv2.COLOR_RGBA2RGB), 1.0 - a, a)
-        if self._tex is not None:
-            self._texture(bg, d4, ie, hit, h, w, a if len(sky_rows) else None)
+        if self._tex is not None and len(sky_rows):
+            self._texture(bg, d4, ie, hit, w, sky_rows, a)
         # aerial perspective: haze fraction from the range along the ray (z-depth / ray z)
         if self.preset.haze_scale_height_m > 0.0:
             f = self._layered_haze(flat_depth, dz, float(cam_pos[2]))
@@ -550,13 +552,11 @@ class SkyModel:
             out = self._bloom(out, d4[:, 3], float(r_world_from_cam[:, 2] @ self.sun))
         return out, ~hit.reshape(h, w)
 
-    def _texture(self, bg, d4, ie, hit, h, w, cloud_alpha) -> None:
+    def _texture(self, bg, d4, ie, hit, w, rows, cloud_alpha) -> None:
         """Fine sky texture, in place on the sky rows of `bg`: bg *= 1 + a n, n the unit-std tile at the
         ray's stereographic direction (x, y) / (1 + z) (anchored to the world, not to the camera), a the
-        preset's amplitude (clear sky + cloud cover x texture_cloud), faded in above the horizon."""
-        rows = np.flatnonzero(~hit.reshape(h, w).all(axis=1))
-        if not len(rows):
-            return
+        preset's amplitude (clear sky + cloud cover x texture_cloud), faded in above the horizon. rows: the
+        image rows that contain sky (non-empty); cloud_alpha: the cloud cover on those rows, or None."""
         r0, r1 = int(rows[0]), int(rows[-1]) + 1
         sl = slice(r0 * w, r1 * w)
         d = d4[sl]
@@ -567,7 +567,6 @@ class SkyModel:
         iel = ie[sl]
         amp = np.take(self._tex_amp, iel)
         if cloud_alpha is not None and self.preset.texture_cloud > 0.0:
-            # the cloud band and this one are the same rows (both: the rows that contain sky)
             amp = amp + cloud_alpha.reshape(-1) * np.take(self._tex_amp_cloud, iel)
         g = 1.0 + amp * n
         g[hit[sl]] = 1.0
