@@ -24,6 +24,7 @@ is steeper than the aircraft can climb, theta_r > theta_max(alpha) with alpha lo
 
 from __future__ import annotations
 
+import copy
 import logging
 import math
 from collections.abc import Callable
@@ -117,8 +118,11 @@ class LevelHorizonGround:
         self.detector = Detector(cfg)
         self._centre = cfg.fixed_wing.sb_source == "centre"
 
-    def reset(self) -> None:
-        self.detector.reset()
+    def __deepcopy__(self, memo: dict) -> LevelHorizonGround:
+        """A twin with its own filter state; the binner (fixed geometry, never written) is shared."""
+        twin = copy.copy(self)
+        twin.detector = copy.deepcopy(self.detector, memo)
+        return twin
 
     def update(self, est_roll_rad: float, est_pitch_rad: float, dt_s: float) -> float:
         """One camera frame at the estimated attitude: the expected max S_b (pixels, filtered) over the

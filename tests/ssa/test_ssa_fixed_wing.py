@@ -355,3 +355,19 @@ def test_attitude_compensation_drops_ground_and_keeps_an_obstacle(roll_deg, pitc
     tower[10:, 76:84] = False  # 8 columns from row 10 down: far above any horizon of these attitudes
     raw = link.encode(cam_side.process(tower, None, roll, pitch, 1 / 30))
     assert rule.triggered(*ground.compensate(link, raw, roll, pitch, 1 / 30))
+
+
+def test_a_copied_ground_model_shares_the_binner_and_not_the_filter():
+    """preview() runs the compensation on a copy: the copy must not advance the policy's own filter."""
+    import copy
+
+    from ssa_sim.ssa.fixed_wing import LevelHorizonGround
+
+    cfg = SsaConfig(use_state=False, bin_mode="body")
+    ground = LevelHorizonGround(HorizonBinner.from_config(CAM, cfg), cfg)
+    ground.update(0.0, -3 * DEG, 1 / 30)
+    twin = copy.deepcopy(ground)
+    assert twin.binner is ground.binner and twin.detector is not ground.detector
+    a = twin.update(0.0, -3 * DEG, 1 / 30)
+    assert a > ground.detector._bins.max()  # the twin's filter moved on, the original's did not
+    assert ground.update(0.0, -3 * DEG, 1 / 30) == a
