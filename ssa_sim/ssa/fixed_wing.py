@@ -156,6 +156,11 @@ class FixedWingPolicy:
         self.theta_max = theta_max
         self.reset()
 
+    def __deepcopy__(self, memo: dict) -> FixedWingPolicy:
+        """A twin with its own counters and filter (all scalars); the config and theta_max, a method of
+        the aircraft, are shared rather than copying the aircraft."""
+        return copy.copy(self)
+
     def reset(self) -> None:
         self.raises = 0
         self.theta_r_flags = 0

@@ -371,3 +371,24 @@ def test_a_copied_ground_model_shares_the_binner_and_not_the_filter():
     a = twin.update(0.0, -3 * DEG, 1 / 30)
     assert a > ground.detector._bins.max()  # the twin's filter moved on, the original's did not
     assert ground.update(0.0, -3 * DEG, 1 / 30) == a
+
+
+def test_a_copied_rule_shares_the_aircraft_and_not_the_filter():
+    """preview() updates a copy of the rule: the copy must not take the aircraft along (theta_max is one
+    of its methods) nor advance the original's alpha filter or counters."""
+    import copy
+
+    class Aircraft:
+        def theta_max_rad(self, alpha_rad: float) -> float:
+            return 0.2 + alpha_rad
+
+        def __deepcopy__(self, memo):
+            raise AssertionError("the aircraft was copied")
+
+    rule = FixedWingPolicy(SsaConfig(use_state=False), Aircraft().theta_max_rad)
+    rule.filter_alpha(0.05, 1 / 30)
+    twin = copy.deepcopy(rule)
+    assert twin.theta_max == rule.theta_max
+    twin.filter_alpha(0.5, 1 / 30)
+    twin.raises += 1
+    assert rule.filter_alpha(0.05, 1 / 30) == 0.05 and rule.raises == 0
