@@ -141,6 +141,18 @@ class DeviateConfig(StrictModel):
     # a top level with the camera rises above its horizon for part of each period; 0 = off.
     dither_m: float = Field(0.0, ge=0.0)
     dither_period_s: float = Field(4.0, gt=0.0)
+    # Crossing floor (docs/avoidance.md, "Crossing floor"): while the vehicle rises, a top ahead sinks
+    # towards the horizon and its bin count shrinks linearly with the height gained (vertical parallax),
+    # so a count that fell by dc over a rise dz bounds the top's height above the camera by dz c / dc.
+    # A top found within crossing_band_m of the camera gets the height floor raised to clear it by
+    # ssa.clearance_m, as a climb clears the obstacle it climbed. Counts are compared between frames of
+    # the last crossing_window_s whose heading agrees within half a centre bin and which lie at least
+    # crossing_rise_m lower; a fall smaller than crossing_min_drop_px (None: ssa.tau_b_px) is noise.
+    crossing: bool = True
+    crossing_rise_m: float = Field(1.0, gt=0.0)
+    crossing_window_s: float = Field(3.0, gt=0.0, le=30.0)
+    crossing_band_m: float = Field(4.0, gt=0.0)
+    crossing_min_drop_px: float | None = Field(None, gt=0.0)
 
     @property
     def search_turn_rad(self) -> float:

@@ -17,6 +17,11 @@ its hold height), and also climbs whenever that rule fires and at least many_fra
 blocked ("ascend if there are
 obstacles in many different directions and deviate if there are only obstacles in the flight path").
 
+Crossing floor (crossing, on by default): a top ahead sinks through the horizon while the vehicle rises,
+and from then on the camera cannot see it; the fall of its bin count over the height gained bounds how far
+above the camera it still is, and the height floor is raised to clear it by ssa.clearance_m (see
+`CrossingMemory`).
+
 Thin structures level with the camera (dither_m > 0): in cruise the held height gets a sinusoidal dither
 of dither_m over dither_period_s, so a top at camera height rises above the horizon for half a period.
 """
@@ -73,6 +78,56 @@ def choose_bin(free: np.ndarray, yaws: np.ndarray, goal_rel_rad: float) -> int |
     return int(idx[int(np.argmin(cost))])
 
 
+class CrossingMemory:
+    """Tops that sink towards the horizon while the vehicle rises (ssa.deviate.crossing).
+
+    A top h above the camera at distance d fills ~f h / d rows of its bin, so while the vehicle rises by
+    dz (and moves little) its count c falls linearly: c_old - c_now = f dz / d x (bin width covered). A
+    fall dc therefore bounds the top's height above the camera now by h <= dz c_now / dc (the bound
+    holds with a far background in the same bin, which only adds to c_now). Frames are compared only
+    when their headings agree within `yaw_tol_rad`, so that bin b looks the same way in both.
+
+    `update` returns the highest such bound within `band_m` over the bins (None when there is none). In
+    the linear part the bound on the top's height, z + h, is the top plus the background over the slope
+    (b / k), whatever the frame; it is taken once, and the frames it came from are then forgotten."""
+
+    def __init__(self, n_bins: int, window_s: float, dt_s: float, rise_m: float, band_m: float,
+                 min_drop_px: float, yaw_tol_rad: float):  # fmt: skip
+        n = max(2, int(math.ceil(window_s / max(dt_s, 1e-6))) + 1)
+        self.window_s, self.rise_m, self.band_m = window_s, rise_m, band_m
+        self.min_drop_px, self.yaw_tol_rad = min_drop_px, yaw_tol_rad
+        self._t = np.full(n, -math.inf)
+        self._z = np.zeros(n)
+        self._yaw = np.zeros(n)
+        self._c = np.zeros((n, n_bins))
+        self._i = 0
+
+    def clear(self) -> None:
+        self._t[:] = -math.inf
+
+    def update(self, t_s: float, z_m: float, yaw_rad: float, counts: np.ndarray) -> float | None:
+        c = np.asarray(counts, dtype=float)
+        ok = (t_s - self._t <= self.window_s) & (z_m - self._z >= self.rise_m)
+        ok &= np.abs(wrap_pi(self._yaw - yaw_rad)) <= self.yaw_tol_rad
+        out = None
+        if ok.any():
+            drop = self._c[ok] - c  # (k, B): how much each bin fell since each older, lower frame
+            dz = (z_m - self._z[ok])[:, None]
+            fell = drop >= self.min_drop_px
+            if fell.any():
+                h = np.where(fell, dz * c / np.maximum(drop, 1e-9), math.inf).min(axis=0)  # tightest, per bin
+                near = h <= self.band_m
+                if near.any():
+                    out = float(h[near].max())
+                    # once reported, forget the frames below: compared with frames above the top, whose
+                    # counts no longer fall, they would give a bound that grows with every metre risen
+                    self.clear()
+        i = self._i
+        self._t[i], self._z[i], self._yaw[i], self._c[i] = t_s, z_m, yaw_rad, c
+        self._i = (i + 1) % self._t.size
+        return out
+
+
 class DeviatePolicy(RuleHooks, AvoidancePolicy):
     """Steer around obstacles at the mission's height (never climbs)."""
 
@@ -106,6 +161,19 @@ class DeviatePolicy(RuleHooks, AvoidancePolicy):
         self._path_m = 0.0
         self.floor_m = -math.inf  # height floor of deviations (ssa.deviate.rise_m), until a star
         self._ref_z = NAN  # the last commanded height before that floor
+        self.crossing_floors = 0
+        self.crossings = None
+        if d.crossing:
+            spacing = float(np.min(np.diff(self.yaws))) if cfg.n_bins > 1 else 2.0 * math.pi
+            self.crossings = CrossingMemory(
+                cfg.n_bins,
+                d.crossing_window_s,
+                ctx.camera_dt_s,
+                d.crossing_rise_m,
+                d.crossing_band_m,
+                d.crossing_min_drop_px if d.crossing_min_drop_px is not None else cfg.tau_b_px,
+                0.5 * spacing,
+            )
 
     @classmethod
     def fits(cls, vehicle, ssa_cfg) -> str | None:
@@ -189,6 +257,8 @@ class DeviatePolicy(RuleHooks, AvoidancePolicy):
             self._decision, self.mode = _NOT_ARMED, GOAL
             return FrameOutcome(theta_r_rad=theta_r)
         d = self.rule.decide(self._near(det), frame.est.roll_rad, frame.est.pitch_rad)
+        if self.crossings is not None:
+            self._crossing_floor(frame, det)
         prev = self.mode
         mode, heading = self._steer(frame, det)
         mode = self._arbitrate(frame, d, mode)
@@ -217,6 +287,21 @@ class DeviatePolicy(RuleHooks, AvoidancePolicy):
         if mode == CLIMB and prev != CLIMB:
             self.climb_decisions += 1
         return FrameOutcome(mode == CLIMB, d.refused_uncertain, d.gated, None, theta_r)
+
+    def _crossing_floor(self, frame: FrameInput, det) -> None:
+        """Raise the height floor over a top the rise is taking below the horizon (CrossingMemory): the
+        camera will not see it again, and the height estimate wanders by ~1 m, so clear it as a climb
+        clears its obstacle (reached height + ssa.clearance_m)."""
+        z = float(frame.est.position_enu_m[2])
+        h = self.crossings.update(frame.time_s, z, float(frame.est.yaw_rad), det.bins)
+        if h is None:
+            return
+        floor = z + h + self.rule.cfg.clearance_m
+        if floor > self.floor_m + 0.1:  # (a tenth of a metre: no event per frame of the same top)
+            self.floor_m = floor
+            self.crossing_floors += 1
+            self.ctx.emit(frame.time_s, "crossing_floor", frame.state.position_enu_m,
+                          f"top <= {h:.1f} m above, floor {floor:.1f}")  # fmt: skip
 
     def preview(self, frame: FrameInput) -> bool:
         """Whether this frame would make the policy avoid (deviate, search or climb), leaving it as it is."""
@@ -260,16 +345,21 @@ class DeviatePolicy(RuleHooks, AvoidancePolicy):
         super().on_waypoint(index, forced_height)
         if forced_height:
             self.floor_m = -math.inf
+            if self.crossings is not None:
+                self.crossings.clear()  # the star's descent is no rise
 
     def on_respawn(self, height_m: float) -> None:
         super().on_respawn(height_m)
         self.mode = GOAL
+        if self.crossings is not None:
+            self.crossings.clear()  # the respawn's jump up is no rise seen by the camera
 
     def summary(self) -> dict:
         return {
             "deviations": self.deviations,
             "deviate_searches": self.searches,
             "climb_decisions": self.climb_decisions,
+            "crossing_floors": self.crossing_floors,
         }
 
 

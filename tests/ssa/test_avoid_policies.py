@@ -216,3 +216,75 @@ def test_summary_has_path_length_and_flight_time():
     xyz = np.stack([tr["x_m"], tr["y_m"], tr["z_m"]], 1)
     assert s["path_length_m"] == pytest.approx(np.linalg.norm(np.diff(xyz, axis=0), axis=1).sum(), abs=1e-5)
     assert s["path_length_m"] > 0
+
+
+def _rising(memory, z0, dz, n, counts_at, yaw=0.0, dt=1 / 30):
+    """Feed `memory` n frames rising by dz per frame from z0 (counts_at(z) -> (B,) counts); the reports."""
+    return [memory.update(i * dt, z0 + i * dz, yaw, counts_at(z0 + i * dz)) for i in range(n)]
+
+
+def test_crossing_memory_bounds_a_top_sinking_through_the_horizon():
+    from ssa_sim.ssa.deviate import CrossingMemory
+
+    def mem():
+        return CrossingMemory(10, 3.0, 1 / 30, rise_m=1.0, band_m=4.0, min_drop_px=15.0, yaw_tol_rad=0.1)
+
+    top, k, b = 13.0, 20.0, 10.0  # a top at 13 m filling bin 6 by 20 px per metre above, 10 px behind it
+
+    def roof(z):
+        c = np.full(10, b)
+        c[6] += k * max(0.0, top - z)
+        return c
+
+    zs = 10.0 + 0.05 * np.arange(90)  # 10 -> 14.5 m at 1.5 m/s
+    reports = [(z, h) for z, h in zip(zs, _rising(mem(), 10.0, 0.05, 90, roof), strict=True) if h is not None]
+    assert reports, "the top sinking through the horizon was not noticed"
+    # an upper bound on the top, z + h >= 13 m, loose by the background (b / k = 0.5 m), and it does not
+    # grow with the height gained above the top (the frames below are forgotten once reported)
+    assert all(top - 1e-9 <= z + h <= top + b / k + 1e-6 for z, h in reports)
+    # level flight, the same counts falling (the obstacle turning out of view): no rise, no report
+    level = mem()
+    assert all(level.update(i / 30, 10.0, 0.0, roof(10.0 + 0.05 * i)) is None for i in range(90))
+    # a tall building 20 m above at 100 m: it shrinks by 12.8 px per metre, but its top stays far above
+    assert not any(_rising(mem(), 10.0, 0.05, 90, lambda z: np.full(10, b) + 12.8 * (30.0 - z)))
+    # a turn between the frames: bins no longer look the same way, nothing compared
+    turning = mem()
+    assert all(
+        turning.update(i / 30, 10.0 + 0.05 * i, 0.05 * i, roof(10.0 + 0.05 * i)) is None for i in range(90)
+    )
+
+
+@pytest.mark.parametrize("policy", ["deviate", "ascend_or_deviate"])
+def test_a_rise_past_a_top_lifts_the_floor_over_it(policy):
+    sim = Simulation(cfg_for(policy, "helicopter", clearance_m=2.0))
+    sim.reset()
+    pol = sim.policy
+    wp = np.array([0.0, 500.0, 30.0])
+    f0 = sim.frame_input()
+    top = 32.0  # 2 m above the 30 m reference, in a side bin (the path stays free: no deviation)
+    bg = 10.0  # px of far skyline in the same bin: the bound on the top is loose by bg / 20 px per m
+
+    def frame(i):
+        z = 30.0 + 0.05 * i
+        est = dataclasses.replace(f0.est, position_enu_m=np.array([0.0, 0.0, z]))
+        b = np.zeros(10)
+        b[8] = bg + 20.0 * max(0.0, top - z)
+        det = dataclasses.replace(f0.detection, bins=b, s_all=float(b.sum()), s_b_max=0.0)
+        return dataclasses.replace(f0, time_s=f0.time_s + i / 30, est=est, detection=det)
+
+    for i in range(90):  # 30 -> 34.5 m
+        pol.on_frame(frame(i))
+        assert pol.mode == GOAL
+    z = pol.command(wp, sim.loop.est, 10.0).target_enu_m[2]
+    assert top + 2.0 <= z <= top + 2.0 + bg / 20.0 + 1e-6  # clears the crossed top by ssa.clearance_m
+    assert pol.summary()["crossing_floors"] >= 1
+    pol.on_waypoint(1, forced_height=True)  # a star forces the height down, as for the deviation floor
+    assert pol.command(wp, sim.loop.est, 10.0).target_enu_m[2] == 30.0
+    off = Simulation(cfg_for(policy, "helicopter", clearance_m=2.0, deviate={"crossing": False}))
+    off.reset()
+    assert off.policy.crossings is None
+
+
+def test_crossing_settings_are_bounded():
+    with pytest.raises(ConfigError, match="ssa.deviate.crossing_rise_m"):
+        cfg_for("ascend_or_deviate", "helicopter", deviate={"crossing_rise_m": 0})
