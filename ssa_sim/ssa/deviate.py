@@ -162,6 +162,7 @@ class DeviatePolicy(RuleHooks, AvoidancePolicy):
         self.floor_m = -math.inf  # height floor of deviations (ssa.deviate.rise_m), until a star
         self._ref_z = NAN  # the last commanded height before that floor
         self.crossing_floors = 0
+        self._crossing_set = False  # the floor was last raised by the crossing rule
         self.crossings = None
         if d.crossing:
             spacing = float(np.min(np.diff(self.yaws))) if cfg.n_bins > 1 else 2.0 * math.pi
@@ -266,7 +267,9 @@ class DeviatePolicy(RuleHooks, AvoidancePolicy):
             self._since_s = frame.time_s
         if mode in (DEVIATE, SEARCH) and prev not in (DEVIATE, SEARCH):
             ref = self._ref_z if math.isfinite(self._ref_z) else float(frame.est.position_enu_m[2])
-            self.floor_m = max(self.floor_m, ref + self.dcfg.rise_m)  # on the reference: no ratchet
+            if ref + self.dcfg.rise_m > self.floor_m:
+                self.floor_m = ref + self.dcfg.rise_m  # on the reference: no ratchet
+                self._crossing_set = False
         if mode != prev:
             p = frame.state.position_enu_m
             if mode == DEVIATE:
@@ -293,12 +296,19 @@ class DeviatePolicy(RuleHooks, AvoidancePolicy):
         camera will not see it again, and the height estimate wanders by ~1 m, so clear it as a climb
         clears its obstacle (reached height + ssa.clearance_m)."""
         z = float(frame.est.position_enu_m[2])
+        # Not its own rises: a rise to a floor this rule set, or a climb of the climb rule (which clears
+        # what it climbed by its hold), would take the next tops below the horizon, raise the floor
+        # again, and so climb the whole skyline (ascend-only's ~80 m at A).
+        if self.mode == CLIMB or (self._crossing_set and z < self.floor_m - self.dcfg.crossing_rise_m):
+            self.crossings.clear()
+            return
         h = self.crossings.update(frame.time_s, z, float(frame.est.yaw_rad), det.bins)
         if h is None:
             return
         floor = z + h + self.rule.cfg.clearance_m
         if floor > self.floor_m + 0.1:  # (a tenth of a metre: no event per frame of the same top)
             self.floor_m = floor
+            self._crossing_set = True
             self.crossing_floors += 1
             self.ctx.emit(frame.time_s, "crossing_floor", frame.state.position_enu_m,
                           f"top <= {h:.1f} m above, floor {floor:.1f}")  # fmt: skip
@@ -345,6 +355,7 @@ class DeviatePolicy(RuleHooks, AvoidancePolicy):
         super().on_waypoint(index, forced_height)
         if forced_height:
             self.floor_m = -math.inf
+            self._crossing_set = False
             if self.crossings is not None:
                 self.crossings.clear()  # the star's descent is no rise
 

@@ -277,7 +277,8 @@ def test_a_rise_past_a_top_lifts_the_floor_over_it(policy):
         assert pol.mode == GOAL
     z = pol.command(wp, sim.loop.est, 10.0).target_enu_m[2]
     assert top + 2.0 <= z <= top + 2.0 + bg / 20.0 + 1e-6  # clears the crossed top by ssa.clearance_m
-    assert pol.summary()["crossing_floors"] >= 1
+    # once: the rise to that floor is its own and takes the next tops below the horizon (no staircase)
+    assert pol.summary()["crossing_floors"] == 1
     pol.on_waypoint(1, forced_height=True)  # a star forces the height down, as for the deviation floor
     assert pol.command(wp, sim.loop.est, 10.0).target_enu_m[2] == 30.0
     off = Simulation(cfg_for(policy, "helicopter", clearance_m=2.0, deviate={"crossing": False}))
