@@ -162,7 +162,9 @@ class DeviatePolicy(RuleHooks, AvoidancePolicy):
         self.floor_m = -math.inf  # height floor of deviations (ssa.deviate.rise_m), until a star
         self._ref_z = NAN  # the last commanded height before that floor
         self.crossing_floors = 0
-        self._crossing_set = False  # the floor was last raised by the crossing rule
+        self.crossing_floor_m = -math.inf  # height floor over tops a rise took below the horizon
+        self._lift_m = 0.0  # commanded height (without the crossing floor) minus the estimate
+        self._rise_until_s = -math.inf  # the crossing rule listens until then
         self.crossings = None
         if d.crossing:
             spacing = float(np.min(np.diff(self.yaws))) if cfg.n_bins > 1 else 2.0 * math.pi
@@ -267,9 +269,7 @@ class DeviatePolicy(RuleHooks, AvoidancePolicy):
             self._since_s = frame.time_s
         if mode in (DEVIATE, SEARCH) and prev not in (DEVIATE, SEARCH):
             ref = self._ref_z if math.isfinite(self._ref_z) else float(frame.est.position_enu_m[2])
-            if ref + self.dcfg.rise_m > self.floor_m:
-                self.floor_m = ref + self.dcfg.rise_m  # on the reference: no ratchet
-                self._crossing_set = False
+            self.floor_m = max(self.floor_m, ref + self.dcfg.rise_m)  # on the reference: no ratchet
         if mode != prev:
             p = frame.state.position_enu_m
             if mode == DEVIATE:
@@ -295,20 +295,22 @@ class DeviatePolicy(RuleHooks, AvoidancePolicy):
         """Raise the height floor over a top the rise is taking below the horizon (CrossingMemory): the
         camera will not see it again, and the height estimate wanders by ~1 m, so clear it as a climb
         clears its obstacle (reached height + ssa.clearance_m)."""
-        z = float(frame.est.position_enu_m[2])
-        # Not its own rises: a rise to a floor this rule set, or a climb of the climb rule (which clears
-        # what it climbed by its hold), would take the next tops below the horizon, raise the floor
-        # again, and so climb the whole skyline (ascend-only's ~80 m at A).
-        if self.mode == CLIMB or (self._crossing_set and z < self.floor_m - self.dcfg.crossing_rise_m):
+        z, t = float(frame.est.position_enu_m[2]), frame.time_s
+        # Only on a commanded rise (a deviation's floor, the climb rule's hold after a climb) and the
+        # window after it: in level flight a "rise" of the estimate is its noise, the camera does not
+        # move up. Not on its own floor's rises nor inside a climb (which clears what it climbed by its
+        # hold): each would take the next tops below the horizon and climb the skyline step by step.
+        if self._lift_m > 0.5 * self.dcfg.crossing_rise_m:
+            self._rise_until_s = t + self.dcfg.crossing_window_s
+        if self.mode == CLIMB or t > self._rise_until_s:
             self.crossings.clear()
             return
         h = self.crossings.update(frame.time_s, z, float(frame.est.yaw_rad), det.bins)
         if h is None:
             return
         floor = z + h + self.rule.cfg.clearance_m
-        if floor > self.floor_m + 0.1:  # (a tenth of a metre: no event per frame of the same top)
-            self.floor_m = floor
-            self._crossing_set = True
+        if floor > max(self.floor_m, self.crossing_floor_m) + 0.1:  # (no event per frame of one top)
+            self.crossing_floor_m = floor
             self.crossing_floors += 1
             self.ctx.emit(frame.time_s, "crossing_floor", frame.state.position_enu_m,
                           f"top <= {h:.1f} m above, floor {floor:.1f}")  # fmt: skip
@@ -344,6 +346,8 @@ class DeviatePolicy(RuleHooks, AvoidancePolicy):
                 xy = wp[:2]  # the waypoint itself: the mission reaches it
         self._ref_z = z
         z = max(z, self.floor_m)
+        self._lift_m = z - float(pos[2])
+        z = max(z, self.crossing_floor_m)
         if rate is None and self.dcfg.dither_m > 0.0:  # thin-structure cue in cruise
             z += self.dcfg.dither_m * math.sin(2.0 * math.pi * self._time_s / self.dcfg.dither_period_s)
         if self.mode == SEARCH:
@@ -354,8 +358,8 @@ class DeviatePolicy(RuleHooks, AvoidancePolicy):
     def on_waypoint(self, index: int, forced_height: bool) -> None:
         super().on_waypoint(index, forced_height)
         if forced_height:
-            self.floor_m = -math.inf
-            self._crossing_set = False
+            self.floor_m = self.crossing_floor_m = -math.inf
+            self._rise_until_s = -math.inf
             if self.crossings is not None:
                 self.crossings.clear()  # the star's descent is no rise
 
