@@ -148,7 +148,9 @@ class DeviateConfig(StrictModel):
     # ssa.clearance_m, as a climb clears the obstacle it climbed. Counts are compared between frames of
     # the last crossing_window_s whose heading agrees within half a centre bin and which lie at least
     # crossing_rise_m lower; a fall smaller than crossing_min_drop_px (None: ssa.tau_b_px) is noise.
-    crossing: bool = True
+    # Off by default: measured on the 10-seed table it did not lower the crash count (docs/avoidance.md,
+    # "Results after the crossing floor"); the floors it picks can sit in another top's band.
+    crossing: bool = False
     crossing_rise_m: float = Field(1.0, gt=0.0)
     crossing_window_s: float = Field(3.0, gt=0.0, le=30.0)
     crossing_band_m: float = Field(4.0, gt=0.0)

@@ -256,7 +256,8 @@ def test_crossing_memory_bounds_a_top_sinking_through_the_horizon():
 
 @pytest.mark.parametrize("policy", ["deviate", "ascend_or_deviate"])
 def test_a_rise_past_a_top_lifts_the_floor_over_it(policy):
-    sim = Simulation(cfg_for(policy, "helicopter", clearance_m=2.0))
+    on = {"crossing": True}
+    sim = Simulation(cfg_for(policy, "helicopter", clearance_m=2.0, deviate=on))
     sim.reset()
     pol = sim.policy
     wp = np.array([0.0, 500.0, 30.0])
@@ -286,7 +287,7 @@ def test_a_rise_past_a_top_lifts_the_floor_over_it(policy):
     pol.on_waypoint(1, forced_height=True)  # a star forces the height down, as for the deviation floor
     assert pol.command(wp, sim.loop.est, 10.0).target_enu_m[2] == 30.0
     # the same counts with no rise commanded: the estimate's "rise" is its noise, the camera did not move up
-    level = Simulation(cfg_for(policy, "helicopter", clearance_m=2.0))
+    level = Simulation(cfg_for(policy, "helicopter", clearance_m=2.0, deviate=on))
     level.reset()
     pol = level.policy
     for i in range(90):
@@ -294,7 +295,7 @@ def test_a_rise_past_a_top_lifts_the_floor_over_it(policy):
         pol.on_frame(f)
         pol.command(wp, f.est, 10.0)
     assert pol.summary()["crossing_floors"] == 0
-    off = Simulation(cfg_for(policy, "helicopter", clearance_m=2.0, deviate={"crossing": False}))
+    off = Simulation(cfg_for(policy, "helicopter", clearance_m=2.0))  # the default: off
     off.reset()
     assert off.policy.crossings is None
 
