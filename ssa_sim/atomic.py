@@ -4,7 +4,9 @@ Signals: `install_signal_handlers` (called by the CLI) turns SIGINT and SIGTERM 
 exception, so the temporary file or folder being written is removed on the way out. A signal that
 arrives while a result is being renamed into place waits until the rename is done, so a result is
 either complete or absent. Later signals during the unwinding are ignored (the first one already ends
-the process).
+the process). A library that swallows the exception (a bare `except:`) cannot lose the signal:
+`raise_if_interrupted` raises it again; a run calls it once per camera frame and before its commit, a
+sweep once per finished run. (Not in every commit: the unwinding itself writes, e.g. a sweep's manifest.)
 """
 
 from __future__ import annotations
@@ -21,24 +23,30 @@ from pathlib import Path
 from ssa_sim.errors import Interrupted
 
 _SIGNALS = (signal.SIGINT, signal.SIGTERM)
-_state = {"depth": 0, "pending": None, "raised": False}
+_state = {"depth": 0, "pending": None, "raised": None}  # raised: the signal number once raised
 
 
 def _on_signal(signum: int, frame) -> None:
-    if _state["raised"]:
+    if _state["raised"] is not None:
         return  # already unwinding from the first signal
     if _state["depth"] > 0:
         _state["pending"] = signum  # mid-rename: raise when the rename is done
         return
-    _state["raised"] = True
+    _state["raised"] = signum
     raise Interrupted(signum)
+
+
+def raise_if_interrupted() -> None:
+    """Raise Interrupted again if a signal already raised it: it was swallowed on its way out."""
+    if _state["raised"] is not None:
+        raise Interrupted(_state["raised"])
 
 
 def install_signal_handlers() -> None:
     """SIGINT / SIGTERM raise Interrupted in the main thread (no-op when called from another thread)."""
     if threading.current_thread() is not threading.main_thread():
         return
-    _state.update(depth=0, pending=None, raised=False)
+    _state.update(depth=0, pending=None, raised=None)
     for s in _SIGNALS:
         signal.signal(s, _on_signal)
 
@@ -56,7 +64,7 @@ def _no_interrupt() -> Iterator[None]:
         _state["depth"] -= 1
     if _state["depth"] == 0 and _state["pending"] is not None:
         signum, _state["pending"] = _state["pending"], None
-        _state["raised"] = True
+        _state["raised"] = signum
         raise Interrupted(signum)
 
 

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ssa_sim.atomic import raise_if_interrupted
 from ssa_sim.sim.recorder import Recorder
 
 NAN = math.nan
@@ -132,6 +133,13 @@ class ProgressBar(Observer):
         if self._bar is not None:
             self._bar.close()
             self._bar = None
+
+
+class SignalCheck(Observer):
+    """Re-raises a SIGINT / SIGTERM that a library swallowed (ssa_sim.atomic), once per camera frame."""
+
+    def on_frame(self, sim, frame: CameraFrame) -> None:
+        raise_if_interrupted()
 
 
 class VideoObserver(Observer):

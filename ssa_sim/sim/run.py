@@ -10,10 +10,10 @@ import json
 import logging
 from pathlib import Path
 
-from ssa_sim.atomic import atomic_dir
+from ssa_sim.atomic import atomic_dir, raise_if_interrupted
 from ssa_sim.sim.core import Simulation
 from ssa_sim.sim.experiment import ExperimentConfig
-from ssa_sim.sim.observers import ProgressBar, VideoObserver
+from ssa_sim.sim.observers import ProgressBar, SignalCheck, VideoObserver
 from ssa_sim.sim.results import build_summary, write_run_files
 
 log = logging.getLogger(__name__)
@@ -25,7 +25,7 @@ def run_experiment(
     """Simulate `cfg`, write `out_dir` (config.yaml, trajectory.csv, events.csv, summary.json, plots,
     onboard.mp4 with video) in one rename, and return the summary."""
     with atomic_dir(Path(out_dir)) as tmp:
-        observers, sink = [], None
+        observers, sink = [SignalCheck()], None
         if progress:
             observers.append(ProgressBar(cfg.duration_s, cfg.name))
         if video:
@@ -46,5 +46,6 @@ def run_experiment(
         summary = build_summary(cfg, res)
         write_run_files(tmp, cfg, res.recorder, summary, footprints=sim.world.footprints(),
                         signal_threshold=res.signal_threshold)  # fmt: skip
+        raise_if_interrupted()  # a signal swallowed after the last frame must not commit the result
     log.info("%s: %s", cfg.name, json.dumps({k: summary[k] for k in ("crashes", "height_mean_m", "rtf")}))
     return summary

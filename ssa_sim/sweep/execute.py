@@ -27,7 +27,7 @@ from typing import Any
 import yaml
 from tqdm import tqdm
 
-from ssa_sim.atomic import atomic_dir, write_text
+from ssa_sim.atomic import atomic_dir, raise_if_interrupted, write_text
 from ssa_sim.sweep.backend import Backend
 from ssa_sim.sweep.plan import RunSpec, SweepPlan
 
@@ -200,6 +200,7 @@ def run_plan(
     try:
         ac = as_completed(list(futures), loop=client.loop)
         for fut in ac:
+            raise_if_interrupted()  # a signal a library swallowed ends the sweep at the next run
             i = futures[fut]
             rec = records[i]
             try:
