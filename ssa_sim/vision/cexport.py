@@ -100,30 +100,57 @@ def generate_c(tree: J48Tree, name: str = "tree", m: float = 0.0, debug_planes: 
         return cfeatures.prepare(plan, fid)
 
     walk = cfeatures.Walk(body=tree_c_body(tree, cond, thr, pre=pre))
-    root_fid = int(tree.feature_ids_[t.feature[0]]) if t.feature[0] >= 0 else None
-    if root_fid is not None and root_fid not in cfeatures.LAZY:
-        # Peel the root when one child is a leaf: each row gets that leaf's output and the root test as a
-        # vectorised mask, and only the pixels the mask sends on walk the other subtree (no mispredicted
-        # branch per pixel on the test where most pixels end).
+    path = _peel_path(tree)
+    if path:
+        # Peel the heaviest leaf (training counts) reached through tests on non-lazy features only: each
+        # row gets that leaf's output, the path's tests as one vectorised mask, and only the pixels the
+        # mask sends on walk the tree (no mispredicted branch per pixel on the tests most pixels end at).
         cls, unc = t.leaf_values()
-        left, right = int(t.left[0]), int(t.right[0])
-        leaf = left if t.feature[left] < 0 else (right if t.feature[right] < 0 else None)
-        if leaf is not None:
-            other = right if leaf == left else left
-            c = cond(root_fid, float(thr[0]))
-            walk.peel = cfeatures.Peel(
-                sky=int(cls[leaf]),
-                unc=c_float(unc[leaf]),
-                enter=f"!({c})" if leaf == left else f"({c})",
-                body=tree_c_body(tree, cond, thr, pre=pre, start=other),
-                comment=f"root: f{root_fid} <= {float(thr[0]):.7g}, leaf {leaf} on the {'left' if leaf == left else 'right'}",
-            )
+        leaf = path[-1][0]
+        terms = []
+        for k, went_left in path[:-1]:
+            c = cond(int(tree.feature_ids_[t.feature[k]]), float(thr[k]))
+            terms.append(f"({c})" if went_left else f"!({c})")
+        start = 0
+        if len(path) == 2:  # one test: the pixels that go on walk only the other subtree
+            start = int(t.right[0]) if path[0][1] else int(t.left[0])
+        walk.peel = cfeatures.Peel(
+            sky=int(cls[leaf]),
+            unc=c_float(unc[leaf]),
+            enter=f"!({' & '.join(terms)})" if len(terms) > 1 else f"!{terms[0]}",
+            body=tree_c_body(tree, cond, thr, pre=pre, start=start),
+            comment=f"peeled leaf {leaf} ({len(terms)} tests): " + ", ".join(
+                f"f{int(tree.feature_ids_[t.feature[k]])} {'<=' if lt else '>'} {float(thr[k]):.7g}" for k, lt in path[:-1]
+            ),
+        )
     return cfeatures.render(
         plan,
         walk,
         comment=f"ssa_sim sky segmenter '{name}' (m = {m}), features {used}",
         debug_planes=debug_planes,
     )
+
+
+def _peel_path(tree: J48Tree) -> list[tuple[int, bool]]:
+    """[(node, went left), ..., (leaf, _)] from the root to the leaf with the most training samples among
+    those whose path tests only non-lazy features; [] if the root is a leaf or no such leaf exists."""
+    from ssa_sim.vision import cfeatures
+
+    t = tree.tree_
+    best: list = [0.0, []]
+
+    def visit(k: int, path: list) -> None:
+        if t.feature[k] < 0:
+            if path and float(t.counts[k].sum()) > best[0]:
+                best[0], best[1] = float(t.counts[k].sum()), [*path, (k, True)]
+            return
+        if int(tree.feature_ids_[t.feature[k]]) in cfeatures.LAZY:
+            return
+        visit(int(t.left[k]), [*path, (k, True)])
+        visit(int(t.right[k]), [*path, (k, False)])
+
+    visit(0, [])
+    return best[1]
 
 
 # --------------------------------------------------------------------------------------------------

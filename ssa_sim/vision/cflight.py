@@ -57,8 +57,10 @@ static int order_stat(const long long *restrict hist, long long k) {
 }
 static inline int clampi(int i, int n) { return i < 0 ? 0 : (i >= n ? n - 1 : i); }
 /* Exact (2r+1)^2 window sums of src (power 1) or src^2 (power 2), replicate border: running column
-   sums down the rows, running sums along each row. col: 2 w + 2 r + 1 int32. */
-static void box_sum_rep(const uint8_t *restrict src, int w, int h, int r, int power, int32_t *restrict out, int32_t *restrict col) {
+   sums down the rows, then `row` (box_row_R) along each row. col: 2 w + 2 r + 1 int32. */
+typedef void (*box_row_fn)(const int32_t *restrict colp, int w, int32_t *restrict o);
+static void box_sum_rep(const uint8_t *restrict src, int w, int h, int r, int power, int32_t *restrict out, int32_t *restrict col,
+                        box_row_fn row) {
     int32_t *restrict colp = col + w;  /* w + 2 r + 1 more int32 (BOXCOL holds both) */
     for (int x = 0; x < w; ++x) {
         int32_t s = 0;
@@ -70,9 +72,7 @@ static void box_sum_rep(const uint8_t *restrict src, int w, int h, int r, int po
         /* col padded by replicate into colp: the row's window sums without index clamps */
         for (int x = 0; x < r; ++x) { colp[x] = col[0]; colp[r + w + x] = col[w - 1]; }
         memcpy(colp + r, col, sizeof(int32_t) * (size_t)w);
-        int32_t acc = 0;
-        for (int j = 0; j <= 2 * r; ++j) acc += colp[j];
-        for (int x = 0; x < w; ++x) { o[x] = acc; acc += colp[x + 2 * r + 1] - colp[x]; }
+        row(colp, w, o);
         if (y + 1 < h) {
             const uint8_t *a = src + (size_t)clampi(y + r + 1, h) * (size_t)w, *b = src + (size_t)clampi(y - r, h) * (size_t)w;
             if (power == 1) for (int x = 0; x < w; ++x) col[x] += (int32_t)a[x] - (int32_t)b[x];
@@ -81,6 +81,20 @@ static void box_sum_rep(const uint8_t *restrict src, int w, int h, int r, int po
     }
 }
 """
+
+
+# A row of window sums with the radius a compile-time constant: the 2 R + 1 adds stay in registers and
+# the x loop vectorises (a running sum is one serial add chain per row).
+_BOX_ROW = """static void box_row_{r}(const int32_t *restrict c, int w, int32_t *restrict o) {{
+    for (int x = 0; x < w; ++x) {{ int32_t s = c[x]; for (int j = 1; j <= {d}; ++j) s += c[x + j]; o[x] = s; }}
+}}
+"""
+
+
+def helpers(tokens: set[str]) -> str:
+    """HELPERS plus one box_row_R per window radius the tokens sum over."""
+    radii = sorted({int(t.rsplit("_", 1)[1]) // 2 for t in tokens if t.startswith(("sum_", "sq_"))})
+    return HELPERS + "".join(_BOX_ROW.format(r=r, d=2 * r) for r in radii)
 
 
 def _cd(x: float) -> str:
@@ -192,7 +206,7 @@ def code(tokens: set[str]) -> list[str]:
             )
         elif kind == "sum":
             c, k = rest.rsplit("_", 1)
-            L.append(f"    box_sum_rep({CHANNEL[c]}, w, h, {int(k) // 2}, 1, {t.upper()}, BOXCOL);")
+            L.append(f"    box_sum_rep({CHANNEL[c]}, w, h, {int(k) // 2}, 1, {t.upper()}, BOXCOL, box_row_{int(k) // 2});")
         elif kind == "hcol":
             r = FF.HORIZON_COLS // 2
             cnt, out = f"{t.upper()}_CNT", t.upper()
@@ -210,7 +224,7 @@ def code(tokens: set[str]) -> list[str]:
             )
         elif kind == "sq":
             c, k = rest.rsplit("_", 1)
-            L.append(f"    box_sum_rep({CHANNEL[c]}, w, h, {int(k) // 2}, 2, {t.upper()}, BOXCOL);")
+            L.append(f"    box_sum_rep({CHANNEL[c]}, w, h, {int(k) // 2}, 2, {t.upper()}, BOXCOL, box_row_{int(k) // 2});")
     return L
 
 
@@ -322,16 +336,17 @@ def key(fid: int) -> tuple[str, str, str, str]:
 
 
 def bound_code(name: str, fid: int, thr_literal: str) -> str:
-    """C block setting `long long name` to the largest key k with f(k) <= threshold (smallest key - 1 if none)."""
+    """C block setting `int name` to the largest key k with f(k) <= threshold (smallest key - 1 if none).
+    Every key range fits an int (at most 81^2 255^2 or +-9 H), so the walk and masks compare in 32 bits."""
     _, lo, hi, f = key(fid)
     return (
-        f"    long long {name};\n"
+        f"    int {name};\n"
         f"    {{   /* feature {fid} <= {thr_literal}: largest key k with f(k) <= t (f non-decreasing) */\n"
         f"        long long lo = {lo}, hi = {hi}, k = lo;\n"
-        f"        if (!({f} <= {thr_literal})) {name} = lo - 1;\n"
+        f"        if (!({f} <= {thr_literal})) {name} = (int)(lo - 1);\n"
         f"        else {{\n"
         f"            while (lo < hi) {{ k = lo + (hi - lo + 1) / 2; if ({f} <= {thr_literal}) lo = k; else hi = k - 1; }}\n"
-        f"            {name} = lo;\n"
+        f"            {name} = (int)lo;\n"
         f"        }}\n"
         f"    }}"
     )
