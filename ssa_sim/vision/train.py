@@ -58,9 +58,21 @@ class AugmentConfig(StrictModel):
     sources: list[str] | None = None  # sources to augment (None: all)
 
 
+class GateSpec(StrictModel):
+    """A root test forced on a frame-level feature (one value per frame): the frames above `threshold`
+    learn their subtree from `sources` only ({source: share}), the others from all sources as usual.
+    Why: street photographs teach that grey or textured is a wall, which is wrong in a UAV's frame, and
+    a frame statistic tells the two apart (docs/segmentation.md, "The gated flight trees")."""
+
+    feature: int
+    threshold: float
+    sources: dict[str, float]
+
+
 class TreeSpec(StrictModel):
     features: Literal["all", "hsv", "no_y", "bf", "flight", "flight_bf"] | list[int]
     min_leaf: int | None = Field(default=None, ge=1)  # None: the config's min_leaf
+    gate: GateSpec | None = None
 
 
 class FoldConfig(StrictModel):
@@ -180,15 +192,20 @@ def augment_images(images: list, cfg: AugmentConfig, rng: np.random.Generator) -
 
 
 def sample_training_pixels(
-    cfg: TrainConfig, data: dict[str, list], sources: dict | None = None
+    cfg: TrainConfig, data: dict[str, list], sources: dict | None = None, shares: dict | None = None,
+    stream: str = "vision.sample",
 ) -> tuple[np.ndarray, np.ndarray, dict]:
-    """Pixel samples of `sample_ids(cfg)` over the sources (shares honoured), plus a description."""
+    """Pixel samples of `sample_ids(cfg)` over the sources (shares honoured), plus a description.
+    `shares` ({source: share}) replaces the sources' own; `stream` names the random streams."""
     from ssa_sim.vision.datasets import IGNORE, sample_pixels
 
     ids = sample_ids(cfg)
     n_lab = {k: sum(int(np.count_nonzero(s.mask != IGNORE)) for s in v) for k, v in data.items()}
     srcs = sources if sources is not None else cfg.sources
-    fixed = {k: srcs[k].share for k in data if srcs[k].share is not None}
+    if shares is not None:
+        fixed = {k: shares[k] for k in data}
+    else:
+        fixed = {k: srcs[k].share for k in data if srcs[k].share is not None}
     rest = [k for k in data if k not in fixed]
     left = 1.0 - sum(fixed.values())
     if left < -1e-9 or (rest and left <= 0):
@@ -200,7 +217,7 @@ def sample_training_pixels(
     Xs, ys, desc = [], [], {}
     for k, imgs in data.items():
         n = int(round(cfg.n_pixels * share[k]))
-        X, y = sample_pixels(imgs, ids, n, rng=child_rng(cfg.seed, f"vision.sample.{k}"))
+        X, y = sample_pixels(imgs, ids, n, rng=child_rng(cfg.seed, f"{stream}.{k}"))
         Xs.append(X)
         ys.append(y)
         desc[k] = {
@@ -210,12 +227,13 @@ def sample_training_pixels(
         }
     X = np.concatenate(Xs)
     y = np.concatenate(ys).astype(np.int64)
-    perm = child_rng(cfg.seed, "vision.shuffle").permutation(len(y))
+    perm = child_rng(cfg.seed, f"{stream}.shuffle" if stream != "vision.sample" else "vision.shuffle")
+    perm = perm.permutation(len(y))
     return X[perm], y[perm], desc
 
 
-def _prepare(cfg: TrainConfig, droot: Path, config_path: Path, sources: dict, where: str) -> tuple:
-    """Load, augment and sample one set of training sources -> (X, y, description, augmented counts)."""
+def _load(cfg: TrainConfig, droot: Path, config_path: Path, sources: dict, where: str) -> tuple[dict, dict]:
+    """Load and augment one set of training sources -> ({source: images}, augmented counts)."""
     data = load_sources(cfg, droot, config_path, sources, where)
     aug_desc = {}
     if cfg.augment.copies > 0:
@@ -224,28 +242,102 @@ def _prepare(cfg: TrainConfig, droot: Path, config_path: Path, sources: dict, wh
                 extra = augment_images(data[k], cfg.augment, child_rng(cfg.seed, f"vision.augment.{k}"))
                 data[k] = data[k] + extra
                 aug_desc[k] = len(extra)
+    return data, aug_desc
+
+
+def _prepare(cfg: TrainConfig, droot: Path, config_path: Path, sources: dict, where: str) -> tuple:
+    """Load, augment and sample one set of training sources -> (X, y, description, augmented counts)."""
+    data, aug_desc = _load(cfg, droot, config_path, sources, where)
     X, y, desc = sample_training_pixels(cfg, data, sources)
     return X, y, desc, aug_desc
 
 
-def _fit(cfg: TrainConfig, X: np.ndarray, y: np.ndarray, progress: bool, label: str) -> dict:
-    """{tree name: (J48Tree, feature ids, holdout accuracy)} learned on 1 - holdout_fraction of X."""
+def check_gates(cfg: TrainConfig, source: str | Path) -> None:
+    """Each gate: a frame-level feature among its tree's, shares of known sources adding up to 1."""
+    from ssa_sim.vision.flight_features import OTSU_ETA, PERCENTILE
+
+    frame_level = sorted({*PERCENTILE, *OTSU_ETA})  # one value per frame
+    for name, spec in cfg.trees.items():
+        g, fld = spec.gate, f"trees.{name}.gate"
+        if g is None:
+            continue
+        if g.feature not in frame_level:
+            raise ConfigError(source, f"{fld}.feature", f"{g.feature} is not a frame-level feature {frame_level}")
+        if g.feature not in feature_set(spec):
+            raise ConfigError(source, f"{fld}.feature", f"{g.feature} is not among the tree's features")
+        if not g.sources or set(g.sources) - set(cfg.sources) or abs(sum(g.sources.values()) - 1.0) > 1e-9:
+            raise ConfigError(source, f"{fld}.sources", f"shares of sources among {sorted(cfg.sources)}, adding up to 1")
+
+
+def _gate_sides(cfg: TrainConfig, name: str, data: dict, sources: dict, source: str, where: str) -> list:
+    """[(X, y, description)] for the below and the above side of a gated tree (check_gates passed)."""
+    from ssa_sim.vision.features import compute_features
+
+    g = cfg.trees[name].gate
+    t = np.float32(g.threshold)
+    above = {k: [s for s in v if compute_features(s.rgb, [g.feature])[0, 0, 0] > t] for k, v in data.items()}
+    below = {k: [s for s, a in zip(v, _mark(v, above[k])) if not a] for k, v in data.items()}
+    below = {k: v for k, v in below.items() if v}
+    above = {k: above[k] for k in g.sources if above.get(k)}
+    if not above or not below:
+        raise ConfigError(source, f"trees.{name}.gate.threshold",
+                          f"no training frame of {where} on one side of the gate")  # fmt: skip
+    lo = sample_training_pixels(cfg, below, sources, stream=f"vision.gate.{name}.below")
+    shares = {k: g.sources[k] / sum(g.sources[j] for j in above) for k in above}
+    hi = sample_training_pixels(cfg, above, sources, shares=shares, stream=f"vision.gate.{name}.above")
+    return [lo, hi]
+
+
+def _mark(images: list, chosen: list) -> list[bool]:
+    ids = {id(s) for s in chosen}
+    return [id(s) in ids for s in images]
+
+
+def _n_hold(cfg: TrainConfig, y: np.ndarray) -> int:
+    return int(round(cfg.holdout_fraction * len(y)))
+
+
+def _fit_one(cfg: TrainConfig, spec: TreeSpec, ids: list, X: np.ndarray, y: np.ndarray, cols: list):
+    """(J48Tree, holdout accuracy) learned on 1 - holdout_fraction of the rows X[:, cols]."""
+    from ssa_sim.vision.tree import J48Tree
+
+    n_hold = _n_hold(cfg, y)
+    min_leaf = cfg.min_leaf if spec.min_leaf is None else spec.min_leaf
+    tree = J48Tree(confidence=cfg.confidence, min_leaf=min_leaf, feature_ids=ids, random_state=cfg.seed)
+    tree.fit(X[n_hold:, cols], y[n_hold:])
+    return tree, tree.predict(X[:n_hold, cols]) == y[:n_hold]
+
+
+def _fit(
+    cfg: TrainConfig, X: np.ndarray, y: np.ndarray, progress: bool, label: str,
+    data: dict | None = None, sources: dict | None = None, source: str = "train config", where: str = "sources",
+) -> dict:
+    """{tree name: (J48Tree, feature ids, holdout accuracy)} learned on 1 - holdout_fraction of X.
+    A gated tree (TreeSpec.gate) samples its own pixels from `data`, the loaded images of `where`."""
     from tqdm import tqdm
 
     from ssa_sim.vision.tree import J48Tree
 
-    n_hold = int(round(cfg.holdout_fraction * len(y)))
-    Xtr, ytr, Xte, yte = X[n_hold:], y[n_hold:], X[:n_hold], y[:n_hold]
+    gated = [name for name, spec in cfg.trees.items() if spec.gate is not None]
+    if gated and data is None:
+        raise ConfigError(source, f"trees.{gated[0]}.gate", "a gated tree needs the training images")
+    srcs = sources if sources is not None else cfg.sources
+    all_sides = {name: _gate_sides(cfg, name, data, srcs, source, where) for name in gated}
     out = {}
     col_of = {fid: k for k, fid in enumerate(sample_ids(cfg))}
     for name, spec in tqdm(cfg.trees.items(), desc=label, unit="tree", disable=not progress):
         ids = feature_set(spec)
         cols = [col_of[i] for i in ids]
-        min_leaf = cfg.min_leaf if spec.min_leaf is None else spec.min_leaf
-        tree = J48Tree(confidence=cfg.confidence, min_leaf=min_leaf, feature_ids=ids, random_state=cfg.seed)
-        tree.fit(Xtr[:, cols], ytr)
-        acc = float(np.mean(tree.predict(Xte[:, cols]) == yte)) if n_hold else None
-        out[name] = (tree, ids, acc)
+        if spec.gate is None:
+            tree, right = _fit_one(cfg, spec, ids, X, y, cols)
+        else:
+            sides = all_sides[name]
+            parts = [_fit_one(cfg, spec, ids, Xs, ys, cols) for Xs, ys, _ in sides]
+            right = np.concatenate([p[1] for p in parts])
+            tree = J48Tree.gated(ids.index(spec.gate.feature), spec.gate.threshold, parts[0][0], parts[1][0],
+                                 np.concatenate([Xs[_n_hold(cfg, ys):, cols] for Xs, ys, _ in sides]))  # fmt: skip
+            tree.training_ = {"gate": {**spec.gate.model_dump(), "samples": [d for _, _, d in sides]}}
+        out[name] = (tree, ids, float(np.mean(right)) if right.size else None)
     return out
 
 
@@ -280,8 +372,10 @@ def calibrate(cfg: TrainConfig, droot: Path, config_path: Path, progress: bool) 
     ]
     per_src: dict[str, dict[str, list[float]]] = {name: {} for name in cfg.trees}
     for k, (train_sources, val_sources, where) in enumerate(folds):
-        X, y, _, _ = _prepare(cfg, droot, config_path, train_sources, f"{where}.train_sources")
-        fitted = _fit(cfg, X, y, progress, f"calibrate fold {k}")
+        data, _ = _load(cfg, droot, config_path, train_sources, f"{where}.train_sources")
+        X, y, _ = sample_training_pixels(cfg, data, train_sources)
+        fitted = _fit(cfg, X, y, progress, f"calibrate fold {k}", data, train_sources, str(config_path),
+                      f"{where}.train_sources")  # fmt: skip
         val = load_sources(cfg, droot, config_path, val_sources, f"{where}.val_sources")
         for name, (tree, _, _) in fitted.items():
             for src, ious in source_ious(tree, val, cal.m_grid).items():
@@ -328,9 +422,11 @@ def train_trees(
     droot = Path(data_root) if data_root is not None else Path(cfg.data_root)
     if not droot.is_absolute():
         droot = root / droot
+    check_gates(cfg, config_path)
     cal = calibrate(cfg, droot, config_path, progress) if cfg.calibration is not None else {}
-    X, y, desc, aug_desc = _prepare(cfg, droot, config_path, cfg.sources, "sources")
-    fitted = _fit(cfg, X, y, progress, "train-tree")
+    data, aug_desc = _load(cfg, droot, config_path, cfg.sources, "sources")
+    X, y, desc = sample_training_pixels(cfg, data, cfg.sources)
+    fitted = _fit(cfg, X, y, progress, "train-tree", data, cfg.sources, str(config_path))
     n_hold = int(round(cfg.holdout_fraction * len(y)))
     summary = {
         "samples": desc,

@@ -408,6 +408,36 @@ class J48Tree:
         )
         return self
 
+    @classmethod
+    def gated(cls, col: int, threshold: float, below: J48Tree, above: J48Tree, X: np.ndarray) -> J48Tree:
+        """One tree: a root test `x[col] <= threshold` with `below` left and `above` right (both learned
+        on the same feature columns); X, the rows both learned on, gives the threshold-shift sigmas."""
+        if below.feature_ids_ != above.feature_ids_:
+            raise ValueError("the two sides of a gate must have the same feature columns")
+        a, b = below.tree_, above.tree_
+        off = a.n_nodes + 1
+
+        def kids(t: FlatTree, shift: int) -> np.ndarray:
+            return np.where(t.feature < 0, -1, t.left + shift), np.where(t.feature < 0, -1, t.right + shift)
+
+        (al, ar), (bl, br) = kids(a, 1), kids(b, off)
+        t = cls(below.confidence, below.min_leaf, below.feature_ids_, below.subtree_raising, below.collapse,
+                below.random_state)  # fmt: skip
+        t.tree_ = FlatTree(
+            feature=np.concatenate([[col], a.feature, b.feature]).astype(np.int64),
+            threshold=np.concatenate([[np.float32(threshold)], a.threshold, b.threshold]).astype(np.float32),
+            left=np.concatenate([[1], al, bl]).astype(np.int64),
+            right=np.concatenate([[off], ar, br]).astype(np.int64),
+            counts=np.concatenate([[a.counts[0] + b.counts[0]], a.counts, b.counts]),
+        )
+        t.feature_ids_ = list(below.feature_ids_)
+        t.feature_sigma_ = np.asarray(X, np.float64).std(axis=0)
+        t.n_samples_ = below.n_samples_ + above.n_samples_
+        t.class_counts_ = below.class_counts_ + above.class_counts_
+        t.n_leaves_grown_ = below.n_leaves_grown_ + above.n_leaves_grown_
+        t._cache()
+        return t
+
     def _cache(self) -> None:
         self.leaf_class_, self.leaf_uncertainty_ = self.tree_.leaf_values()
         self.n_leaves_ = int(self.tree_.is_leaf.sum())

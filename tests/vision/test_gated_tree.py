@@ -1,0 +1,108 @@
+"""Gated trees: a root test on a frame-level feature, each side learned from its own frames (issue #11)."""
+
+import json
+
+import cv2
+import numpy as np
+import pytest
+
+from ssa_sim.cli import main
+from ssa_sim.vision.features import compute_features
+from ssa_sim.vision.segmenter import Segmenter
+from ssa_sim.vision.tree import J48Tree, tree_from_dict
+
+ETA_B = 63
+
+
+def test_gated_tree_routes_each_row_to_its_side_and_round_trips():
+    rng = np.random.default_rng(0)
+    X = rng.random((4000, 3)).astype(np.float32)
+    y = (X[:, 1] + 0.2 * X[:, 0] > 0.6).astype(int)
+    up = X[:, 2] > 0.5
+    lo = J48Tree(min_leaf=20, feature_ids=[1, 2, ETA_B]).fit(X[~up], y[~up])
+    hi = J48Tree(min_leaf=20, feature_ids=[1, 2, ETA_B]).fit(X[up], 1 - y[up])  # the other side disagrees
+    g = J48Tree.gated(2, 0.5, lo, hi, X)
+    want = np.where(up, hi.predict(X), lo.predict(X))
+    assert np.array_equal(g.predict(X), want) and not np.array_equal(lo.predict(X), want)
+    assert g.n_leaves_ == lo.n_leaves_ + hi.n_leaves_ and g.tree_.depth() == 1 + max(lo.tree_.depth(), hi.tree_.depth())
+    back = tree_from_dict(json.loads(g.to_json(name="g")))
+    assert np.array_equal(back.predict(X), want)
+    with pytest.raises(ValueError):
+        J48Tree.gated(0, 0.5, lo, J48Tree(min_leaf=20, feature_ids=[1, 2, 4]).fit(X, y), X)
+
+
+def _write(d, name, img, mask):
+    cv2.imwrite(str(d / "images" / f"{name}.png"), cv2.cvtColor(img, cv2.COLOR_RGB2BGR))
+    cv2.imwrite(str(d / "masks" / f"{name}.png"), mask)
+
+
+@pytest.fixture
+def setup(tmp_path):
+    """'uav': a flat sky over dark ground (Otsu separates it: eta high); 'street': noise everywhere."""
+    rng = np.random.default_rng(1)
+    for s in ("uav", "street"):
+        (tmp_path / "sky" / s / "images").mkdir(parents=True)
+        (tmp_path / "sky" / s / "masks").mkdir()
+    etas = {"uav": [], "street": []}
+    for k in range(6):
+        hor = int(rng.integers(12, 24))
+        mask = np.zeros((36, 36), np.uint8)
+        mask[:hor] = 255
+        uav = np.zeros((36, 36, 3), np.uint8)
+        uav[:hor] = (120, 150, 200)
+        uav[hor:] = rng.integers(0, 60, (36 - hor, 36, 3))
+        street = rng.integers(0, 256, (36, 36, 3)).astype(np.uint8)
+        street[:hor] = (150, 150, 150)  # a grey sky
+        for s, img in (("uav", uav), ("street", street)):
+            _write(tmp_path / "sky" / s, f"{s}{k}", img, mask)
+            etas[s].append(float(compute_features(img, [ETA_B])[0, 0, 0]))
+    assert min(etas["uav"]) > max(etas["street"])
+    t = (min(etas["uav"]) + max(etas["street"])) / 2
+    cfg = tmp_path / "train.yaml"
+    cfg.write_text(f"""
+seed: 3
+data_root: {tmp_path / "sky"}
+size: 32
+n_pixels: 3000
+min_leaf: 50
+sources:
+  uav: {{path: uav, share: 0.5}}
+  street: {{path: street, share: 0.5}}
+trees:
+  gated: {{features: [8, 9, 35, {ETA_B}], gate: {{feature: {ETA_B}, threshold: {t}, sources: {{uav: 1.0}}}}}}
+  plain: {{features: [8, 9, 35, {ETA_B}]}}
+""")
+    return cfg, tmp_path, t
+
+
+def test_train_tree_learns_the_gate_deterministically(setup):
+    cfg, tmp, t = setup
+    assert main(["train-tree", "--config", str(cfg), "--out", str(tmp / "a")]) == 0
+    assert main(["train-tree", "--config", str(cfg), "--out", str(tmp / "b")]) == 0
+    a = (tmp / "a" / "gated.json").read_text()
+    assert a == (tmp / "b" / "gated.json").read_text()
+    data = json.loads(a)
+    root = data["nodes"][0]
+    assert root["feature"] == ETA_B and root["threshold"] == float(np.float32(t))
+    below, above = data["training"]["gate"]["samples"]
+    assert set(above) == {"uav"} and set(below) == {"street"}  # each side learned from its own frames
+    seg = Segmenter.from_file(tmp / "a" / "gated.json")
+    assert seg.used_ids[-1] == ETA_B
+
+
+@pytest.mark.parametrize(
+    "old, new, field",
+    [
+        ("gate: {feature: 63,", "gate: {feature: 8,", "trees.gated.gate.feature"),
+        ("sources: {uav: 1.0}", "sources: {moon: 1.0}", "trees.gated.gate.sources"),
+        ("sources: {uav: 1.0}", "sources: {uav: 0.5}", "trees.gated.gate.sources"),
+        ("threshold: ", "threshold: 5", "trees.gated.gate.threshold"),
+    ],
+)
+def test_a_bad_gate_exits_2_naming_the_field(setup, capsys, old, new, field):
+    cfg, tmp, _ = setup
+    cfg.write_text(cfg.read_text().replace(old, new, 1))
+    assert main(["train-tree", "--config", str(cfg), "--out", str(tmp / "a")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and field in err[0] and "Traceback" not in err[0], err
+    assert not (tmp / "a").exists() or not any((tmp / "a").iterdir())
