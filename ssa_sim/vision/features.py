@@ -217,6 +217,22 @@ def _central_diff(img: np.ndarray, axis: int, absolute: bool) -> np.ndarray:
     return cv2.absdiff(a, b) if absolute else cv2.subtract(a, b)
 
 
+def _texture_sum(pad2: np.ndarray, h: int, w: int) -> np.ndarray:
+    """T of the h x w centres of a (h + 4, w + 4) uint16 padded grey block (see _Frame.texture_sum)."""
+    wp = w + 4
+    f = np.ascontiguousarray(pad2).reshape(1, -1)  # one row: OpenCV reads a short 1-D array as a scalar
+    n = f.shape[1]
+    lo, hi = 2 * wp + 2, n - (2 * wp + 2)  # flat range covering every centre (plus pad columns)
+    acc = np.zeros((1, n), np.uint16)
+    part = acc[:, lo:hi]
+    for dy, dx in _HALF_OFFSETS:
+        o = dy * wp + dx
+        e = cv2.absdiff(f[:, o:], f[:, : n - o])  # e[k] = |f[k+o] - f[k]|
+        cv2.add(part, e[:, lo:hi], dst=part)
+        cv2.add(part, e[:, lo - o : hi - o], dst=part)
+    return acc.reshape(h + 4, wp)[2 : h + 2, 2 : w + 2]
+
+
 class _Frame:
     """Lazily computed intermediates of one image; each is computed at most once."""
 
@@ -308,10 +324,16 @@ class _Frame:
         return cv2.boxFilter(sq, -1, (PATCH, PATCH), normalize=False, borderType=_BORDER)
 
     @cached_property
-    def var(self) -> np.ndarray:
-        """Window variance (double): the numerator 25 S2 - S1^2 <= 40640625 is exact in int32."""
+    def q_int(self) -> np.ndarray:
+        """25 S2 - S1^2 (<= 40640625, exact in int32): L^2 255^2 times the window variance."""
         num = self.s2 * _L
         num -= self.s1 * self.s1
+        return num
+
+    @cached_property
+    def var(self) -> np.ndarray:
+        """Window variance (double): the numerator 25 S2 - S1^2 <= 40640625 is exact in int32."""
+        num = self.q_int
         return np.divide(num, float(_L * _L * 255 * 255), out=_scratch("var", num.shape))
 
     def third_moment(self) -> np.ndarray:
@@ -343,14 +365,18 @@ class _Frame:
             out.append(packed.view(np.uint8).reshape(self.h, self.w, 2))
         return out
 
-    def uniformity(self) -> np.ndarray:
+    @cached_property
+    def uniformity_total(self) -> np.ndarray:
+        """sum_b c_b^2 (<= 625) per window, uint16: feature 14's integer key."""
         acc = None
         for pair in self.bin_counts:
             sq = _lut(pair.reshape(self.h, 2 * self.w), _SQUARE_U16)  # c^2 <= 625, exact in uint16
             acc = sq if acc is None else cv2.add(acc, sq)
-        total = cv2.add(acc[:, 0::2], acc[:, 1::2])  # sum_b c_b^2 <= 625
+        return cv2.add(acc[:, 0::2], acc[:, 1::2])
+
+    def uniformity(self) -> np.ndarray:
         # f32(total / 625.0) equals the float32 division for every total in 0..625 (checked in the tests)
-        return total.astype(np.float32) / np.float32(_L * _L)
+        return self.uniformity_total.astype(np.float32) / np.float32(_L * _L)
 
     def entropy(self) -> np.ndarray:
         h, w = self.h, self.w
@@ -367,6 +393,35 @@ class _Frame:
                     acc += term[:, :, half]
         return acc.astype(np.float32)
 
+    def band(self, key, y0: int, y1: int, rows_of):
+        """Rows y0:y1 of a per-pixel plane, `rows_of(a, b)` computing rows a:b of it alone; cached per key,
+        a request beyond the cached rows computes only the missing ones."""
+        bands = self.__dict__.setdefault("_bands", {})
+        got = bands.get(key)
+        if got is None:
+            got = bands[key] = (y0, y1, rows_of(y0, y1))
+        elif got[0] > y0 or got[1] < y1:
+            a, b, arr = got
+            parts = ([rows_of(y0, a)] if y0 < a else []) + [arr] + ([rows_of(b, y1)] if y1 > b else [])
+            got = bands[key] = (min(a, y0), max(b, y1), np.concatenate(parts))
+        return got[2][y0 - got[0] : y1 - got[0]]
+
+    def band_le(self, key, rows, rows_of, bound: int) -> np.ndarray:
+        """uint8 (H, W) mask, 255 where the band plane (see band) is <= bound, on rows `rows` (None: all)."""
+        y0, y1 = rows if rows is not None else (0, self.h)
+        out = np.zeros((self.h, self.w), np.uint8)
+        if y1 > y0:
+            cv2.compare(self.band(key, y0, y1, rows_of), bound, cv2.CMP_LE, dst=out[y0:y1])
+        return out
+
+    def texture_band(self, a: int, b: int) -> np.ndarray:
+        """texture_sum()[a:b], computed on those rows only."""
+        return _texture_sum(self.pad2[a : b + 4], b - a, self.w)
+
+    def texture_rows(self, y0: int, y1: int) -> np.ndarray:
+        """texture_sum()[y0:y1], cached (see band)."""
+        return self.band("T", y0, y1, self.texture_band)
+
     def texture_sum(self) -> np.ndarray:
         """T = sum of |y8_i - y8_centre| over the 24 neighbours, (H, W) uint16 (max 6120).
 
@@ -375,19 +430,7 @@ class _Frame:
         the centre k collects E_o(k) (the +o neighbour) and E_o(k-o) (the -o neighbour). 12 absdiffs and
         24 adds of whole-frame vectors keep the Python call count (the real cost at 160x120) low.
         """
-        h, w = self.h, self.w
-        wp = w + 4
-        f = self.pad2.ravel()
-        n = f.size
-        lo, hi = 2 * wp + 2, n - (2 * wp + 2)  # flat range covering every centre (plus pad columns)
-        acc = np.zeros(n, np.uint16)
-        part = acc[lo:hi]
-        for dy, dx in _HALF_OFFSETS:
-            o = dy * wp + dx
-            e = cv2.absdiff(f[o:], f[: n - o])  # e[k] = |f[k+o] - f[k]|
-            cv2.add(part, e[lo:hi], dst=part)
-            cv2.add(part, e[lo - o : hi - o], dst=part)
-        return acc.reshape(h + 4, wp)[2 : h + 2, 2 : w + 2]
+        return _texture_sum(self.pad2, self.h, self.w)
 
     # --- gradients ----------------------------------------------------------------------------------
     @cached_property
@@ -466,6 +509,13 @@ class _Frame:
 
         return FlightFrame(self)
 
+    def plane(self, fid: int) -> np.ndarray:
+        """feature(fid) as a contiguous float32 plane, computed once per frame."""
+        planes = self.__dict__.setdefault("_planes", {})
+        if fid not in planes:
+            planes[fid] = np.ascontiguousarray(self.feature(fid), dtype=np.float32)
+        return planes[fid]
+
     def feature(self, fid: int) -> np.ndarray:
         if fid > 34:
             return self.flight.feature(fid)
@@ -520,6 +570,84 @@ class _Frame:
             dcr = self.channel("cr") - half
             return dcb * dcb + dcr * dcr
         return self.fisher(name)
+
+
+# --- threshold tests for the numpy backend's tree walk (segmenter.Segmenter.segment) --------------------
+# `threshold_test(fid, t)` gives a function (frame, rows) -> the test `feature fid <= t` over the frame: a
+# bool when it is one value for the whole frame, else a uint8 (H, W) plane, 255 where it holds, 0 elsewhere (0
+# outside `rows`, a (y0, y1) band the caller needs, for tests marked `rows_hint`). Where a feature is a
+# non-decreasing function f of an exact integer key (features 1-3, 7-10, 11, 12, 14, 16, 18, 19 here; the
+# C export's INT_KEYS, and flight_features.threshold_test), the key is compared with the largest key whose f
+# is <= t, found once: the decision of the float32 test bit for bit, without the float plane.
+def largest_le(f, lo: int, hi: int, t) -> int:
+    """Largest k in lo..hi with f(k) <= t, lo - 1 if none (f non-decreasing)."""
+    if not f(lo) <= t:
+        return lo - 1
+    while lo < hi:
+        k = lo + (hi - lo + 1) // 2
+        if f(k) <= t:
+            lo = k
+        else:
+            hi = k - 1
+    return lo
+
+
+def key_le(key: np.ndarray, bound: int, kmin: int, kmax: int):
+    """key <= bound over a plane whose values lie in kmin..kmax: a bool if the bound decides all of them."""
+    if bound < kmin:
+        return False
+    if bound >= kmax:
+        return True
+    return cv2.compare(key, bound, cv2.CMP_LE)
+
+
+_U8_SOURCE = {1: ("rgb8", 0), 2: ("rgb8", 1), 3: ("rgb8", 2), 7: ("ycc8", 0), 8: ("ycc8", 1), 9: ("ycc8", 2)}
+_U8_SOURCE.update({18: ("dxy8", 0), 19: ("dxy8", 1)})
+_INT_KEY_PLANE = {10: "s1", 11: "q_int", 12: "q_int", 14: "uniformity_total"}
+
+
+def threshold_test(fid: int, t):
+    """The test `feature fid <= t` (t float32) as a function (frame, rows) -> bool or uint8 mask (above)."""
+    t = np.float32(t)
+    if fid > 34:
+        from ssa_sim.vision.flight_features import threshold_test as flight_test
+
+        return flight_test(fid, t)
+    if fid in _U8_SOURCE:
+        attr, j = _U8_SOURCE[fid]
+        b = int(np.searchsorted(TAB, t, side="right")) - 1  # TAB is increasing
+
+        def test(frame, rows=None):
+            return key_le(getattr(frame, attr)[j], b, 0, 255)
+
+        return test
+    if fid in _INT_KEY_PLANE or fid == 16:
+        from ssa_sim.vision.cfeatures import INT_KEYS, int_bound
+
+        b, kmax = int_bound(fid, t), INT_KEYS[fid][1]
+        if fid == 16:
+
+            def test(frame, rows=None):
+                if b < 0 or b >= kmax:
+                    return b >= kmax
+                return frame.band_le("T", rows, frame.texture_band, b)
+
+            test.rows_hint = True
+            return test
+        attr = _INT_KEY_PLANE[fid]
+
+        def test(frame, rows=None):
+            if b < 0 or b >= kmax:
+                return b >= kmax
+            return key_le(getattr(frame, attr), b, 0, kmax)
+
+        return test
+    thr = float(t)
+
+    def test(frame, rows=None):
+        return cv2.compare(frame.plane(fid), thr, cv2.CMP_LE)
+
+    return test
 
 
 def _check_ids(ids: Sequence[int]) -> list[int]:

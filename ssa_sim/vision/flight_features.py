@@ -115,22 +115,55 @@ def otsu_threshold(hist: np.ndarray) -> int:
     return otsu(hist)[0]
 
 
+_V = np.arange(256, dtype=np.int64)
+_V2 = _V * _V
+
+
 def otsu(hist: np.ndarray) -> tuple[int, float]:
-    """(threshold, separability eta) of the recipe from a 256-bin integer histogram."""
+    """(threshold, separability eta) of the recipe from a 256-bin integer histogram.
+
+    Only t from the first to before the last non-empty bin has 0 < n1 < N; the score is computed there
+    alone (the same elementwise double arithmetic, few small-array calls)."""
     h = np.asarray(hist, np.int64)
-    n1 = np.cumsum(h)
-    s1 = np.cumsum(h * np.arange(256, dtype=np.int64))
-    n, s = int(n1[-1]), int(s1[-1])
-    n2 = n - n1
-    ok = (n1 > 0) & (n2 > 0)
-    if not ok.any():
-        return int(np.argmax(h > 0)), 0.0
+    nz = np.flatnonzero(h)
+    if nz.size < 2:  # one value (or none): t is it, eta 0
+        return (int(nz[0]) if nz.size else 0), 0.0
+    lo, hi = int(nz[0]), int(nz[-1])
+    n1 = np.cumsum(h[lo:hi])
+    hv = h * _V
+    s1 = np.cumsum(hv[lo:hi])
+    s1 += int(hv[:lo].sum())  # 0: bins below lo are empty
+    n, s = int(h.sum()), int(hv.sum())
     d = (s * n1 - n * s1).astype(np.float64)
-    den = n1.astype(np.float64) * n2.astype(np.float64)
-    score = np.where(ok, d * d / np.where(ok, den, 1.0), -1.0)
-    t = int(np.argmax(score))
-    q = int(np.sum(h * np.arange(256, dtype=np.int64) ** 2))
-    return t, float(score[t] / float(n * q - s * s))
+    d *= d
+    d /= n1.astype(np.float64) * (n - n1).astype(np.float64)
+    j = int(np.argmax(d))
+    q = int(np.dot(h, _V2))
+    return lo + j, float(d[j] / float(n * q - s * s))
+
+
+def otsu_many(hists: np.ndarray) -> list[tuple[int, float]]:
+    """otsu() of each row of a (k, 256) integer histogram array, bit for bit, in one set of array calls."""
+    h = np.asarray(hists, np.int64)
+    n1 = np.cumsum(h, axis=1)
+    s1 = np.cumsum(h * _V, axis=1)
+    n, s = n1[:, -1:], s1[:, -1:]
+    d = (s * n1 - n * s1).astype(np.float64)
+    d *= d
+    n1f = n1.astype(np.float64)
+    den = n1f * (n1f[:, -1:] - n1f)  # n1 n2 (exact): >= 1 where 0 < n1 < N, else 0 (and d = 0 there)
+    d /= np.maximum(den, 1.0)  # the score where 0 < n1 < N (> 0: the classes' means differ), else 0
+    score = d
+    ts = np.argmax(score, axis=1)
+    qs = h @ _V2
+    out = []
+    for j, t in enumerate(ts.tolist()):
+        if not score[j, t] > 0:  # one value: the reference's special case
+            out.append(otsu(h[j]))
+            continue
+        nn, ss = int(n[j, 0]), int(s[j, 0])
+        out.append((t, float(score[j, t] / float(nn * int(qs[j]) - ss * ss))))
+    return out
 
 
 def lower_order_statistic(hist: np.ndarray, k: int) -> int:
@@ -142,7 +175,8 @@ def hist8(img8: np.ndarray) -> np.ndarray:
     """256-bin histogram (int64) of a uint8 image (cv2.calcHist counts exactly in float32 below 2^24 pixels)."""
     img8 = np.ascontiguousarray(img8)
     if img8.size < (1 << 24):
-        return cv2.calcHist([img8.reshape(-1, 1)], [0], None, [256], [0, 256]).ravel().astype(np.int64)
+        flat = img8 if img8.ndim == 2 else img8.reshape(-1, 1)  # 2-D: one call, rows not pixels
+        return cv2.calcHist([flat], [0], None, [256], [0, 256]).ravel().astype(np.int64)
     return np.bincount(img8.ravel(), minlength=256).astype(np.int64)
 
 
@@ -189,8 +223,20 @@ class FlightFrame:
     def hist(self, c: str) -> np.ndarray:
         return self._memo(("hist", c), lambda: hist8(self.chan8(c)))
 
+    # Channels whose Otsu statistics are computed together (otsu_many) when the first is asked for: the
+    # numpy walk sets the channels its tree uses (fewer small-array calls than one channel at a time).
+    otsu_group: tuple[str, ...] = ()
+
     def otsu_eta(self, c: str) -> tuple[int, float]:
-        return self._memo(("otsu", c), lambda: otsu(self.hist(c)))
+        key = ("otsu", c)
+        if key not in self._cache:
+            group = self.otsu_group if c in self.otsu_group else (c,)
+            if len(group) == 1:
+                self._cache[key] = otsu(self.hist(c))
+            else:
+                for g, r in zip(group, otsu_many(np.stack([self.hist(g) for g in group])), strict=True):
+                    self._cache[("otsu", g)] = r
+        return self._cache[key]
 
     def top(self, c: str) -> int:
         def med():
@@ -208,6 +254,66 @@ class FlightFrame:
 
     def sum(self, c: str, k: int) -> np.ndarray:
         return self._memo(("sum", c, k), lambda: box_sum(self.chan8(c), k))
+
+    def hcol(self, c: str) -> np.ndarray:
+        """C9(x): sums over the 9 columns around x (replicate) of each column's count of c8 > otsu(c8), int64 (W,)."""
+
+        def cols():
+            sky = cv2.compare(self.chan8(c), self.otsu(c), cv2.CMP_GT)  # 255 where c8 > t
+            counts = cv2.reduce(sky, 0, cv2.REDUCE_SUM, dtype=cv2.CV_32S) // 255  # exact int32 (1, W)
+            rep = cv2.BORDER_REPLICATE
+            return cv2.boxFilter(counts, cv2.CV_32S, (HORIZON_COLS, 1), normalize=False, borderType=rep).astype(np.int64).ravel()
+
+        return self._memo(("hcol", c), cols)
+
+    def sum_band(self, c: str, k: int, a: int, b: int) -> np.ndarray:
+        """sum(c, k)[a:b] from rows a - k // 2 .. b + k // 2 only (replicate at the image's own edges)."""
+        r, h = k // 2, self.f.h
+        a0, b0 = max(0, a - r), min(h, b + r)
+        return box_sum(self.chan8(c)[a0:b0], k)[a - a0 : b - a0]
+
+    def std_band(self, a: int, b: int) -> np.ndarray:
+        """std_key()[a:b] from rows a - 4 .. b + 4 only."""
+        h = self.f.h
+        a0, b0 = max(0, a - 4), min(h, b + 4)
+        y = self.f.y8[a0:b0]
+        s1 = box_sum(y, 9)
+        sq = y.astype(np.int32)
+        sq *= sq
+        out = box_sum(sq, 9)
+        out *= 81
+        out -= s1 * s1
+        return out[a - a0 : b - a0]
+
+    def local_band(self, a: int, b: int) -> np.ndarray:
+        """local_key()[a:b] from rows a - 16 .. b + 16 only."""
+        return 1089 * self.f.y8[a:b].astype(np.int32) - self.sum_band("y", 33, a, b)
+
+    def std_key(self) -> np.ndarray:
+        """81 S9(y8^2) - S9(y8)^2, exact int32 (<= 81^2 255^2): feature 56's integer key."""
+
+        def key():
+            s1 = self.sum("y", 9)
+            sq = self.f.y8.astype(np.int32)
+            sq *= sq
+            out = box_sum(sq, 9)
+            out *= 81
+            out -= s1 * s1
+            return out
+
+        return self._memo(("stdkey",), key)
+
+    def local_key(self) -> np.ndarray:
+        """1089 y8 - S33(y8), int32: feature 59's integer key."""
+        return self._memo(("localkey",), lambda: 1089 * self.f.y8.astype(np.int32) - self.sum("y", 33))
+
+    def above_le(self, c: str, k: int) -> np.ndarray:
+        """uint8 mask, nonzero where A (the count of c8 <= otsu in the rows above) <= k."""
+        ground = cv2.compare(self.chan8(c), self.otsu(c), cv2.CMP_LE)  # 255 where not sky
+        integ = self._memo(("integ", c), lambda: cv2.integral(ground, sdepth=cv2.CV_32S))
+        h, w = self.f.h, self.f.w
+        above = cv2.subtract(integ[:h, 1:], integ[:h, :w])  # 255 A: column sums of the rows above
+        return cv2.compare(above, 255 * k, cv2.CMP_LE)
 
     def _rel(self, c: str, ref: int) -> np.ndarray:
         table = ((np.arange(256, dtype=np.float64) - ref) / 255.0).astype(np.float32)
@@ -252,13 +358,95 @@ class FlightFrame:
         if fid in OTSU_ETA:
             return np.full((f.h, f.w), np.float32(self.otsu_eta(OTSU_ETA[fid])[1]), np.float32)
         if fid in OTSU_HORIZON:
-            c = OTSU_HORIZON[fid]
-            counts = np.count_nonzero(self.chan8(c) > self.otsu(c), axis=0).astype(np.int64)
-            r = HORIZON_COLS // 2
-            padded = np.concatenate([np.repeat(counts[:1], r), counts, np.repeat(counts[-1:], r)])
-            csum = np.convolve(padded, np.ones(HORIZON_COLS, np.int64), mode="valid")
+            csum = self.hcol(OTSU_HORIZON[fid])
             n = HORIZON_COLS * f.h
             table = _f32_div(np.arange(-n, n + 1), float(n))  # key -> f32(key / (9 H)) for every key
             key = csum[None, :] + (n - HORIZON_COLS * np.arange(f.h, dtype=np.int64)[:, None])
             return table[key]
         raise KeyError(f"unknown flight feature {fid}")
+
+
+# --- threshold tests for the numpy backend's tree walk (features.threshold_test) -----------------------
+# Each per-pixel feature is a non-decreasing function f of an exact integer key (cflight.key, the same
+# arithmetic as the planes above): the test compares the key with the largest key whose f is <= t. Bounds
+# that depend only on t (and the image height) are found once; frame statistics enter as integer offsets.
+def _f32(k, den: float) -> np.float32:
+    return np.float32(np.float64(k) / den)
+
+
+def threshold_test(fid: int, t: np.float32):
+    """features.threshold_test for features 35-68."""
+    from ssa_sim.vision.features import key_le, largest_le
+
+    t = np.float32(t)
+    if fid in PERCENTILE:
+        return lambda fr, rows=None: bool(np.float32(fr.flight.percentile(PERCENTILE[fid]) / 255.0) <= t)
+    if fid in OTSU_ETA:
+        return lambda fr, rows=None: bool(np.float32(fr.flight.otsu_eta(OTSU_ETA[fid])[1]) <= t)
+    if fid in OTSU_REL or fid in TOP_REL or fid == 44 or fid == 57:
+        d = largest_le(lambda k: _f32(k, 255.0), -255, 255, t)  # on c8 - ref
+        if fid in OTSU_REL:
+            c, ref = OTSU_REL[fid], lambda ff: ff.otsu(OTSU_REL[fid])
+        elif fid in TOP_REL:
+            c, ref = TOP_REL[fid], lambda ff: ff.top(TOP_REL[fid])
+        elif fid == 44:
+            c, ref = "y", lambda ff: ff.percentile(90)
+        else:
+            c, ref = "d", lambda ff: 0
+        return lambda fr, rows=None: key_le(fr.flight.chan8(c), ref(fr.flight) + d, 0, 255)
+    # Window sums: computed on the rows the node's pixels span (features._Frame.band), then compared.
+    if fid in MEANS or fid in OTSU_MEANS or fid in (56, 59):
+        if fid in MEANS or fid in OTSU_MEANS:
+            c, k = MEANS[fid] if fid in MEANS else OTSU_MEANS[fid]
+            lo, top, f = 0, k * k * 255, (lambda v: _f32(v, k * k * 255.0))
+            key, rows_of = ("sum", c, k), (lambda fr: lambda a, b: fr.flight.sum_band(c, k, a, b))
+        elif fid == 56:
+            lo, top = 0, 81 * 81 * 255 * 255
+            f = lambda v: np.float32(np.sqrt(np.float64(v) / (81.0 * 81.0 * 255.0 * 255.0)))  # noqa: E731
+            key, rows_of = ("std",), (lambda fr: fr.flight.std_band)
+        else:
+            lo, top, f = -1089 * 255, 1089 * 255, (lambda v: _f32(v, 1089 * 255.0))
+            key, rows_of = ("local",), (lambda fr: fr.flight.local_band)
+        if fid in OTSU_MEANS:
+            d = largest_le(f, -top, top, t)  # on S - k^2 otsu
+            offset = lambda fr: k * k * fr.flight.otsu(c)  # noqa: E731
+        else:
+            d = largest_le(f, lo, top, t)
+            offset = lambda fr: 0  # noqa: E731
+
+        def window(fr, rows=None):
+            b = d + offset(fr)
+            if b < lo or b >= top:
+                return b >= top
+            return fr.band_le(key, rows, rows_of(fr), b)
+
+        window.rows_hint = True
+        return window
+    by_h: dict[int, int] = {}  # the bounds below depend on the image height
+    if fid in OTSU_ABOVE:
+        c = OTSU_ABOVE[fid]
+
+        def above(fr, rows=None):
+            h = fr.h
+            if h not in by_h:
+                by_h[h] = largest_le(lambda v: _f32(v, float(h)), 0, h, t)
+            k = by_h[h]
+            if k < 0 or k >= h - 1:  # A is 0 .. h - 1
+                return k >= h - 1
+            return fr.flight.above_le(c, k)
+
+        return above
+    if fid in OTSU_HORIZON:
+        c = OTSU_HORIZON[fid]
+
+        def horizon(fr, rows=None):
+            h = fr.h
+            if h not in by_h:
+                n = HORIZON_COLS * h
+                by_h[h] = largest_le(lambda v: _f32(v, float(n)), -n, n, t)
+            # C9(x) - 9 y <= k  <=>  9 y >= C9(x) - k
+            rows9 = np.arange(0, HORIZON_COLS * h, HORIZON_COLS, dtype=np.int64)[:, None]
+            return np.negative((rows9 >= (fr.flight.hcol(c) - by_h[h])[None, :]).view(np.uint8))  # 0 / 255
+
+        return horizon
+    raise KeyError(f"unknown flight feature {fid}")

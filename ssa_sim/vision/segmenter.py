@@ -109,6 +109,7 @@ class Segmenter:
         )
         cls, self._unc = t.leaf_values()
         self._cls = cls.astype(bool)
+        self._walk = _MaskWalk(self) if self.used_ids else None
 
     @classmethod
     def from_file(cls, path: str | Path, m: float | None = None) -> Segmenter:
@@ -143,6 +144,13 @@ class Segmenter:
                 None,
                 f"expected a uint8 (H, W, 3) RGB array, got {getattr(rgb, 'dtype', type(rgb))} {getattr(rgb, 'shape', '')}",
             )
+        if self._walk is not None and self._walk.ok:
+            return self._walk.segment(rgb)
+        return self.segment_reference(rgb)
+
+    def segment_reference(self, rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """segment() through the float feature stack and the compiled sklearn walk (the recipe the fast
+        mask walk must equal bit for bit; the tests compare the two)."""
         h, w = rgb.shape[:2]
         if self.used_ids:
             from ssa_sim.vision.features import compute_features
@@ -155,6 +163,84 @@ class Segmenter:
 
     def __call__(self, rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         return self.segment(rgb)
+
+
+class _MaskWalk:
+    """The tree walked over whole-frame masks (numpy/OpenCV), the numpy backend's fast path.
+
+    From the root down, each node splits its pixel mask by its test (features.threshold_test: integer keys
+    against bounds found once, tests on one value per frame decided once for the frame) and subtrees no
+    pixel reaches are skipped, so their features are never computed. The leaf each pixel reaches is
+    written into a uint8 leaf-index plane (the most populated leaf as the fill), then two look-ups give
+    the mask and the uncertainty: the same leaves, hence the same output, as the per-pixel walk.
+    """
+
+    def __init__(self, seg: Segmenter):
+        from ssa_sim.vision.features import threshold_test
+
+        t = seg.tree.tree_
+        self.left, self.right = t.left.tolist(), t.right.tolist()
+        leaves = [k for k in range(t.n_nodes) if t.feature[k] < 0]
+        self.ok = len(leaves) <= 256  # cv2.LUT needs uint8 indices
+        self.leaf_pos = {k: j for j, k in enumerate(leaves)}
+        self.sky_lut = np.zeros(256, np.uint8)
+        self.unc_lut = np.zeros(256, np.float32)
+        for k, j in self.leaf_pos.items():
+            self.sky_lut[j] = seg._cls[k]
+            self.unc_lut[j] = seg._unc[k]
+        from ssa_sim.vision import flight_features as FF
+
+        used = {int(seg.tree.feature_ids_[f]) for f in t.feature if f >= 0}
+        otsu_maps = (FF.OTSU_REL, FF.OTSU_MEANS, FF.OTSU_ABOVE, FF.OTSU_ETA, FF.OTSU_HORIZON)
+        chans = {m[i] if isinstance(m[i], str) else m[i][0] for m in otsu_maps for i in used if i in m}
+        self.otsu_group = tuple(sorted(chans))  # their Otsu statistics in one go (flight_features.otsu_many)
+        tests: dict = {}
+        self.test: list = [None] * t.n_nodes
+        for k in range(t.n_nodes):
+            if t.feature[k] >= 0:
+                key = (int(seg.tree.feature_ids_[t.feature[k]]), float(seg.thresholds[k]))
+                if key not in tests:
+                    tests[key] = threshold_test(key[0], seg.thresholds[k])
+                self.test[k] = tests[key]
+
+    def segment(self, rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        import cv2
+
+        from ssa_sim.vision.features import _Frame, check_rgb
+
+        frame = _Frame(check_rgb(rgb))
+        if self.otsu_group:
+            frame.flight.otsu_group = self.otsu_group
+        h, w = frame.h, frame.w
+        reached = []  # (leaf, mask or None for every pixel, pixel count)
+        stack = [(0, None, h * w)]
+        while stack:
+            k, mask, count = stack.pop()
+            test = self.test[k]
+            if test is None:
+                reached.append((k, mask, count))
+                continue
+            rows = None
+            if mask is not None and getattr(test, "rows_hint", False):
+                _, y0, _, bh = cv2.boundingRect(mask)
+                rows = (y0, y0 + bh)
+            r = test(frame, rows)
+            if isinstance(r, bool):  # one value for the frame: one branch, the same pixels
+                stack.append((self.left[k] if r else self.right[k], mask, count))
+                continue
+            lm = r if mask is None else cv2.bitwise_and(mask, r)  # masks and tests are 0/255
+            n_left = cv2.countNonZero(lm)
+            if n_left < count:
+                stack.append((self.right[k], cv2.bitwise_not(r) if mask is None else cv2.bitwise_xor(mask, lm), count - n_left))
+            if n_left:
+                stack.append((self.left[k], lm, n_left))
+        fill = max(range(len(reached)), key=lambda j: reached[j][2])
+        f = self.leaf_pos[reached[fill][0]]
+        ids = np.full((h, w), f, np.uint8)
+        for j, (k, mask, _) in enumerate(reached):
+            if j != fill:  # masks are disjoint and ids hold the fill f there: f ^ (k ^ f) = k
+                cv2.bitwise_xor(ids, self.leaf_pos[k] ^ f, dst=ids, mask=mask)
+        return cv2.LUT(ids, self.sky_lut).view(bool), cv2.LUT(ids, self.unc_lut)
 
 
 def load_segmenter(name: str = DEFAULT_MODEL, m: float | None = None) -> Segmenter:
