@@ -90,7 +90,9 @@ def generate_c(tree: J48Tree, name: str = "tree", m: float = 0.0, debug_planes: 
 
     t = tree.tree_
     used = sorted(set(int(tree.feature_ids_[f]) for f in t.feature if f >= 0))
-    plan = cfeatures.plan(used, debug_planes=debug_planes)
+    path = _peel_path(tree)
+    peeled = tuple(int(tree.feature_ids_[t.feature[k]]) for k, _ in path[:-1])
+    plan = cfeatures.plan(used, debug_planes=debug_planes, planes_for=peeled)
     thr = t.threshold if m == 0.0 else np.asarray(shifted_thresholds(t, tree.feature_sigma_, m), np.float32)
 
     def cond(fid, th):
@@ -100,26 +102,32 @@ def generate_c(tree: J48Tree, name: str = "tree", m: float = 0.0, debug_planes: 
         return cfeatures.prepare(plan, fid)
 
     walk = cfeatures.Walk(body=tree_c_body(tree, cond, thr, pre=pre))
-    path = _peel_path(tree)
     if path:
         # Peel the heaviest leaf (training counts) reached through tests on non-lazy features only: each
-        # row gets that leaf's output, the path's tests as one vectorised mask, and only the pixels the
-        # mask sends on walk the tree (no mispredicted branch per pixel on the tests most pixels end at).
+        # row gets that leaf's output and, as one vectorised pass, the test at which each pixel leaves the
+        # path; the pixels that leave it walk the subtree beside that test, one pass per test (no
+        # mispredicted branch per pixel on the tests most pixels end at, none re-tested).
         cls, unc = t.leaf_values()
         leaf = path[-1][0]
-        terms = []
-        for k, went_left in path[:-1]:
+        terms, stays = [], []
+        for j, (k, went_left) in enumerate(path[:-1], start=1):  # code = j where test j is the first left
             c = cond(int(tree.feature_ids_[t.feature[k]]), float(thr[k]))
-            terms.append(f"({c})" if went_left else f"!({c})")
-        start = 0
-        if len(path) == 2:  # one test: the pixels that go on walk only the other subtree
-            start = int(t.right[0]) if path[0][1] else int(t.left[0])
+            terms.append(f"{j} * ({' & '.join([*stays, f'!({c})' if went_left else f'({c})'])})")
+            stays.append(f"({c})" if went_left else f"!({c})")
+        code, exits = " + ".join(terms), []  # arithmetic, not ?:, so that the row loop vectorises
+        exit_lazy = []
+        for k, went_left in path[:-1]:
+            other = int(t.right[k] if went_left else t.left[k])
+            exits.append(tree_c_body(tree, cond, thr, pre=pre, start=other))
+            first = int(tree.feature_ids_[t.feature[other]]) if t.feature[other] >= 0 else None
+            exit_lazy.append(pre(first) if first in cfeatures.LAZY else None)
         walk.peel = cfeatures.Peel(
             sky=int(cls[leaf]),
             unc=c_float(unc[leaf]),
-            enter=f"!({' & '.join(terms)})" if len(terms) > 1 else f"!{terms[0]}",
-            body=tree_c_body(tree, cond, thr, pre=pre, start=start),
-            comment=f"peeled leaf {leaf} ({len(terms)} tests): " + ", ".join(
+            code=code,
+            exits=exits,
+            exit_lazy=exit_lazy,
+            comment=f"peeled leaf {leaf} ({len(exits)} tests): " + ", ".join(
                 f"f{int(tree.feature_ids_[t.feature[k]])} {'<=' if lt else '>'} {float(thr[k]):.7g}" for k, lt in path[:-1]
             ),
         )

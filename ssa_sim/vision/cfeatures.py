@@ -104,7 +104,7 @@ def condition(p: Plan, fid: int, threshold: float) -> str:
         return f"FC{fid} <= {_cf(threshold)}"
     if fid > 34:  # an integer key against a bound found once per frame (cflight.key)
         name = p.bounds.setdefault((fid, _cf(threshold)), f"KB{len(p.bounds)}")
-        return f"{cflight.key(fid)[0]} <= {name}"
+        return f"{cflight.row_lazy_key(cflight.key(fid)[0], p.row_lazy)} <= {name}"
     return f"{p.plane_of[fid]}[i] <= {_cf(threshold)}"
 
 
@@ -116,17 +116,24 @@ class Plan:
     float_planes: list[int] = field(default_factory=list)  # features that need a float plane
     flight: set[str] = field(default_factory=set)  # intermediates of features 35+ (cflight.py)
     bounds: dict = field(default_factory=dict)  # (feature, threshold literal) -> C name of its key bound
+    row_lazy: set[str] = field(default_factory=set)  # window sums computed per row, where the walk needs them
 
 
-def plan(ids: list[int], debug_planes: bool = False) -> Plan:
+def plan(ids: list[int], debug_planes: bool = False, planes_for: tuple[int, ...] = ()) -> Plan:
+    """The intermediates of features `ids`. Window sums of features 35+ are row-lazy (computed in the walk,
+    for the rows where a pixel reaches their test) unless a feature of `planes_for` (the peeled tests,
+    evaluated as one vectorised mask) needs them, or with debug planes."""
     needs: set[str] = set()
     flight: set[str] = set()
+    keep: set[str] = set()
     for i in ids:
         if i in _NEEDS:
             needs.update(_NEEDS[i])
         else:
             flight |= cflight.needs(i)  # KeyError for an unknown feature
             needs.add("ycc")
+            if i in planes_for or debug_planes:
+                keep |= cflight.needs(i)
     floats = [
         i
         for i in ids
@@ -138,6 +145,7 @@ def plan(ids: list[int], debug_planes: bool = False) -> Plan:
         plane_of={i: f"F{i}" for i in ids},
         float_planes=floats,
         flight=flight,
+        row_lazy={t for t in flight if cflight.is_sum(t) and t not in keep},
     )
 
 
@@ -336,6 +344,27 @@ static inline float entropy_at(const uint64_t *col, int x) {
     for (int b = 0; b < 10; ++b) acc += ENT[(k >> (5 * b)) & 31u];
     return (float)acc;
 }
+/*@peel*/
+/* Bit b set where m[b] == j, b = 0..15; and the index of the lowest set bit: the peeled walk visits the
+   pixels of one exit by their bits (no per-pixel skip branch to mispredict). */
+static inline uint32_t bits16(const uint8_t *m, int j) {
+#if SSA_SSE2
+    return (uint32_t)_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_loadu_si128((const __m128i *)m), _mm_set1_epi8((char)j)));
+#else
+    uint32_t b = 0;
+    for (int k = 0; k < 16; ++k) b |= (uint32_t)(m[k] == j) << k;
+    return b;
+#endif
+}
+static inline int lowest_bit(uint32_t v) {
+#if defined(__GNUC__) || defined(__clang__)
+    return __builtin_ctz(v);
+#else
+    int n = 0;
+    while (!(v & 1u)) { v >>= 1; ++n; }
+    return n;
+#endif
+}
 """
 
 # Lazy features: computed only where some pixel's tree walk reaches a test on them (on the bench's CamVid
@@ -357,13 +386,16 @@ _LAZY_FLAGS = {14: "BBLK", 15: "BBLK", 16: "TBLK"}
 
 @dataclass
 class Peel:
-    """The root test peeled off the per-pixel walk: every pixel of a row first gets leaf (sky, unc); the
-    pixels where `enter` (a C expression at pixel i, x) holds then walk `body`."""
+    """A root-to-leaf path peeled off the per-pixel walk: every pixel of a row first gets the leaf's (sky,
+    unc); `code` (a vectorised C expression at pixel i, x) is 0 for the pixels that follow the whole path
+    and j for those that leave it at its j-th test; those then walk `exits[j - 1]` (the subtree on the
+    other side of that test), one pass over the row per exit, so no pixel re-tests the path."""
 
     sky: int
     unc: str
-    enter: str
-    body: str
+    code: str
+    exits: list[str]
+    exit_lazy: list[str | None] = field(default_factory=list)  # prepare() of an exit's first test if lazy
     comment: str = ""
 
 
@@ -377,7 +409,12 @@ class Walk:
 
 def prepare(p: Plan, fid: int) -> str | None:
     """C statement to run before testing feature `fid` at pixel (x, y) (lazy features), else None."""
-    return LAZY[fid][0] if fid in LAZY else None
+    if fid in LAZY:
+        return LAZY[fid][0]
+    if fid > 34 and p.row_lazy:
+        rows = sorted(t for t in cflight.needs(fid) if t in p.row_lazy)
+        return " ".join(cflight.row_prepare(t) for t in rows) or None
+    return None
 
 
 def _prelude(need: set[str]) -> str:
@@ -425,14 +462,14 @@ def _buffers(p: Plan, walk: Walk) -> list[tuple[str, str, str]]:
     if "rtex" in need:
         names += [("uint16_t", "Tr", "w"), ("uint8_t", "TBLK", "(w + 15) / 16")]
     if walk.peel is not None:
-        names += [("uint8_t", "MASK", "w + 8")]
+        names += [("uint8_t", "MASK", "w + 16")]
     if "dxy" in need:
         names += [("uint8_t", "DX8", "n"), ("uint8_t", "DY8", "n")]
     if "blue" in need:
         names += [("float", "J", "n")]
     if "struct" in need:
         names += [("int32_t", "PXX", "n"), ("int32_t", "PXY", "n"), ("int32_t", "PYY", "n")]
-    names += cflight.buffers(p.flight)
+    names += cflight.buffers(p.flight, p.row_lazy)
     for i in p.float_planes:
         names += [("float", p.plane_of[i], "n")]
     return names
@@ -501,7 +538,9 @@ def render(p: Plan, walk: Walk | str, comment: str = "", debug_planes: bool = Fa
         }"""
         )
 
-    L += cflight.code(p.flight)
+    L += cflight.code(p.flight, p.row_lazy)
+    for t in sorted(p.row_lazy):
+        L.append(f"    int RD_{t.upper()} = 0, LAST_{t.upper()} = -2;  /* row y of {t} computed; last row computed */")
     for i in p.ids:
         if i in cflight.CONSTANT:
             L.append(
@@ -533,7 +572,8 @@ def render(p: Plan, walk: Walk | str, comment: str = "", debug_planes: bool = Fa
                     f"    if (ssa_debug_planes) memcpy({dst}, {p.plane_of[i]}, sizeof(float) * (size_t)n);"
                 )
 
-    row_start = [f"       {clear}  /* no lazy block of this row computed yet */"] if flags else []
+    clear += "".join(f" RD_{t.upper()} = 0;" for t in sorted(p.row_lazy))
+    row_start = [f"       {clear}  /* no lazy block of this row computed yet */"] if clear else []
     store = ["            sky_out[i] = (uint8_t)sky;", "            if (uncert_out) uncert_out[i] = unc;"]
     if walk.peel is None:
         lines = [
@@ -559,29 +599,34 @@ def render(p: Plan, walk: Walk | str, comment: str = "", debug_planes: bool = Fa
             "            float *restrict uo = uncert_out + (size_t)y * (size_t)w;",
             f"            for (int x = 0; x < w; ++x) uo[x] = {pe.unc};",
             "        }",
-            "        for (int x = 0; x < w; ++x) {  /* 1: the pixel walks on past the root (vectorised) */",
+            "        for (int x = 0; x < w; ++x) {  /* where each pixel leaves the path, 0: it does not (vectorised) */",
             "            const int i = y * w + x;",
             "            (void)i;",
-            f"            MASK[x] = (uint8_t)({pe.enter});",
+            f"            MASK[x] = (uint8_t)({pe.code});",
             "        }",
-            "        memset(MASK + w, 0, 8);",
+            "        memset(MASK + w, 0, 16);",
             *row_start,
-            "        for (int x0 = 0; x0 < w; x0 += 8) {",
-            "            uint64_t any;",
-            "            memcpy(&any, MASK + x0, 8);  /* eight pixels at once: skip blocks that all stop at the root */",
-            "            if (!any) continue;",
-            "            const int xe = x0 + 8 < w ? x0 + 8 : w;",
-            "            for (int x = x0; x < xe; ++x) {",
-            "                if (!MASK[x]) continue;",
-            "                const int i = y * w + x;",
-            "                int sky; float unc;",
-            "                (void)i;",
-            "\n".join("    " + ln for ln in pe.body.split("\n")),
-            *("    " + ln for ln in store),
-            "            }",
-            "        }",
-            "    }",
         ]
+        for j, (body_j, lazy_j) in enumerate(zip(pe.exits, pe.exit_lazy, strict=True), start=1):
+            lines += [
+                f"        for (int x0 = 0; x0 < w; x0 += 16) {{  /* pixels leaving at test {j}, by their bits */",
+                f"            uint32_t bits = bits16(MASK + x0, {j});",
+            ]
+            if lazy_j:  # the subtree starts with a lazy test: its block, computed before the walk branches
+                lines.append(f"            if (bits) {{ const int x = x0; {lazy_j} }}")
+            lines += [
+                "            while (bits) {",
+                "                const int x = x0 + lowest_bit(bits);",
+                "                bits &= bits - 1;",
+                "                const int i = y * w + x;",
+                "                int sky; float unc;",
+                "                (void)i;",
+                "\n".join("    " + ln for ln in body_j.split("\n")),
+                *("    " + ln for ln in store),
+                "            }",
+                "        }",
+            ]
+        lines.append("    }")
     sizes = "\n".join(f"    t += SSA_A(sizeof({c}) * (size_t)({cnt}));" for c, _, cnt in bufs)
     carve = "\n".join(
         f"    {c} *{name} = ({c} *)at; at += SSA_A(sizeof({c}) * (size_t)({cnt}));" for c, name, cnt in bufs
@@ -589,8 +634,8 @@ def render(p: Plan, walk: Walk | str, comment: str = "", debug_planes: bool = Fa
     body = [
         f"/* {comment} */" if comment else "",
         "/* Generated by ssa_sim.vision.cexport; compile with -std=c99 -O3 -ffp-contract=off (no fast-math). */",
-        _prelude(need),
-        cflight.helpers(p.flight) if p.flight else "",
+        _prelude(need | ({"peel"} if walk.peel is not None else set())),
+        cflight.helpers(p.flight, p.row_lazy) if p.flight else "",
     ]
     if debug_planes:
         body.append("float *ssa_debug_planes = NULL;")

@@ -58,28 +58,6 @@ static int order_stat(const long long *restrict hist, long long k) {
 static inline int clampi(int i, int n) { return i < 0 ? 0 : (i >= n ? n - 1 : i); }
 /* Exact (2r+1)^2 window sums of src (power 1) or src^2 (power 2), replicate border: running column
    sums down the rows, then `row` (box_row_R) along each row. col: 2 w + 2 r + 1 int32. */
-typedef void (*box_row_fn)(const int32_t *restrict colp, int w, int32_t *restrict o);
-static void box_sum_rep(const uint8_t *restrict src, int w, int h, int r, int power, int32_t *restrict out, int32_t *restrict col,
-                        box_row_fn row) {
-    int32_t *restrict colp = col + w;  /* w + 2 r + 1 more int32 (BOXCOL holds both) */
-    for (int x = 0; x < w; ++x) {
-        int32_t s = 0;
-        for (int dy = -r; dy <= r; ++dy) { int32_t v = src[clampi(dy, h) * w + x]; s += power == 1 ? v : v * v; }
-        col[x] = s;
-    }
-    for (int y = 0; y < h; ++y) {
-        int32_t *o = out + (size_t)y * (size_t)w;
-        /* col padded by replicate into colp: the row's window sums without index clamps */
-        for (int x = 0; x < r; ++x) { colp[x] = col[0]; colp[r + w + x] = col[w - 1]; }
-        memcpy(colp + r, col, sizeof(int32_t) * (size_t)w);
-        row(colp, w, o);
-        if (y + 1 < h) {
-            const uint8_t *a = src + (size_t)clampi(y + r + 1, h) * (size_t)w, *b = src + (size_t)clampi(y - r, h) * (size_t)w;
-            if (power == 1) for (int x = 0; x < w; ++x) col[x] += (int32_t)a[x] - (int32_t)b[x];
-            else for (int x = 0; x < w; ++x) col[x] += (int32_t)a[x] * a[x] - (int32_t)b[x] * b[x];
-        }
-    }
-}
 """
 
 
@@ -91,10 +69,14 @@ _BOX_ROW = """static void box_row_{r}(const int32_t *restrict c, int w, int32_t 
 """
 
 
-def helpers(tokens: set[str]) -> str:
-    """HELPERS plus one box_row_R per window radius the tokens sum over."""
+def helpers(tokens: set[str], row_lazy: set[str] = frozenset()) -> str:
+    """HELPERS plus one box_row_R per window radius the tokens sum over (and box_row_at if needed)."""
     radii = sorted({int(t.rsplit("_", 1)[1]) // 2 for t in tokens if t.startswith(("sum_", "sq_"))})
-    return HELPERS + "".join(_BOX_ROW.format(r=r, d=2 * r) for r in radii)
+    rows = "".join(_BOX_ROW.format(r=r, d=2 * r) for r in radii)
+    full = any(is_sum(t) and t not in row_lazy for t in tokens)
+    return HELPERS + ("typedef void (*box_row_fn)(const int32_t *restrict colp, int w, int32_t *restrict o);\n" if radii else "") + (
+        BOX_SUM_HELPER if full else ""
+    ) + rows + (ROW_LAZY_HELPER if row_lazy else "")
 
 
 def _cd(x: float) -> str:
@@ -151,17 +133,92 @@ def _sorted(tokens: set[str]) -> list[str]:
     return sorted(tokens, key=lambda t: (order[t.split("_")[0]], t))
 
 
-def buffers(tokens: set[str]) -> list[tuple[str, str, str]]:
+BOX_SUM_HELPER = r"""
+static void box_sum_rep(const uint8_t *restrict src, int w, int h, int r, int power, int32_t *restrict out, int32_t *restrict col,
+                        box_row_fn row) {
+    int32_t *restrict colp = col + w;  /* w + 2 r + 1 more int32 (BOXCOL holds both) */
+    for (int x = 0; x < w; ++x) {
+        int32_t s = 0;
+        for (int dy = -r; dy <= r; ++dy) { int32_t v = src[clampi(dy, h) * w + x]; s += power == 1 ? v : v * v; }
+        col[x] = s;
+    }
+    for (int y = 0; y < h; ++y) {
+        int32_t *o = out + (size_t)y * (size_t)w;
+        /* col padded by replicate into colp: the row's window sums without index clamps */
+        for (int x = 0; x < r; ++x) { colp[x] = col[0]; colp[r + w + x] = col[w - 1]; }
+        memcpy(colp + r, col, sizeof(int32_t) * (size_t)w);
+        row(colp, w, o);
+        if (y + 1 < h) {
+            const uint8_t *a = src + (size_t)clampi(y + r + 1, h) * (size_t)w, *b = src + (size_t)clampi(y - r, h) * (size_t)w;
+            if (power == 1) for (int x = 0; x < w; ++x) col[x] += (int32_t)a[x] - (int32_t)b[x];
+            else for (int x = 0; x < w; ++x) col[x] += (int32_t)a[x] * a[x] - (int32_t)b[x] * b[x];
+        }
+    }
+}
+"""
+
+ROW_LAZY_HELPER = r"""
+/* Row y of a window-sum plane alone (box_sum_rep's numbers): the 2 r + 1 rows' column sums, then `row`.
+   For window features only some pixels' walks reach: computed for the rows where one does. */
+static void box_row_at(const uint8_t *restrict src, int w, int h, int y, int r, int power, int32_t *restrict out,
+                       int32_t *restrict col, box_row_fn row, int *last) {
+    int32_t *restrict colp = col + w;
+    if (*last == y - 1) {  /* the column sums of row y - 1 are in col: move them down one row */
+        const uint8_t *a = src + (size_t)clampi(y + r, h) * (size_t)w, *b = src + (size_t)clampi(y - r - 1, h) * (size_t)w;
+        if (power == 1) for (int x = 0; x < w; ++x) col[x] += (int32_t)a[x] - (int32_t)b[x];
+        else for (int x = 0; x < w; ++x) col[x] += (int32_t)a[x] * a[x] - (int32_t)b[x] * b[x];
+    } else {
+        for (int x = 0; x < w; ++x) col[x] = 0;
+        for (int dy = -r; dy <= r; ++dy) {
+            const uint8_t *restrict s = src + (size_t)clampi(y + dy, h) * (size_t)w;
+            if (power == 1) for (int x = 0; x < w; ++x) col[x] += s[x];
+            else for (int x = 0; x < w; ++x) col[x] += (int32_t)s[x] * s[x];
+        }
+    }
+    *last = y;
+    for (int x = 0; x < r; ++x) { colp[x] = col[0]; colp[r + w + x] = col[w - 1]; }
+    memcpy(colp + r, col, sizeof(int32_t) * (size_t)w);
+    row(colp, w, out);
+}
+"""
+
+
+def is_sum(token: str) -> bool:
+    return token.startswith(("sum_", "sq_"))
+
+
+def row_prepare(token: str) -> str:
+    """C statement making row y of a row-lazy window sum (TOKEN_R) available, once per row."""
+    kind, _, rest = token.partition("_")
+    c, k = rest.rsplit("_", 1)
+    r, up = int(k) // 2, token.upper()
+    return (
+        f"if (!RD_{up}) {{ box_row_at({CHANNEL[c]}, w, h, y, {r}, {1 if kind == 'sum' else 2}, {up}_R, {up}_C, box_row_{r},"
+        f" &LAST_{up}); RD_{up} = 1; }}"
+    )
+
+
+def row_lazy_key(expr: str, row_lazy: set[str]) -> str:
+    """A key expression at pixel i with the row-lazy sums read from their row buffers."""
+    for t in row_lazy:
+        expr = expr.replace(f"{t.upper()}[i]", f"{t.upper()}_R[x]")
+    return expr
+
+
+def buffers(tokens: set[str], row_lazy: set[str] = frozenset()) -> list[tuple[str, str, str]]:
     out = []
     if "ch_b" in tokens:
         out.append(("uint8_t", "B8", "n"))
     if "ch_d" in tokens:
         out.append(("uint8_t", "D8", "n"))
     sums = [t for t in _sorted(tokens) if t.startswith(("sum_", "sq_"))]
-    if sums:
+    if any(t not in row_lazy for t in sums):
         out.append(("int32_t", "BOXCOL", "2 * w + 2 * 16 + 1"))  # col and its padded copy; r <= 16
     for t in sums:
-        out.append(("int32_t", t.upper(), "n"))
+        if t in row_lazy:  # the row, and its own column sums (kept from row to row)
+            out += [("int32_t", t.upper() + "_R", "w"), ("int32_t", t.upper() + "_C", "2 * w + 2 * 16 + 1")]
+        else:
+            out.append(("int32_t", t.upper(), "n"))
     for t in _sorted(tokens):
         if t.startswith("hcol_"):
             out += [("int32_t", t.upper(), "w"), ("int32_t", t.upper() + "_CNT", "w")]
@@ -170,11 +227,13 @@ def buffers(tokens: set[str]) -> list[tuple[str, str, str]]:
     return out
 
 
-def code(tokens: set[str]) -> list[str]:
-    """C statements computing the intermediates (after ycc), in dependency order."""
+def code(tokens: set[str], row_lazy: set[str] = frozenset()) -> list[str]:
+    """C statements computing the intermediates (after ycc), in dependency order (row-lazy sums: none)."""
     L = []
     for t in _sorted(tokens):
         kind, _, rest = t.partition("_")
+        if t in row_lazy:
+            continue
         if t == "ch_b":
             L.append("    for (int i = 0; i < n; ++i) B8[i] = rgb[3 * i + 2];")
         elif t == "ch_d":

@@ -72,7 +72,7 @@ def _random_tree(ids, frame, rng, depth=7):
     def grow(d):
         me = len(nodes)
         nodes.append(None)
-        if d == 0 or rng.random() < 0.15:
+        if d == 0 or (d < depth and rng.random() < 0.15):  # never a leaf at the root
             nodes[me] = {"counts": [int(rng.integers(0, 50)), int(rng.integers(1, 50))]}
             return me
         j = int(rng.integers(len(ids)))
@@ -210,13 +210,17 @@ def test_otsu_matches_the_session_8_recipe():
         assert a[0] == b[0] and np.float64(a[1]).view(np.uint64) == np.float64(b[1]).view(np.uint64)
 
 
+WINDOWS = [*range(45, 57), 58, 59, 60, 61, 62, 63, 66]  # row-lazy window sums in C, peeled column features
+
+
 @pytest.mark.skipif(not HAS_CC, reason="no C compiler")
-@pytest.mark.parametrize("seed", [11, 12, 13])
+@pytest.mark.parametrize("seed", [11, 12, 13, 14, 15])
 def test_random_trees_in_c_equal_numpy(seed, tmp_path):
     from ssa_sim.vision.cexport import CSegmenter, _peel_path
 
     rng = np.random.default_rng(seed)
-    ids = sorted(rng.choice(ALL, size=14, replace=False).tolist())
+    pool = WINDOWS if seed >= 14 else ALL
+    ids = sorted(rng.choice(pool, size=min(14, len(pool)), replace=False).tolist())
     tree = _random_tree(ids, FRAMES[0], rng, depth=8)
     seg = Segmenter(tree)
     print(seed, "peeled path", _peel_path(tree))
