@@ -35,6 +35,9 @@ def register(sub) -> None:
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="override a field in every run (after the sweep's own `set`), e.g. duration_s=60")  # fmt: skip
     p.add_argument("--seeds", default=None, metavar="LIST", help="replace the sweep's seeds, e.g. 0,1,2")
+    p.add_argument("--cells", default=None, metavar="PATTERNS",
+                   help="run only the cells matching these comma-separated patterns, e.g. 'helicopter-*,*-simple'; "
+                        "the others keep their finished runs in the table")  # fmt: skip
     p.add_argument("--dry-run", action="store_true", help="list the runs and exit")
     p.add_argument("--no-plots", action="store_true", help="tables only")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -123,6 +126,22 @@ def _with_cli_overrides(spec, args):
     return spec.model_copy(update=update) if update else spec
 
 
+def _selected_cells(plan, patterns: str | None) -> set[str] | None:
+    """The cells of `plan` matching any of the comma-separated fnmatch `patterns` (None: all)."""
+    import fnmatch
+
+    from ssa_sim.errors import InputError
+
+    if patterns is None:
+        return None
+    pats = [p.strip() for p in patterns.split(",") if p.strip()]
+    chosen = {c for c in plan.cells() if any(fnmatch.fnmatchcase(c, p) for p in pats)}
+    if not chosen:
+        names = ", ".join(plan.cells())
+        raise InputError("--cells", None, f"no cell matches {patterns!r}; the cells are {names}")
+    return chosen
+
+
 def _sweep(args) -> int:
     from ssa_sim.errors import InputError
     from ssa_sim.sweep.aggregate import aggregate
@@ -142,10 +161,14 @@ def _sweep(args) -> int:
     plan = expand(spec, args.sweep_file, backend)
     # Absolute: workers (possibly on other hosts, sharing the file system) write the run folders.
     out = (args.out or Path("results") / "sweeps" / plan.name).resolve()
-    print(f"sweep {plan.name}: {len(plan.cells())} cells, {len(plan.runs)} runs -> {out}")
+    cells = _selected_cells(plan, args.cells)
+    n_sel = len(plan.runs) if cells is None else sum(r.cell in cells for r in plan.runs)
+    chosen = "" if cells is None else f" (--cells: {len(cells)} of them, {n_sel} runs)"
+    print(f"sweep {plan.name}: {len(plan.cells())} cells, {len(plan.runs)} runs{chosen} -> {out}")
     if args.dry_run:
         for r in plan.runs:
-            print(f"  {r.dir_name}  {r.base}  {' '.join(r.overrides)}")
+            if cells is None or r.cell in cells:
+                print(f"  {r.dir_name}  {r.base}  {' '.join(r.overrides)}")
         return 0
     cluster = None
     if args.scheduler:
@@ -164,7 +187,7 @@ def _sweep(args) -> int:
     try:
         client.register_plugin(WorkerSetup(backend.warm))
         result = run_plan(plan, out, client, backend, resume=args.resume, progress=not args.no_progress,
-                          on_interrupt=on_interrupt)  # fmt: skip
+                          on_interrupt=on_interrupt, cells=cells)  # fmt: skip
     except BaseException:
         interrupted = True
         raise
@@ -176,7 +199,8 @@ def _sweep(args) -> int:
                 remove_stale_temporaries(out)
     aggregate(out, plots=not args.no_plots)
     c = result.counts
-    print(f"runs: {c['ok']} ok, {c['skipped']} skipped (complete), {c['failed']} failed; "
+    rest = f", {c['not_selected']} not selected" if "not_selected" in c else ""
+    print(f"runs: {c['ok']} ok, {c['skipped']} skipped (complete), {c['failed']} failed{rest}; "
           f"{result.wall_s:.1f} s")  # fmt: skip
     for f in result.failures:
         print(f"failed: {f['dir']}: {f.get('error', '')}")

@@ -121,7 +121,8 @@ def _record(run: RunSpec, status: str) -> dict:
 
 def write_manifest(out_dir: Path, plan: SweepPlan, records: list[dict], **extra: Any) -> None:
     counts = {
-        s: sum(r["status"] == s for r in records) for s in ("ok", "skipped", "failed", "pending", "cancelled")
+        s: sum(r["status"] == s for r in records)
+        for s in ("ok", "skipped", "failed", "pending", "cancelled", "not_selected")
     }
     doc = {
         "sweep": plan.name,
@@ -149,13 +150,15 @@ def run_plan(
     resume: bool = False,
     progress: bool = True,
     on_interrupt=None,
+    cells: set[str] | None = None,
 ) -> SweepResult:
     """Run every run of `plan` on `client`'s cluster; returns when all are done (ok or failed).
 
     On KeyboardInterrupt (or any exception) `on_interrupt()` is called first (the CLI kills local
     workers there, before they log the cancellations), the outstanding tasks are cancelled, the
     manifest says which runs were cancelled, and the exception propagates; finished runs stay on disk
-    for `resume`.
+    for `resume`. `cells`: run only these cells; the others stay in the manifest (and the table) as
+    they are on disk: "skipped" if complete, else "not_selected".
     """
     from distributed import as_completed
 
@@ -168,11 +171,14 @@ def run_plan(
     records = [_record(r, "pending") for r in plan.runs]
     todo: list[int] = []
     for i, run in enumerate(plan.runs):
-        if resume and read_summary(run_dir(out_dir, run), run.config_hash) is not None:
+        selected = cells is None or run.cell in cells
+        if (resume or not selected) and read_summary(run_dir(out_dir, run), run.config_hash) is not None:
             records[i]["status"] = "skipped"  # complete from an earlier sweep: same config hash
+        elif not selected:
+            records[i]["status"] = "not_selected"
         else:
             todo.append(i)
-    n_skip = len(plan.runs) - len(todo)
+    n_skip = sum(r["status"] == "skipped" for r in records)
     if n_skip:
         log.info("resume: %d of %d runs already complete, %d to run", n_skip, len(plan.runs), len(todo))
     write_manifest(out_dir, plan, records)
@@ -244,6 +250,8 @@ def run_plan(
     result = SweepResult(out_dir, records, wall_s=time.perf_counter() - t0)
     write_manifest(out_dir, plan, records, wall_s=result.wall_s)
     result.counts = {s: sum(r["status"] == s for r in records) for s in ("ok", "skipped", "failed")}
+    if cells is not None:
+        result.counts["not_selected"] = sum(r["status"] == "not_selected" for r in records)
     return result
 
 
