@@ -90,10 +90,20 @@ def generate_c(tree: J48Tree, name: str = "tree", m: float = 0.0, debug_planes: 
 
     t = tree.tree_
     used = sorted(set(int(tree.feature_ids_[f]) for f in t.feature if f >= 0))
-    path = _peel_path(tree)
-    peeled = tuple(int(tree.feature_ids_[t.feature[k]]) for k, _ in path[:-1])
+    # Tests on one value per frame at the top are decided once per frame: each subtree below them gets
+    # its own row loops and peeled path.
+    starts, stack = [], [0]
+    while stack:
+        k = stack.pop()
+        if t.feature[k] >= 0 and int(tree.feature_ids_[t.feature[k]]) in cfeatures.cflight.CONSTANT:
+            stack += [int(t.right[k]), int(t.left[k])]
+        else:
+            starts.append(k)
+    paths = {k: _peel_path(tree, k) for k in starts}
+    peeled = tuple(sorted({int(tree.feature_ids_[t.feature[k]]) for p in paths.values() for k, _ in p[:-1]}))
     plan = cfeatures.plan(used, debug_planes=debug_planes, planes_for=peeled)
     thr = t.threshold if m == 0.0 else np.asarray(shifted_thresholds(t, tree.feature_sigma_, m), np.float32)
+    cls, unc = t.leaf_values()
 
     def cond(fid, th):
         return cfeatures.condition(plan, fid, th)
@@ -101,23 +111,27 @@ def generate_c(tree: J48Tree, name: str = "tree", m: float = 0.0, debug_planes: 
     def pre(fid):
         return cfeatures.prepare(plan, fid)
 
-    walk = cfeatures.Walk(body=tree_c_body(tree, cond, thr, pre=pre))
-    if path:
+    def build(k: int) -> cfeatures.Walk:
+        if k not in paths:  # a per-frame test
+            c = cond(int(tree.feature_ids_[t.feature[k]]), float(thr[k]))
+            return cfeatures.Walk(split=(c, build(int(t.left[k])), build(int(t.right[k]))))
+        walk = cfeatures.Walk(body=tree_c_body(tree, cond, thr, pre=pre, start=k))
+        path = paths[k]
+        if not path:
+            return walk
         # Peel the heaviest leaf (training counts) reached through tests on non-lazy features only: each
         # row gets that leaf's output and, as one vectorised pass, the test at which each pixel leaves the
         # path; the pixels that leave it walk the subtree beside that test, one pass per test (no
         # mispredicted branch per pixel on the tests most pixels end at, none re-tested).
-        cls, unc = t.leaf_values()
         leaf = path[-1][0]
         terms, stays = [], []
-        for j, (k, went_left) in enumerate(path[:-1], start=1):  # code = j where test j is the first left
-            c = cond(int(tree.feature_ids_[t.feature[k]]), float(thr[k]))
+        for j, (n, went_left) in enumerate(path[:-1], start=1):  # code = j where test j is the first left
+            c = cond(int(tree.feature_ids_[t.feature[n]]), float(thr[n]))
             terms.append(f"{j} * ({' & '.join([*stays, f'!({c})' if went_left else f'({c})'])})")
             stays.append(f"({c})" if went_left else f"!({c})")
-        code, exits = " + ".join(terms), []  # arithmetic, not ?:, so that the row loop vectorises
-        exit_lazy = []
-        for k, went_left in path[:-1]:
-            other = int(t.right[k] if went_left else t.left[k])
+        code, exits, exit_lazy = " + ".join(terms), [], []  # arithmetic, not ?:, so that the loop vectorises
+        for n, went_left in path[:-1]:
+            other = int(t.right[n] if went_left else t.left[n])
             exits.append(tree_c_body(tree, cond, thr, pre=pre, start=other))
             first = int(tree.feature_ids_[t.feature[other]]) if t.feature[other] >= 0 else None
             exit_lazy.append(pre(first) if first in cfeatures.LAZY else None)
@@ -127,10 +141,15 @@ def generate_c(tree: J48Tree, name: str = "tree", m: float = 0.0, debug_planes: 
             code=code,
             exits=exits,
             exit_lazy=exit_lazy,
-            comment=f"peeled leaf {leaf} ({len(exits)} tests): " + ", ".join(
-                f"f{int(tree.feature_ids_[t.feature[k]])} {'<=' if lt else '>'} {float(thr[k]):.7g}" for k, lt in path[:-1]
+            comment=f"peeled leaf {leaf} ({len(exits)} tests): "
+            + ", ".join(
+                f"f{int(tree.feature_ids_[t.feature[n]])} {'<=' if lt else '>'} {float(thr[n]):.7g}"
+                for n, lt in path[:-1]
             ),
         )
+        return walk
+
+    walk = build(0)
     return cfeatures.render(
         plan,
         walk,
@@ -139,9 +158,9 @@ def generate_c(tree: J48Tree, name: str = "tree", m: float = 0.0, debug_planes: 
     )
 
 
-def _peel_path(tree: J48Tree) -> list[tuple[int, bool]]:
-    """[(node, went left), ..., (leaf, _)] from the root to the leaf with the most training samples among
-    those whose path tests only non-lazy features; [] if the root is a leaf or no such leaf exists."""
+def _peel_path(tree: J48Tree, start: int = 0) -> list[tuple[int, bool]]:
+    """[(node, went left), ..., (leaf, _)] from node `start` to the leaf below it with the most training
+    samples among those whose path tests only non-lazy features; [] if `start` is a leaf or there is none."""
     from ssa_sim.vision import cfeatures
 
     t = tree.tree_
@@ -157,7 +176,7 @@ def _peel_path(tree: J48Tree) -> list[tuple[int, bool]]:
         visit(int(t.left[k]), [*path, (k, True)])
         visit(int(t.right[k]), [*path, (k, False)])
 
-    visit(0, [])
+    visit(start, [])
     return best[1]
 
 

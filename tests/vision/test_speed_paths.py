@@ -255,3 +255,49 @@ def test_peel_path_is_the_heaviest_leaf_behind_non_lazy_tests():
     seg = Segmenter(tree)
     for img in FRAMES:
         assert _same(seg.segment(img), seg.segment_reference(img))
+
+
+@pytest.mark.skipif(not HAS_CC, reason="no C compiler")
+def test_frame_level_tests_split_the_c_walk(tmp_path):
+    """Tests on one value per frame (gated trees) at the top: decided once per frame in C and numpy."""
+    from ssa_sim.vision.cexport import CSegmenter, generate_c
+
+    rng = np.random.default_rng(21)
+    frame_ids = [41, 42, 43, 63, 64, 65]
+    vals = {i: F.compute_features(img, [i])[0, 0, 0] for img in FRAMES[:4] for i in frame_ids}
+    sub = [_random_tree([8, 9, 16, 36, 61, 62, 48], FRAMES[k], rng, depth=5) for k in range(3)]
+
+    def nodes_of(tree, base):
+        t = tree.tree_
+        out = []
+        for k in range(t.n_nodes):
+            if t.feature[k] < 0:
+                out.append({"counts": t.counts[k].tolist()})
+            else:
+                fid = int(tree.feature_ids_[t.feature[k]])
+                out.append({"feature": fid, "threshold": float(t.threshold[k]), "left": int(t.left[k]) + base,
+                            "right": int(t.right[k]) + base, "counts": [1, 1]})
+        return out
+
+    # root: f64 <= v; left: f41 <= v (two subtrees), right: one subtree
+    nodes = [{"feature": 64, "threshold": float(vals[64]), "left": 1, "right": 0, "counts": [1, 1]},
+             {"feature": 41, "threshold": float(vals[41]), "left": 0, "right": 0, "counts": [1, 1]}]
+    for j, tr in enumerate(sub):
+        base = len(nodes)
+        nodes += nodes_of(tr, base)
+        if j == 0:
+            nodes[1]["left"] = base
+        elif j == 1:
+            nodes[1]["right"] = base
+        else:
+            nodes[0]["right"] = base
+    ids = [8, 9, 16, 36, 41, 48, 61, 62, 64]
+    tree = tree_from_dict({"format": "ssa_sim-tree", "version": 1, "features": ids, "feature_sigma": [0.1] * len(ids), "nodes": nodes})
+    assert generate_c(tree).count("one value per frame") == 2
+    seg = Segmenter(tree)
+    c = CSegmenter.build(tree, "gated", out_dir=tmp_path)
+    for img in FRAMES:
+        if min(img.shape[:2]) < 3:
+            continue
+        assert _same(seg.segment(img), seg.segment_reference(img)), img.shape
+        assert _same(seg.segment(img), c.segment(img)), img.shape
