@@ -26,11 +26,14 @@ sources:
   labelme_train:
     path: labelme_facade/train
     share: 0.35
-# The gate (docs/segmentation.md, "The gated flight tree"): frames whose Otsu separability on blue is
-# above 0.90 (the split a one-level frame classifier, UAV clip or street photo, learns on the training
-# frames) learn their subtree from the UAV clips only.
+# The gate (docs/segmentation.md, "The gated flight tree"): frames whose Otsu horizon is close to a
+# straight line (feature 69 below the threshold a one-level frame classifier, UAV clip or street photo,
+# learns on the training frames) learn their subtree from the UAV clips only. The BF-tree stays ungated:
+# gated on feature 70 its validation mean fell (0.820 against 0.825).
 trees:
-  flight_tree: {features: flight, gate: {feature: 63, threshold: 0.90, sources: {horizon_train: 1.0}}}
+  flight_tree:
+    features: flight
+    gate: {feature: 69, threshold: 0.029, side: below, sources: {horizon_train: 1.0}}
   flight_bf_tree: {features: flight_bf, min_leaf: 500}   # fewer leaves and features: the DSP budget
 # Operating point: two folds. 1: learned without the horizon clips c19 (clear) and d1 (cloudy) and without
 # the odd ADE20K train images, scored on those and on camvid/val and labelme_facade/val; 2: without the

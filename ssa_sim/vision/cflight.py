@@ -1,4 +1,4 @@
-"""C99 code of the flight features 35-65 (recipes in flight_features.py), used by cfeatures.render.
+"""C99 code of the flight features 35-70 (recipes in flight_features.py), used by cfeatures.render.
 
 Frame statistics (Otsu threshold and separability, top-row median, y8 percentiles) are integers or one
 double per frame; window sums are exact int32 running sums with a replicate border; each feature plane
@@ -11,7 +11,7 @@ from ssa_sim.vision import flight_features as FF
 
 CHANNEL = {"b": "B8", "y": "y8", "cb": "cb8", "d": "D8"}
 # Features that are one value per frame: tested as a scalar, no plane.
-CONSTANT = (*FF.PERCENTILE, *FF.OTSU_ETA)
+CONSTANT = (*FF.PERCENTILE, *FF.OTSU_ETA, *FF.OTSU_STRAIGHT)
 
 HELPERS = r"""
 /* Flight features (flight_features.py). Otsu threshold t and separability eta of a uint8 plane:
@@ -114,6 +114,9 @@ def needs(fid: int) -> set[str]:
     if fid in FF.OTSU_HORIZON:
         c = FF.OTSU_HORIZON[fid]
         return {f"ch_{c}", f"otsu_{c}", f"hcol_{c}"}
+    if fid in FF.OTSU_STRAIGHT:
+        c = FF.OTSU_STRAIGHT[fid]
+        return {f"ch_{c}", f"otsu_{c}", f"straight_{c}"}
     raise KeyError(f"no C code for feature {fid}")
 
 
@@ -129,7 +132,7 @@ def _with_hist(tokens: set[str]) -> set[str]:
 
 def _sorted(tokens: set[str]) -> list[str]:
     tokens = _with_hist(tokens)
-    order = {"ch": 0, "hist": 1, "otsu": 1.5, "top": 2, "ypct": 3, "sum": 4, "sq": 5, "hcol": 6, "above": 7}
+    order = {"ch": 0, "hist": 1, "otsu": 1.5, "top": 2, "ypct": 3, "sum": 4, "sq": 5, "hcol": 6, "above": 7, "straight": 8}
     return sorted(tokens, key=lambda t: (order[t.split("_")[0]], t))
 
 
@@ -224,6 +227,8 @@ def buffers(tokens: set[str], row_lazy: set[str] = frozenset()) -> list[tuple[st
             out += [("int32_t", t.upper(), "w"), ("int32_t", t.upper() + "_CNT", "w")]
         if t.startswith("above_"):
             out.append(("int16_t", t.upper(), "n"))
+        if t.startswith("straight_"):
+            out.append(("int32_t", t.upper() + "_CNT", "w"))
     return out
 
 
@@ -281,6 +286,18 @@ def code(tokens: set[str], row_lazy: set[str] = frozenset()) -> list[str]:
                 f"    for (int y = 1; y < h; ++y) for (int x = 0; x < w; ++x)\n"
                 f"        {A}[y * w + x] = (int16_t)({A}[(y - 1) * w + x] + ({src}[(y - 1) * w + x] <= OT_{rest}));"
             )
+        elif kind == "straight":  # flight_features.straight_line_rms: exact int64 sums, then doubles
+            cnt, src = f"{t.upper()}_CNT", CHANNEL[rest]
+            L.append(
+                f"    double STR_{rest};\n    {{\n"
+                f"        for (int x = 0; x < w; ++x) {cnt}[x] = 0;\n"
+                f"        for (int y = 0; y < h; ++y) for (int x = 0; x < w; ++x) {cnt}[x] += {src}[y * w + x] > OT_{rest};\n"
+                f"        long long N = w, sx = N * (N - 1) / 2, sxx = (N - 1) * N * (2 * N - 1) / 6, sc = 0, sxc = 0, scc = 0;\n"
+                f"        for (int x = 0; x < w; ++x) {{ long long v = {cnt}[x]; sc += v; sxc += x * v; scc += v * v; }}\n"
+                f"        long long d = N * sxx - sx * sx, p = N * sxc - sx * sc, q = N * scc - sc * sc;\n"
+                f"        double r2 = d == 0 ? 0.0 : ((double)q - (double)p * (double)p / (double)d) / ((double)N * (double)N);\n"
+                f"        STR_{rest} = sqrt(r2 > 0.0 ? r2 : 0.0) / (double)h;\n    }}"
+            )
         elif kind == "sq":
             c, k = rest.rsplit("_", 1)
             L.append(f"    box_sum_rep({CHANNEL[c]}, w, h, {int(k) // 2}, 2, {t.upper()}, BOXCOL, box_row_{int(k) // 2});")
@@ -298,6 +315,8 @@ def constant_expr(fid: int) -> str:
     """C float expression of a per-frame feature (CONSTANT)."""
     if fid in FF.PERCENTILE:
         return f"(float)((double)P{FF.PERCENTILE[fid]} / 255.0)"
+    if fid in FF.OTSU_STRAIGHT:
+        return f"(float)STR_{FF.OTSU_STRAIGHT[fid]}"
     return f"(float)ETA_{FF.OTSU_ETA[fid]}"
 
 

@@ -1,4 +1,4 @@
-"""Features 35-59: frame-adaptive and larger-context features for the flying camera (issue #11).
+"""Features 35-70: frame-adaptive and larger-context features for the flying camera (issue #11).
 
 The paper's 34 features (features.py) describe a pixel and its 5x5 patch; a grey, hazy or dim sky seen
 from a UAV looks like ground to them. These add what Otsu's method has (the frame's own statistics) and
@@ -40,9 +40,17 @@ Features:
   66-68 b/y/cb_otsu_horizon f32((C9(x) - 9 row) / (9.0 H)), C9(x) the sum over columns x-4 .. x+4 (replicate)
                         of each column's count of c8 > otsu(c8): positive above the horizon that Otsu's sky
                         pixels, stacked from the top, would draw in the 9 columns around the pixel
+  69-70 b/y_otsu_straight  how far Otsu's horizon is from a straight line, one value per frame: with c_x the
+                        count of c8 > otsu(c8) in column x = 0 .. W-1 (N = W), the exact int64 sums
+                        D = N Sxx - Sx^2, P = N Sxc - Sx Sc, Q = N Scc - Sc^2 give the mean squared residual
+                        of the least-squares line r2 = ((double) Q - (double) P * (double) P / (double) D)
+                        / ((double) N * (double) N) (0 if D = 0), and the feature f32(sqrt(max(r2, 0)) / H).
+                        A UAV's horizon is a line; a street's skyline is not
 """
 
 from __future__ import annotations
+
+import math
 
 import cv2
 import numpy as np
@@ -82,6 +90,8 @@ FLIGHT_NAMES: dict[int, str] = {
     66: "b_otsu_horizon",
     67: "y_otsu_horizon",
     68: "cb_otsu_horizon",
+    69: "b_otsu_straight",
+    70: "y_otsu_straight",
 }
 FLIGHT_IDS: tuple[int, ...] = tuple(sorted(FLIGHT_NAMES))
 # Channel and window of each feature (the C export reads the same table).
@@ -104,9 +114,10 @@ OTSU_MEANS = {54: ("b", 9), 55: ("cb", 9)}
 OTSU_ABOVE = {60: "b", 61: "y", 62: "cb"}
 OTSU_ETA = {63: "b", 64: "y", 65: "cb"}
 OTSU_HORIZON = {66: "b", 67: "y", 68: "cb"}
+OTSU_STRAIGHT = {69: "b", 70: "y"}
 HORIZON_COLS = 9
 # Features that need the RGB channels (blue, chroma): not in the DSP's YCbCr subset.
-RGB_BASED = (35, 38, 51, 52, 53, 54, 57, 58, 60, 63, 66)
+RGB_BASED = (35, 38, 51, 52, 53, 54, 57, 58, 60, 63, 66, 69)
 TOP_FRACTION_DEN = 10  # top rows: max(1, H // 10)
 
 
@@ -164,6 +175,17 @@ def otsu_many(hists: np.ndarray) -> list[tuple[int, float]]:
         nn, ss = int(n[j, 0]), int(s[j, 0])
         out.append((t, float(score[j, t] / float(nn * int(qs[j]) - ss * ss))))
     return out
+
+
+def straight_line_rms(counts: np.ndarray, h: int) -> np.float32:
+    """Features 69-70 from the per-column counts (module docstring): exact integer sums, then doubles."""
+    c = [int(v) for v in counts]
+    n = len(c)
+    sx, sxx = n * (n - 1) // 2, (n - 1) * n * (2 * n - 1) // 6
+    sc, sxc, scc = sum(c), sum(x * v for x, v in enumerate(c)), sum(v * v for v in c)
+    d, p, q = n * sxx - sx * sx, n * sxc - sx * sc, n * scc - sc * sc
+    r2 = 0.0 if d == 0 else (float(q) - float(p) * float(p) / float(d)) / (float(n) * float(n))
+    return np.float32(math.sqrt(max(r2, 0.0)) / float(h))
 
 
 def lower_order_statistic(hist: np.ndarray, k: int) -> int:
@@ -254,6 +276,15 @@ class FlightFrame:
 
     def sum(self, c: str, k: int) -> np.ndarray:
         return self._memo(("sum", c, k), lambda: box_sum(self.chan8(c), k))
+
+    def straightness(self, c: str) -> np.float32:
+        """Features 69-70: the RMS distance of Otsu's per-column sky counts from their best line, / H."""
+
+        def fit():
+            cnt = np.count_nonzero(self.chan8(c) > self.otsu(c), axis=0).astype(np.int64)
+            return straight_line_rms(cnt, self.f.h)
+
+        return self._memo(("straight", c), fit)
 
     def hcol(self, c: str) -> np.ndarray:
         """C9(x): sums over the 9 columns around x (replicate) of each column's count of c8 > otsu(c8), int64 (W,)."""
@@ -357,6 +388,8 @@ class FlightFrame:
             return table[above]
         if fid in OTSU_ETA:
             return np.full((f.h, f.w), np.float32(self.otsu_eta(OTSU_ETA[fid])[1]), np.float32)
+        if fid in OTSU_STRAIGHT:
+            return np.full((f.h, f.w), self.straightness(OTSU_STRAIGHT[fid]), np.float32)
         if fid in OTSU_HORIZON:
             csum = self.hcol(OTSU_HORIZON[fid])
             n = HORIZON_COLS * f.h
@@ -383,6 +416,8 @@ def threshold_test(fid: int, t: np.float32):
         return lambda fr, rows=None: bool(np.float32(fr.flight.percentile(PERCENTILE[fid]) / 255.0) <= t)
     if fid in OTSU_ETA:
         return lambda fr, rows=None: bool(np.float32(fr.flight.otsu_eta(OTSU_ETA[fid])[1]) <= t)
+    if fid in OTSU_STRAIGHT:
+        return lambda fr, rows=None: bool(fr.flight.straightness(OTSU_STRAIGHT[fid]) <= t)
     if fid in OTSU_REL or fid in TOP_REL or fid == 44 or fid == 57:
         d = largest_le(lambda k: _f32(k, 255.0), -255, 255, t)  # on c8 - ref
         if fid in OTSU_REL:

@@ -59,13 +59,14 @@ class AugmentConfig(StrictModel):
 
 
 class GateSpec(StrictModel):
-    """A root test forced on a frame-level feature (one value per frame): the frames above `threshold`
-    learn their subtree from `sources` only ({source: share}), the others from all sources as usual.
-    Why: street photographs teach that grey or textured is a wall, which is wrong in a UAV's frame, and
-    a frame statistic tells the two apart (docs/segmentation.md, "The gated flight trees")."""
+    """A root test forced on a frame-level feature (one value per frame): the frames on `side` of
+    `threshold` learn their subtree from `sources` only ({source: share}), the others from all sources
+    as usual. Why: street photographs teach that grey or textured is a wall, which is wrong in a UAV's
+    frame, and a frame statistic tells the two apart (docs/segmentation.md, "The gated flight tree")."""
 
     feature: int
     threshold: float
+    side: Literal["above", "below"] = "above"
     sources: dict[str, float]
 
 
@@ -254,9 +255,9 @@ def _prepare(cfg: TrainConfig, droot: Path, config_path: Path, sources: dict, wh
 
 def check_gates(cfg: TrainConfig, source: str | Path) -> None:
     """Each gate: a frame-level feature among its tree's, shares of known sources adding up to 1."""
-    from ssa_sim.vision.flight_features import OTSU_ETA, PERCENTILE
+    from ssa_sim.vision.flight_features import OTSU_ETA, OTSU_STRAIGHT, PERCENTILE
 
-    frame_level = sorted({*PERCENTILE, *OTSU_ETA})  # one value per frame
+    frame_level = sorted({*PERCENTILE, *OTSU_ETA, *OTSU_STRAIGHT})  # one value per frame
     for name, spec in cfg.trees.items():
         g, fld = spec.gate, f"trees.{name}.gate"
         if g is None:
@@ -270,22 +271,24 @@ def check_gates(cfg: TrainConfig, source: str | Path) -> None:
 
 
 def _gate_sides(cfg: TrainConfig, name: str, data: dict, sources: dict, source: str, where: str) -> list:
-    """[(X, y, description)] for the below and the above side of a gated tree (check_gates passed)."""
+    """[(X, y, description)] of the left (x <= threshold) and right side of a gated tree (check_gates passed)."""
     from ssa_sim.vision.features import compute_features
 
     g = cfg.trees[name].gate
     t = np.float32(g.threshold)
-    above = {k: [s for s in v if compute_features(s.rgb, [g.feature])[0, 0, 0] > t] for k, v in data.items()}
-    below = {k: [s for s, a in zip(v, _mark(v, above[k])) if not a] for k, v in data.items()}
-    below = {k: v for k, v in below.items() if v}
-    above = {k: above[k] for k in g.sources if above.get(k)}
-    if not above or not below:
+    right = {k: [s for s in v if compute_features(s.rgb, [g.feature])[0, 0, 0] > t] for k, v in data.items()}
+    left = {k: [s for s, a in zip(v, _mark(v, right[k])) if not a] for k, v in data.items()}
+    chosen, rest = (right, left) if g.side == "above" else (left, right)
+    rest = {k: v for k, v in rest.items() if v}
+    chosen = {k: chosen[k] for k in g.sources if chosen.get(k)}
+    if not chosen or not rest:
         raise ConfigError(source, f"trees.{name}.gate.threshold",
                           f"no training frame of {where} on one side of the gate")  # fmt: skip
-    lo = sample_training_pixels(cfg, below, sources, stream=f"vision.gate.{name}.below")
-    shares = {k: g.sources[k] / sum(g.sources[j] for j in above) for k in above}
-    hi = sample_training_pixels(cfg, above, sources, shares=shares, stream=f"vision.gate.{name}.above")
-    return [lo, hi]
+    shares = {k: g.sources[k] / sum(g.sources[j] for j in chosen) for k in chosen}
+    up = g.side == "above"  # random streams named by the side of the test: x <= t is "below"
+    a = sample_training_pixels(cfg, rest, sources, stream=f"vision.gate.{name}.{'below' if up else 'above'}")
+    b = sample_training_pixels(cfg, chosen, sources, shares=shares, stream=f"vision.gate.{name}.{'above' if up else 'below'}")
+    return [a, b] if up else [b, a]
 
 
 def _mark(images: list, chosen: list) -> list[bool]:

@@ -40,10 +40,10 @@ def at(img, name, r=1, c=1):
 # --- names ---------------------------------------------------------------------------------------------------
 
 
-def test_names_cover_1_to_68_and_round_trip():
-    # 1..34 the paper's, 35..68 the flight features (flight_features.py)
-    assert sorted(FEATURE_NAMES) == list(range(1, 69))
-    assert len(set(FEATURE_NAMES.values())) == 68
+def test_names_cover_1_to_70_and_round_trip():
+    # 1..34 the paper's, 35..70 the flight features (flight_features.py)
+    assert sorted(FEATURE_NAMES) == list(range(1, 71))
+    assert len(set(FEATURE_NAMES.values())) == 70
     for i, n in FEATURE_NAMES.items():
         assert feature_index(n) == i
     assert (
@@ -53,7 +53,7 @@ def test_names_cover_1_to_68_and_round_trip():
     with pytest.raises(KeyError):
         feature_index("nope")
     with pytest.raises(KeyError):
-        compute_features(solid((1, 2, 3)), [69])
+        compute_features(solid((1, 2, 3)), [71])
 
 
 def test_bad_image_is_input_error():

@@ -17,7 +17,7 @@ from ssa_sim.vision.segmenter import ALIASES, MODEL_NAMES, Segmenter, load_segme
 from ssa_sim.vision.tree import load_tree, tree_from_dict
 
 SKY = Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "sky"
-FLIGHT = list(range(35, 69))
+FLIGHT = list(range(35, 71))
 HAS_CC = shutil.which("cc") is not None or shutil.which("gcc") is not None
 
 
@@ -102,7 +102,7 @@ def test_flight_features_on_a_horizon_frame():
 
 
 def test_flight_feature_sets():
-    assert F.FLIGHT_FEATURES == tuple(range(1, 69))
+    assert F.FLIGHT_FEATURES == tuple(range(1, 71))
     assert not set(F.FLIGHT_BF_FEATURES) & set(FF.RGB_BASED)
     assert all(F.FEATURE_NAMES[i] == FF.FLIGHT_NAMES[i] for i in FLIGHT)
 

@@ -106,3 +106,34 @@ def test_a_bad_gate_exits_2_naming_the_field(setup, capsys, old, new, field):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and field in err[0] and "Traceback" not in err[0], err
     assert not (tmp / "a").exists() or not any((tmp / "a").iterdir())
+
+
+def test_straightness_tells_a_horizon_from_a_skyline():
+    from ssa_sim.vision.flight_features import straight_line_rms
+
+    h, w = 40, 48
+    tilted = np.zeros((h, w, 3), np.uint8)
+    jagged = np.zeros((h, w, 3), np.uint8)
+    for x in range(w):
+        tilted[: 10 + x // 3, x] = (120, 150, 220)  # a banked horizon: column counts on a line
+        jagged[: (30 if (x // 6) % 2 else 5), x] = (120, 150, 220)  # roofs and gaps
+    s_t, s_j = (compute_features(img, [69, 70])[0, 0] for img in (tilted, jagged))
+    assert s_t[0] < 0.01 and s_t[1] < 0.01 and s_j[0] > 0.2 and s_j[1] > 0.2
+    # The recipe: exact sums, the residual of the least-squares line; 0 for one column or a flat frame.
+    c = np.array([3, 7, 4, 9, 1], np.int64)
+    fit = np.polyfit(np.arange(5), c, 1)
+    want = np.sqrt(np.mean((c - np.polyval(fit, np.arange(5))) ** 2)) / 10
+    assert abs(float(straight_line_rms(c, 10)) - want) < 1e-6
+    assert straight_line_rms(np.array([5]), 10) == 0 and straight_line_rms(np.zeros(7, np.int64), 10) == 0
+    flat = np.full((h, w, 3), 77, np.uint8)
+    assert np.all(compute_features(flat, [69, 70]) == 0)
+
+
+def test_a_gate_on_the_low_side_learns_that_side_from_its_sources(setup):
+    cfg, tmp, t = setup
+    text = cfg.read_text().replace(f"threshold: {t}, sources", f"threshold: {t}, side: below, sources")
+    cfg.write_text(text.replace("sources: {uav: 1.0}", "sources: {street: 1.0}"))
+    assert main(["train-tree", "--config", str(cfg), "--out", str(tmp / "a")]) == 0
+    data = json.loads((tmp / "a" / "gated.json").read_text())
+    left, right = data["training"]["gate"]["samples"]
+    assert set(left) == {"street"} and set(right) == {"uav"}  # street frames (low eta) on the left

@@ -20,7 +20,7 @@ from ssa_sim.vision.tree import tree_from_dict
 
 SKY = Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "sky"
 HAS_CC = shutil.which("cc") is not None or shutil.which("gcc") is not None
-ALL = list(range(1, 69))
+ALL = list(range(1, 71))
 
 
 def _frames():
