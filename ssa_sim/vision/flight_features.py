@@ -241,8 +241,9 @@ class FlightFrame:
     def top(self, c: str) -> int:
         def med():
             rows = max(1, self.f.h // TOP_FRACTION_DEN)
-            part = np.ascontiguousarray(self.chan8(c)[:rows])
-            return lower_order_statistic(hist8(part), (part.size - 1) // 2)
+            part = self.chan8(c)[:rows].ravel()  # sorted(part)[k] by a partial sort (fewer calls than a histogram)
+            k = (part.size - 1) // 2
+            return int(np.partition(part, k)[k])
 
         return self._memo(("top", c), med)
 
