@@ -105,7 +105,34 @@ def condition(p: Plan, fid: int, threshold: float) -> str:
     if fid > 34:  # an integer key against a bound found once per frame (cflight.key)
         name = p.bounds.setdefault((fid, _cf(threshold)), f"KB{len(p.bounds)}")
         return f"{cflight.row_lazy_key(cflight.key(fid)[0], p.row_lazy)} <= {name}"
-    return f"{p.plane_of[fid]}[i] <= {_cf(threshold)}"
+    if fid in p.float_planes:
+        return f"{p.plane_of[fid]}[i] <= {_cf(threshold)}"
+    return f"({inline_expr(fid)}) <= {_cf(threshold)}"
+
+
+_U8_SRC = {"r": "rgb[3 * i]", "g": "rgb[3 * i + 1]", "b": "rgb[3 * i + 2]", "y": "y8[i]", "cb": "cb8[i]", "cr": "cr8[i]"}
+
+
+def inline_expr(fid: int) -> str | None:
+    """Feature fid at pixel i as one C float expression (the plane code's arithmetic, in its order), for the
+    pointwise features that need no plane: evaluated only where a walk reaches the test (or vectorised in a
+    peeled mask)."""
+    if fid in (4, 5, 6):
+        return f"{['Hh', 'Ss', 'Vv'][fid - 4]}[i]"
+    if fid == 17:
+        return "((float)y / (float)h)"
+    if fid == 20:
+        return "((float)(DX8[i] + DY8[i]) / 255.0f)"
+    if fid == 29:
+        return "((tab(cb8[i]) - 0.5f) * (tab(cb8[i]) - 0.5f) + (tab(cr8[i]) - 0.5f) * (tab(cr8[i]) - 0.5f))"
+    if 30 <= fid <= 34:
+        chans, weights, bias = F.FISHER_WEIGHTS[F.FEATURE_NAMES[fid]]
+        src = {c: f"((float){v} / 255.0f)" for c, v in _U8_SRC.items()} | {"h": "Hh[i]", "s": "Ss[i]", "v": "Vv[i]"}
+        f = f"{_cf(weights[0])} * {src[chans[0]]}"
+        for c, w in zip(chans[1:], weights[1:], strict=True):
+            f = f"({f} + {_cf(w)} * {src[c]})"
+        return f"({f} + {_cf(bias)})"
+    return None
 
 
 @dataclass
@@ -137,7 +164,9 @@ def plan(ids: list[int], debug_planes: bool = False, planes_for: tuple[int, ...]
     floats = [
         i
         for i in ids
-        if i not in LAZY and i not in cflight.CONSTANT and (debug_planes or (i not in INT_KEYS and i <= 34))
+        if i not in LAZY
+        and i not in cflight.CONSTANT
+        and (debug_planes or (i not in INT_KEYS and i <= 34 and inline_expr(i) is None))
     ]
     return Plan(
         ids=list(ids),
