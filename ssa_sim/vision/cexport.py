@@ -295,6 +295,17 @@ class CSegmenter:
                 f"expected a C-contiguous uint8 (H, W, 3) RGB array, got {getattr(rgb, 'dtype', type(rgb))} {getattr(rgb, 'shape', '')}",
             )
         h, w = rgb.shape[:2]
+        tls = self._tls
+        last = getattr(tls, "out", None)
+        if last is not None and last[0] is sky and last[1] is unc and last[2] == (h, w):
+            # the outputs of the previous call (kept alive here, so their addresses cannot change)
+            if not (sky.flags.writeable and (unc is None or unc.flags.writeable)):
+                raise ValueError("sky and unc must be writeable")
+            ws, nbytes = self._workspace(w, h)
+            rc = self._fn(_address(rgb), w, h, last[3], last[4], ws, nbytes)
+            if rc != 0:
+                raise RuntimeError(f"ssa_segment_ws returned {rc}")
+            return
         if not (
             isinstance(sky, np.ndarray)
             and sky.dtype == _U8
@@ -312,7 +323,10 @@ class CSegmenter:
         if not (sky.flags.writeable and (unc is None or unc.flags.writeable)):
             raise ValueError("sky and unc must be writeable")
         ws, nbytes = self._workspace(w, h)
-        rc = self._fn(_address(rgb), w, h, _address(sky), None if unc is None else _address(unc), ws, nbytes)
+        sky_at, unc_at = _address(sky), None if unc is None else _address(unc)
+        rc = self._fn(_address(rgb), w, h, sky_at, unc_at, ws, nbytes)
+        if rc == 0 and sky.dtype == _U8 and (unc is None or unc.dtype == _F32):
+            tls.out = (sky, unc, (h, w), sky_at, unc_at)
         if rc == -2:
             raise InputError("image", None, f"image {w}x{h} is too small (min 3x3)")
         if rc != 0:

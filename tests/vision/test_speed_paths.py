@@ -301,3 +301,27 @@ def test_frame_level_tests_split_the_c_walk(tmp_path):
             continue
         assert _same(seg.segment(img), seg.segment_reference(img)), img.shape
         assert _same(seg.segment(img), c.segment(img)), img.shape
+
+
+@pytest.mark.skipif(not HAS_CC, reason="no C compiler")
+def test_segment_into_reused_outputs(tmp_path):
+    """The call that reuses the previous outputs (cached addresses) writes what a fresh call writes."""
+    from ssa_sim.vision.cexport import CSegmenter
+
+    seg = load_segmenter("bf_tree")
+    c = CSegmenter.build(seg.tree, "bf", m=seg.m, out_dir=tmp_path)
+    big = [f for f in FRAMES if f.shape[:2] == (120, 160)][:3]
+    sky, unc = np.empty((120, 160), np.uint8), np.empty((120, 160), np.float32)
+    for img in big + [FRAMES[-1]] + big:
+        if img.shape[:2] != (120, 160):
+            s2, u2 = np.empty(img.shape[:2], np.uint8), np.empty(img.shape[:2], np.float32)
+            c.segment_into(img, s2, u2)
+            assert _same((s2.view(bool), u2), seg.segment(img))
+            with pytest.raises(ValueError):
+                c.segment_into(img, sky, unc)  # wrong size for these outputs
+            continue
+        c.segment_into(img, sky, unc)
+        assert _same((sky.view(bool), unc), seg.segment(img))
+    sky.flags.writeable = False
+    with pytest.raises(ValueError):
+        c.segment_into(big[0], sky, unc)
