@@ -217,6 +217,15 @@ def _central_diff(img: np.ndarray, axis: int, absolute: bool) -> np.ndarray:
     return cv2.absdiff(a, b) if absolute else cv2.subtract(a, b)
 
 
+def _uniformity_total(pairs: list[np.ndarray], h: int, w: int) -> np.ndarray:
+    """sum_b c_b^2 from the five packed bin-count pairs (_Frame.bin_counts), uint16 (h, w)."""
+    acc = None
+    for pair in pairs:
+        sq = _lut(pair.reshape(h, 2 * w), _SQUARE_U16)  # c^2 <= 625, exact in uint16
+        acc = sq if acc is None else cv2.add(acc, sq)
+    return cv2.add(acc[:, 0::2], acc[:, 1::2])
+
+
 def _texture_sum(pad2: np.ndarray, h: int, w: int) -> np.ndarray:
     """T of the h x w centres of a (h + 4, w + 4) uint16 padded grey block (see _Frame.texture_sum)."""
     wp = w + 4
@@ -311,7 +320,7 @@ class _Frame:
     @cached_property
     def pad2(self) -> np.ndarray:
         """y8 padded by 2 pixels (reflect-101), as uint16 so that sums of differences do not overflow."""
-        return cv2.copyMakeBorder(self.y8, 2, 2, 2, 2, _BORDER).astype(np.uint16)
+        return self.pad8.astype(np.uint16)
 
     @cached_property
     def s1(self) -> np.ndarray:
@@ -368,11 +377,21 @@ class _Frame:
     @cached_property
     def uniformity_total(self) -> np.ndarray:
         """sum_b c_b^2 (<= 625) per window, uint16: feature 14's integer key."""
-        acc = None
-        for pair in self.bin_counts:
-            sq = _lut(pair.reshape(self.h, 2 * self.w), _SQUARE_U16)  # c^2 <= 625, exact in uint16
-            acc = sq if acc is None else cv2.add(acc, sq)
-        return cv2.add(acc[:, 0::2], acc[:, 1::2])
+        return _uniformity_total(self.bin_counts, self.h, self.w)
+
+    @cached_property
+    def pad8(self) -> np.ndarray:
+        """y8 padded by 2 pixels (reflect-101), uint8."""
+        return cv2.copyMakeBorder(self.y8, 2, 2, 2, 2, _BORDER)
+
+    def uniformity_band(self, a: int, b: int) -> np.ndarray:
+        """uniformity_total[a:b] from the padded rows a .. b + 3 only (window sums of the valid part)."""
+        rows = self.pad8[a : b + 4]
+        pairs = []
+        for table in _ONEHOT_PAIRS:
+            full = cv2.boxFilter(_lut(rows, table), -1, (PATCH, PATCH), normalize=False, borderType=_BORDER)
+            pairs.append(np.ascontiguousarray(full[2:-2, 2:-2]).view(np.uint8).reshape(b - a, self.w, 2))
+        return _uniformity_total(pairs, b - a, self.w)
 
     def uniformity(self) -> np.ndarray:
         # f32(total / 625.0) equals the float32 division for every total in 0..625 (checked in the tests)
@@ -625,12 +644,13 @@ def threshold_test(fid: int, t):
         from ssa_sim.vision.cfeatures import INT_KEYS, int_bound
 
         b, kmax = int_bound(fid, t), INT_KEYS[fid][1]
-        if fid == 16:
+        if fid in (14, 16):  # window features: on the rows the node's pixels span
+            key = "T" if fid == 16 else "U"
 
             def test(frame, rows=None):
                 if b < 0 or b >= kmax:
                     return b >= kmax
-                return frame.band_le("T", rows, frame.texture_band, b)
+                return frame.band_le(key, rows, frame.texture_band if fid == 16 else frame.uniformity_band, b)
 
             test.rows_hint = True
             return test

@@ -144,6 +144,13 @@ def test_bands_extend_and_equal_the_full_planes():
     h = img.shape[0]
     for y0, y1 in ((10, 20), (5, 25), (0, 3), (h - 4, h), (0, h), (7, 8)):
         assert np.array_equal(fr.texture_rows(y0, y1), full[y0:y1])
+        assert np.array_equal(fr.uniformity_band(y0, y1), fr.uniformity_total[y0:y1])
+    for small in [f for f in FRAMES if f.shape[:2] in ((3, 3), (5, 200))]:  # every band
+        fs = F._Frame(small)
+        for y0 in range(small.shape[0]):
+            for y1 in range(y0 + 1, small.shape[0] + 1):
+                assert np.array_equal(fs.uniformity_band(y0, y1), fs.uniformity_total[y0:y1])
+                assert np.array_equal(fs.texture_band(y0, y1), fs.texture_sum()[y0:y1])
     ff = fr.flight
     for c, k in (("cb", 9), ("y", 33), ("b", 17)):
         ref = ff.sum(c, k)
