@@ -171,7 +171,7 @@ class _MaskWalk:
     From the root down, each node splits its pixel mask by its test (features.threshold_test: integer keys
     against bounds found once, tests on one value per frame decided once for the frame) and subtrees no
     pixel reaches are skipped, so their features are never computed. The leaf each pixel reaches is
-    written into a uint8 leaf-index plane (the most populated leaf as the fill), then two look-ups give
+    written into a uint8 leaf-index plane (the heaviest training leaf as the fill), then two look-ups give
     the mask and the uncertainty: the same leaves, hence the same output, as the per-pixel walk.
     """
 
@@ -183,6 +183,7 @@ class _MaskWalk:
         leaves = [k for k in range(t.n_nodes) if t.feature[k] < 0]
         self.ok = len(leaves) <= 256  # cv2.LUT needs uint8 indices
         self.leaf_pos = {k: j for j, k in enumerate(leaves)}
+        self.fill = self.leaf_pos[max(leaves, key=lambda k: float(t.counts[k].sum()))] if leaves else 0
         self.sky_lut = np.zeros(256, np.uint8)
         self.unc_lut = np.zeros(256, np.float32)
         for k, j in self.leaf_pos.items():
@@ -212,13 +213,22 @@ class _MaskWalk:
         if self.otsu_group:
             frame.flight.otsu_group = self.otsu_group
         h, w = frame.h, frame.w
-        reached = []  # (leaf, mask or None for every pixel, pixel count)
-        stack = [(0, None, h * w)]
+        # ids holds a leaf index per pixel. Each stacked region (node, mask or None for every pixel, pixel
+        # count, v) is known to hold the index v; masks are disjoint 0/255 planes. A leaf child of a split
+        # is written over the whole region at once (its pixels need no mask of their own), the other child
+        # going on with that index.
+        ids = np.full((h, w), self.fill, np.uint8)
+        stack = [(0, None, h * w, self.fill)]
         while stack:
-            k, mask, count = stack.pop()
+            k, mask, count, v = stack.pop()
             test = self.test[k]
             if test is None:
-                reached.append((k, mask, count))
+                j = self.leaf_pos[k]
+                if j != v:
+                    if mask is None:
+                        ids.fill(j)
+                    else:
+                        cv2.bitwise_xor(ids, j ^ v, dst=ids, mask=mask)  # v ^ (j ^ v) = j
                 continue
             rows = None
             if mask is not None and getattr(test, "rows_hint", False):
@@ -226,20 +236,32 @@ class _MaskWalk:
                 rows = (y0, y0 + bh)
             r = test(frame, rows)
             if isinstance(r, bool):  # one value for the frame: one branch, the same pixels
-                stack.append((self.left[k] if r else self.right[k], mask, count))
+                stack.append((self.left[k] if r else self.right[k], mask, count, v))
                 continue
+            left, right = self.left[k], self.right[k]
             lm = r if mask is None else cv2.bitwise_and(mask, r)  # masks and tests are 0/255
             n_left = cv2.countNonZero(lm)
-            if n_left < count:
-                stack.append((self.right[k], cv2.bitwise_not(r) if mask is None else cv2.bitwise_xor(mask, lm), count - n_left))
-            if n_left:
-                stack.append((self.left[k], lm, n_left))
-        fill = max(range(len(reached)), key=lambda j: reached[j][2])
-        f = self.leaf_pos[reached[fill][0]]
-        ids = np.full((h, w), f, np.uint8)
-        for j, (k, mask, _) in enumerate(reached):
-            if j != fill:  # masks are disjoint and ids hold the fill f there: f ^ (k ^ f) = k
-                cv2.bitwise_xor(ids, self.leaf_pos[k] ^ f, dst=ids, mask=mask)
+            if n_left == 0:
+                stack.append((right, mask, count, v))
+            elif n_left == count:
+                stack.append((left, lm, count, v))
+            elif self.test[right] is None or self.test[left] is None:
+                leaf, other = (right, left) if self.test[right] is None else (left, right)
+                j = self.leaf_pos[leaf]
+                if j != v:
+                    if mask is None:
+                        ids.fill(j)
+                    else:
+                        cv2.bitwise_xor(ids, j ^ v, dst=ids, mask=mask)
+                if other == left:
+                    stack.append((left, lm, n_left, j))
+                else:
+                    rm = cv2.bitwise_not(r) if mask is None else cv2.bitwise_xor(mask, lm)
+                    stack.append((right, rm, count - n_left, j))
+            else:
+                rm = cv2.bitwise_not(r) if mask is None else cv2.bitwise_xor(mask, lm)
+                stack.append((right, rm, count - n_left, v))
+                stack.append((left, lm, n_left, v))
         return cv2.LUT(ids, self.sky_lut).view(bool), cv2.LUT(ids, self.unc_lut)
 
 
