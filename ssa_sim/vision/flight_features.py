@@ -409,7 +409,7 @@ def _f32(k, den: float) -> np.float32:
 
 
 def threshold_test(fid: int, t: np.float32):
-    """features.threshold_test for features 35-68."""
+    """features.threshold_test for features 35-70."""
     from ssa_sim.vision.features import key_le, largest_le
 
     t = np.float32(t)
