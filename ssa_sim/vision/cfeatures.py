@@ -72,7 +72,10 @@ INT_KEYS = {
     16: ("Tr[x]", 24 * 255, lambda k: np.float32(k / 6120.0)),
     # TAB[k] of a uint8 (TAB is increasing): the uint8 itself is the key, no float plane
     **{i: (f"rgb[3 * i + {i - 1}]", 255, lambda k: F.TAB[k]) for i in (1, 2, 3)},
-    **{i: (f"{c}[i]", 255, lambda k: F.TAB[k]) for i, c in ((7, "y8"), (8, "cb8"), (9, "cr8"), (18, "DX8"), (19, "DY8"))},
+    **{
+        i: (f"{c}[i]", 255, lambda k: F.TAB[k])
+        for i, c in ((7, "y8"), (8, "cb8"), (9, "cr8"), (18, "DX8"), (19, "DY8"))
+    },
 }
 
 
@@ -110,7 +113,14 @@ def condition(p: Plan, fid: int, threshold: float) -> str:
     return f"({inline_expr(fid)}) <= {_cf(threshold)}"
 
 
-_U8_SRC = {"r": "rgb[3 * i]", "g": "rgb[3 * i + 1]", "b": "rgb[3 * i + 2]", "y": "y8[i]", "cb": "cb8[i]", "cr": "cr8[i]"}
+_U8_SRC = {
+    "r": "rgb[3 * i]",
+    "g": "rgb[3 * i + 1]",
+    "b": "rgb[3 * i + 2]",
+    "y": "y8[i]",
+    "cb": "cb8[i]",
+    "cr": "cr8[i]",
+}
 
 
 def inline_expr(fid: int) -> str | None:
@@ -127,7 +137,11 @@ def inline_expr(fid: int) -> str | None:
         return "((tab(cb8[i]) - 0.5f) * (tab(cb8[i]) - 0.5f) + (tab(cr8[i]) - 0.5f) * (tab(cr8[i]) - 0.5f))"
     if 30 <= fid <= 34:
         chans, weights, bias = F.FISHER_WEIGHTS[F.FEATURE_NAMES[fid]]
-        src = {c: f"((float){v} / 255.0f)" for c, v in _U8_SRC.items()} | {"h": "Hh[i]", "s": "Ss[i]", "v": "Vv[i]"}
+        src = {c: f"((float){v} / 255.0f)" for c, v in _U8_SRC.items()} | {
+            "h": "Hh[i]",
+            "s": "Ss[i]",
+            "v": "Vv[i]",
+        }
         f = f"{_cf(weights[0])} * {src[chans[0]]}"
         for c, w in zip(chans[1:], weights[1:], strict=True):
             f = f"({f} + {_cf(w)} * {src[c]})"
@@ -578,7 +592,9 @@ def render(p: Plan, walk: Walk | str, comment: str = "", debug_planes: bool = Fa
 
     L += cflight.code(p.flight, p.row_lazy)
     for t in sorted(p.row_lazy):
-        L.append(f"    int RD_{t.upper()} = 0, LAST_{t.upper()} = -2;  /* row y of {t} computed; last row computed */")
+        L.append(
+            f"    int RD_{t.upper()} = 0, LAST_{t.upper()} = -2;  /* row y of {t} computed; last row computed */"
+        )
     for i in p.ids:
         if i in cflight.CONSTANT:
             L.append(

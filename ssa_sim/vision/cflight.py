@@ -74,9 +74,17 @@ def helpers(tokens: set[str], row_lazy: set[str] = frozenset()) -> str:
     radii = sorted({int(t.rsplit("_", 1)[1]) // 2 for t in tokens if t.startswith(("sum_", "sq_"))})
     rows = "".join(_BOX_ROW.format(r=r, d=2 * r) for r in radii)
     full = any(is_sum(t) and t not in row_lazy for t in tokens)
-    return HELPERS + ("typedef void (*box_row_fn)(const int32_t *restrict colp, int w, int32_t *restrict o);\n" if radii else "") + (
-        BOX_SUM_HELPER if full else ""
-    ) + rows + (ROW_LAZY_HELPER if row_lazy else "")
+    return (
+        HELPERS
+        + (
+            "typedef void (*box_row_fn)(const int32_t *restrict colp, int w, int32_t *restrict o);\n"
+            if radii
+            else ""
+        )
+        + (BOX_SUM_HELPER if full else "")
+        + rows
+        + (ROW_LAZY_HELPER if row_lazy else "")
+    )
 
 
 def _cd(x: float) -> str:
@@ -132,7 +140,18 @@ def _with_hist(tokens: set[str]) -> set[str]:
 
 def _sorted(tokens: set[str]) -> list[str]:
     tokens = _with_hist(tokens)
-    order = {"ch": 0, "hist": 1, "otsu": 1.5, "top": 2, "ypct": 3, "sum": 4, "sq": 5, "hcol": 6, "above": 7, "straight": 8}
+    order = {
+        "ch": 0,
+        "hist": 1,
+        "otsu": 1.5,
+        "top": 2,
+        "ypct": 3,
+        "sum": 4,
+        "sq": 5,
+        "hcol": 6,
+        "above": 7,
+        "straight": 8,
+    }
     return sorted(tokens, key=lambda t: (order[t.split("_")[0]], t))
 
 
@@ -270,7 +289,9 @@ def code(tokens: set[str], row_lazy: set[str] = frozenset()) -> list[str]:
             )
         elif kind == "sum":
             c, k = rest.rsplit("_", 1)
-            L.append(f"    box_sum_rep({CHANNEL[c]}, w, h, {int(k) // 2}, 1, {t.upper()}, BOXCOL, box_row_{int(k) // 2});")
+            L.append(
+                f"    box_sum_rep({CHANNEL[c]}, w, h, {int(k) // 2}, 1, {t.upper()}, BOXCOL, box_row_{int(k) // 2});"
+            )
         elif kind == "hcol":
             r = FF.HORIZON_COLS // 2
             cnt, out = f"{t.upper()}_CNT", t.upper()
@@ -300,7 +321,9 @@ def code(tokens: set[str], row_lazy: set[str] = frozenset()) -> list[str]:
             )
         elif kind == "sq":
             c, k = rest.rsplit("_", 1)
-            L.append(f"    box_sum_rep({CHANNEL[c]}, w, h, {int(k) // 2}, 2, {t.upper()}, BOXCOL, box_row_{int(k) // 2});")
+            L.append(
+                f"    box_sum_rep({CHANNEL[c]}, w, h, {int(k) // 2}, 2, {t.upper()}, BOXCOL, box_row_{int(k) // 2});"
+            )
     return L
 
 

@@ -263,7 +263,9 @@ class FlightFrame:
     def top(self, c: str) -> int:
         def med():
             rows = max(1, self.f.h // TOP_FRACTION_DEN)
-            part = self.chan8(c)[:rows].ravel()  # sorted(part)[k] by a partial sort (fewer calls than a histogram)
+            part = self.chan8(c)[
+                :rows
+            ].ravel()  # sorted(part)[k] by a partial sort (fewer calls than a histogram)
             k = (part.size - 1) // 2
             return int(np.partition(part, k)[k])
 
@@ -294,7 +296,11 @@ class FlightFrame:
             sky = cv2.compare(self.chan8(c), self.otsu(c), cv2.CMP_GT)  # 255 where c8 > t
             counts = cv2.reduce(sky, 0, cv2.REDUCE_SUM, dtype=cv2.CV_32S) // 255  # exact int32 (1, W)
             rep = cv2.BORDER_REPLICATE
-            return cv2.boxFilter(counts, cv2.CV_32S, (HORIZON_COLS, 1), normalize=False, borderType=rep).astype(np.int64).ravel()
+            return (
+                cv2.boxFilter(counts, cv2.CV_32S, (HORIZON_COLS, 1), normalize=False, borderType=rep)
+                .astype(np.int64)
+                .ravel()
+            )
 
         return self._memo(("hcol", c), cols)
 

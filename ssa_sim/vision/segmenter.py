@@ -192,7 +192,14 @@ class _MaskWalk:
         from ssa_sim.vision import flight_features as FF
 
         used = {int(seg.tree.feature_ids_[f]) for f in t.feature if f >= 0}
-        otsu_maps = (FF.OTSU_REL, FF.OTSU_MEANS, FF.OTSU_ABOVE, FF.OTSU_ETA, FF.OTSU_HORIZON, FF.OTSU_STRAIGHT)
+        otsu_maps = (
+            FF.OTSU_REL,
+            FF.OTSU_MEANS,
+            FF.OTSU_ABOVE,
+            FF.OTSU_ETA,
+            FF.OTSU_HORIZON,
+            FF.OTSU_STRAIGHT,
+        )
         chans = {m[i] if isinstance(m[i], str) else m[i][0] for m in otsu_maps for i in used if i in m}
         self.otsu_group = tuple(sorted(chans))  # their Otsu statistics in one go (flight_features.otsu_many)
         tests: dict = {}

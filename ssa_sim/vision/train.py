@@ -193,7 +193,10 @@ def augment_images(images: list, cfg: AugmentConfig, rng: np.random.Generator) -
 
 
 def sample_training_pixels(
-    cfg: TrainConfig, data: dict[str, list], sources: dict | None = None, shares: dict | None = None,
+    cfg: TrainConfig,
+    data: dict[str, list],
+    sources: dict | None = None,
+    shares: dict | None = None,
     stream: str = "vision.sample",
 ) -> tuple[np.ndarray, np.ndarray, dict]:
     """Pixel samples of `sample_ids(cfg)` over the sources (shares honoured), plus a description.
@@ -263,11 +266,15 @@ def check_gates(cfg: TrainConfig, source: str | Path) -> None:
         if g is None:
             continue
         if g.feature not in frame_level:
-            raise ConfigError(source, f"{fld}.feature", f"{g.feature} is not a frame-level feature {frame_level}")
+            raise ConfigError(
+                source, f"{fld}.feature", f"{g.feature} is not a frame-level feature {frame_level}"
+            )
         if g.feature not in feature_set(spec):
             raise ConfigError(source, f"{fld}.feature", f"{g.feature} is not among the tree's features")
         if not g.sources or set(g.sources) - set(cfg.sources) or abs(sum(g.sources.values()) - 1.0) > 1e-9:
-            raise ConfigError(source, f"{fld}.sources", f"shares of sources among {sorted(cfg.sources)}, adding up to 1")
+            raise ConfigError(
+                source, f"{fld}.sources", f"shares of sources among {sorted(cfg.sources)}, adding up to 1"
+            )
 
 
 def _gate_sides(cfg: TrainConfig, name: str, data: dict, sources: dict, source: str, where: str) -> list:
@@ -276,8 +283,9 @@ def _gate_sides(cfg: TrainConfig, name: str, data: dict, sources: dict, source: 
 
     g = cfg.trees[name].gate
     t = np.float32(g.threshold)
-    right = {k: [s for s in v if compute_features(s.rgb, [g.feature])[0, 0, 0] > t] for k, v in data.items()}
-    left = {k: [s for s, a in zip(v, _mark(v, right[k])) if not a] for k, v in data.items()}
+    up = {k: [compute_features(s.rgb, [g.feature])[0, 0, 0] > t for s in v] for k, v in data.items()}
+    right = {k: [s for s, u in zip(v, up[k], strict=True) if u] for k, v in data.items()}
+    left = {k: [s for s, u in zip(v, up[k], strict=True) if not u] for k, v in data.items()}
     chosen, rest = (right, left) if g.side == "above" else (left, right)
     rest = {k: v for k, v in rest.items() if v}
     chosen = {k: chosen[k] for k in g.sources if chosen.get(k)}
@@ -285,15 +293,11 @@ def _gate_sides(cfg: TrainConfig, name: str, data: dict, sources: dict, source: 
         raise ConfigError(source, f"trees.{name}.gate.threshold",
                           f"no training frame of {where} on one side of the gate")  # fmt: skip
     shares = {k: g.sources[k] / sum(g.sources[j] for j in chosen) for k in chosen}
-    up = g.side == "above"  # random streams named by the side of the test: x <= t is "below"
-    a = sample_training_pixels(cfg, rest, sources, stream=f"vision.gate.{name}.{'below' if up else 'above'}")
-    b = sample_training_pixels(cfg, chosen, sources, shares=shares, stream=f"vision.gate.{name}.{'above' if up else 'below'}")
-    return [a, b] if up else [b, a]
-
-
-def _mark(images: list, chosen: list) -> list[bool]:
-    ids = {id(s) for s in chosen}
-    return [id(s) in ids for s in images]
+    # Random streams named by the side of the test (x <= t is "below"), the rest side first.
+    names = ("below", "above") if g.side == "above" else ("above", "below")
+    a = sample_training_pixels(cfg, rest, sources, stream=f"vision.gate.{name}.{names[0]}")
+    b = sample_training_pixels(cfg, chosen, sources, shares=shares, stream=f"vision.gate.{name}.{names[1]}")
+    return [a, b] if g.side == "above" else [b, a]
 
 
 def _n_hold(cfg: TrainConfig, y: np.ndarray) -> int:
@@ -312,8 +316,15 @@ def _fit_one(cfg: TrainConfig, spec: TreeSpec, ids: list, X: np.ndarray, y: np.n
 
 
 def _fit(
-    cfg: TrainConfig, X: np.ndarray, y: np.ndarray, progress: bool, label: str,
-    data: dict | None = None, sources: dict | None = None, source: str = "train config", where: str = "sources",
+    cfg: TrainConfig,
+    X: np.ndarray,
+    y: np.ndarray,
+    progress: bool,
+    label: str,
+    data: dict | None = None,
+    sources: dict | None = None,
+    source: str = "train config",
+    where: str = "sources",
 ) -> dict:
     """{tree name: (J48Tree, feature ids, holdout accuracy)} learned on 1 - holdout_fraction of X.
     A gated tree (TreeSpec.gate) samples its own pixels from `data`, the loaded images of `where`."""
@@ -430,7 +441,7 @@ def train_trees(
     data, aug_desc = _load(cfg, droot, config_path, cfg.sources, "sources")
     X, y, desc = sample_training_pixels(cfg, data, cfg.sources)
     fitted = _fit(cfg, X, y, progress, "train-tree", data, cfg.sources, str(config_path))
-    n_hold = int(round(cfg.holdout_fraction * len(y)))
+    n_hold = _n_hold(cfg, y)
     summary = {
         "samples": desc,
         "augmented_copies": aug_desc,

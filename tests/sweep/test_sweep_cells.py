@@ -23,7 +23,18 @@ def _statuses(out):
 
 def test_cells_runs_only_the_matching_cells_then_the_rest(toy_files, tmp_path):
     path, out = toy_files(SWEEP), tmp_path / "out"
-    args = ["sweep", str(path), "--out", str(out), "--workers", "1", "--backend", TOY, "--no-progress", "--no-plots"]
+    args = [
+        "sweep",
+        str(path),
+        "--out",
+        str(out),
+        "--workers",
+        "1",
+        "--backend",
+        TOY,
+        "--no-progress",
+        "--no-plots",
+    ]
     res = cli(*args, "--cells", "helicopter-*", timeout=300)
     assert res.returncode == 0, res.stderr
     assert "2 cells, 4 runs (--cells: 1 of them, 2 runs)" in res.stdout

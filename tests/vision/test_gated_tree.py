@@ -24,7 +24,9 @@ def test_gated_tree_routes_each_row_to_its_side_and_round_trips():
     g = J48Tree.gated(2, 0.5, lo, hi, X)
     want = np.where(up, hi.predict(X), lo.predict(X))
     assert np.array_equal(g.predict(X), want) and not np.array_equal(lo.predict(X), want)
-    assert g.n_leaves_ == lo.n_leaves_ + hi.n_leaves_ and g.tree_.depth() == 1 + max(lo.tree_.depth(), hi.tree_.depth())
+    assert g.n_leaves_ == lo.n_leaves_ + hi.n_leaves_ and g.tree_.depth() == 1 + max(
+        lo.tree_.depth(), hi.tree_.depth()
+    )
     back = tree_from_dict(json.loads(g.to_json(name="g")))
     assert np.array_equal(back.predict(X), want)
     with pytest.raises(ValueError):

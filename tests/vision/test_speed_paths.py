@@ -85,7 +85,13 @@ def _random_tree(ids, frame, rng, depth=7):
 
     grow(depth)
     return tree_from_dict(
-        {"format": "ssa_sim-tree", "version": 1, "features": list(ids), "feature_sigma": [0.1] * len(ids), "nodes": nodes}
+        {
+            "format": "ssa_sim-tree",
+            "version": 1,
+            "features": list(ids),
+            "feature_sigma": [0.1] * len(ids),
+            "nodes": nodes,
+        }
     )
 
 
@@ -117,7 +123,11 @@ def test_every_threshold_test_equals_the_float_test():
         for j, fid in enumerate(ALL):
             col = planes[:, :, j]
             cands = [col.min(), col.max(), np.median(col), *rng.choice(col.ravel(), 3)]
-            cands += [np.nextafter(np.float32(col.min()), np.float32(-np.inf)), np.float32(-1e30), np.float32(1e30)]
+            cands += [
+                np.nextafter(np.float32(col.min()), np.float32(-np.inf)),
+                np.float32(-1e30),
+                np.float32(1e30),
+            ]
             for thr in np.asarray(cands, np.float32):
                 test = F.threshold_test(fid, thr)
                 fr = F._Frame(img)
@@ -255,7 +265,13 @@ def test_peel_path_is_the_heaviest_leaf_behind_non_lazy_tests():
         leaf(500, 5),
     ]
     tree = tree_from_dict(
-        {"format": "ssa_sim-tree", "version": 1, "features": [16, 61, 62], "feature_sigma": [0.1] * 3, "nodes": nodes}
+        {
+            "format": "ssa_sim-tree",
+            "version": 1,
+            "features": [16, 61, 62],
+            "feature_sigma": [0.1] * 3,
+            "nodes": nodes,
+        }
     )
     assert _peel_path(tree) == [(0, False), (4, False), (6, True)]
     assert "peeled leaf 6 (2 tests)" in generate_c(tree)
@@ -282,13 +298,22 @@ def test_frame_level_tests_split_the_c_walk(tmp_path):
                 out.append({"counts": t.counts[k].tolist()})
             else:
                 fid = int(tree.feature_ids_[t.feature[k]])
-                out.append({"feature": fid, "threshold": float(t.threshold[k]), "left": int(t.left[k]) + base,
-                            "right": int(t.right[k]) + base, "counts": [1, 1]})
+                out.append(
+                    {
+                        "feature": fid,
+                        "threshold": float(t.threshold[k]),
+                        "left": int(t.left[k]) + base,
+                        "right": int(t.right[k]) + base,
+                        "counts": [1, 1],
+                    }
+                )
         return out
 
     # root: f64 <= v; left: f41 <= v (two subtrees), right: one subtree
-    nodes = [{"feature": 64, "threshold": float(vals[64]), "left": 1, "right": 0, "counts": [1, 1]},
-             {"feature": 41, "threshold": float(vals[41]), "left": 0, "right": 0, "counts": [1, 1]}]
+    nodes = [
+        {"feature": 64, "threshold": float(vals[64]), "left": 1, "right": 0, "counts": [1, 1]},
+        {"feature": 41, "threshold": float(vals[41]), "left": 0, "right": 0, "counts": [1, 1]},
+    ]
     for j, tr in enumerate(sub):
         base = len(nodes)
         nodes += nodes_of(tr, base)
@@ -299,7 +324,15 @@ def test_frame_level_tests_split_the_c_walk(tmp_path):
         else:
             nodes[0]["right"] = base
     ids = [8, 9, 16, 36, 41, 48, 61, 62, 64]
-    tree = tree_from_dict({"format": "ssa_sim-tree", "version": 1, "features": ids, "feature_sigma": [0.1] * len(ids), "nodes": nodes})
+    tree = tree_from_dict(
+        {
+            "format": "ssa_sim-tree",
+            "version": 1,
+            "features": ids,
+            "feature_sigma": [0.1] * len(ids),
+            "nodes": nodes,
+        }
+    )
     assert generate_c(tree).count("one value per frame") == 2
     seg = Segmenter(tree)
     c = CSegmenter.build(tree, "gated", out_dir=tmp_path)
