@@ -17,10 +17,10 @@ its hold height), and also climbs whenever that rule fires and at least many_fra
 blocked ("ascend if there are
 obstacles in many different directions and deviate if there are only obstacles in the flight path").
 
-Crossing floor (crossing, off by default: measured, it did not lower the crash count): a top ahead sinks through the horizon while the vehicle rises,
-and from then on the camera cannot see it; the fall of its bin count over the height gained bounds how far
-above the camera it still is, and the height floor is raised to clear it by ssa.clearance_m (see
-`CrossingMemory`).
+Crossing floor (crossing, off by default: measured, it did not lower the crash count): a top ahead
+sinks through the horizon while the vehicle rises, and from then on the camera cannot see it; the fall
+of its bin count over the height gained bounds how far above the camera it still is, and the height
+floor is raised to clear it by ssa.clearance_m (see `CrossingMemory`).
 
 Thin structures level with the camera (dither_m > 0): in cruise the held height gets a sinusoidal dither
 of dither_m over dither_period_s, so a top at camera height rises above the horizon for half a period.

@@ -283,19 +283,22 @@ class FlightFrame:
     def straightness(self, c: str) -> np.float32:
         """Features 69-70: the RMS distance of Otsu's per-column sky counts from their best line, / H."""
 
-        def fit():
-            cnt = np.count_nonzero(self.chan8(c) > self.otsu(c), axis=0).astype(np.int64)
-            return straight_line_rms(cnt, self.f.h)
+        return self._memo(("straight", c), lambda: straight_line_rms(self.sky_counts(c).ravel(), self.f.h))
 
-        return self._memo(("straight", c), fit)
+    def sky_counts(self, c: str) -> np.ndarray:
+        """Each column's count of c8 > otsu(c8), exact int32 (1, W): features 66-70 start from it."""
+
+        def counts():
+            sky = cv2.compare(self.chan8(c), self.otsu(c), cv2.CMP_GT)  # 255 where c8 > t
+            return cv2.reduce(sky, 0, cv2.REDUCE_SUM, dtype=cv2.CV_32S) // 255
+
+        return self._memo(("skycount", c), counts)
 
     def hcol(self, c: str) -> np.ndarray:
         """C9(x): sums over the 9 columns around x (replicate) of each column's count of c8 > otsu(c8), int64 (W,)."""
 
         def cols():
-            sky = cv2.compare(self.chan8(c), self.otsu(c), cv2.CMP_GT)  # 255 where c8 > t
-            counts = cv2.reduce(sky, 0, cv2.REDUCE_SUM, dtype=cv2.CV_32S) // 255  # exact int32 (1, W)
-            rep = cv2.BORDER_REPLICATE
+            counts, rep = self.sky_counts(c), cv2.BORDER_REPLICATE
             return (
                 cv2.boxFilter(counts, cv2.CV_32S, (HORIZON_COLS, 1), normalize=False, borderType=rep)
                 .astype(np.int64)
