@@ -25,7 +25,7 @@ def main() -> int:
     from tqdm import tqdm
 
     from ssa_sim.atomic import atomic_dir
-    from ssa_sim.render.commands import flight_path
+    from ssa_sim.cli.render import flight_path
     from ssa_sim.render.renderer import get_renderer
     from ssa_sim.render.sky import PRESETS
     from ssa_sim.world import load_world

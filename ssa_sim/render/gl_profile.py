@@ -41,7 +41,7 @@ def main(argv: list[str] | None = None) -> int:
 
     from ssa_sim.frames import camera_pose_enu, gl_pose_from_cv
     from ssa_sim.render import gl_lean
-    from ssa_sim.render.commands import DEFAULT_WORLD, flight_path
+    from ssa_sim.cli.render import DEFAULT_WORLD, flight_path
     from ssa_sim.render.renderer import Renderer, _make_current, _offscreen
     from ssa_sim.world import load_world
 

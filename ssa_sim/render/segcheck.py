@@ -2,7 +2,7 @@
 
     python -m ssa_sim.render.segcheck [--world W] [--trees bf_tree,full_tree] [--every 12]
 
-Renders every `--every`-th frame of the 8 s fly-through (`ssa_sim.render.commands.flight_path`) under
+Renders every `--every`-th frame of the 8 s fly-through (`ssa_sim.cli.render.flight_path`) under
 each sky preset and prints, per preset and tree, the sky precision and recall against the renderer's
 ground-truth mask. A development aid for tuning the look (docs/rendering.md quotes its output).
 """
@@ -13,7 +13,7 @@ import argparse
 
 import numpy as np
 
-from ssa_sim.render.commands import DEFAULT_WORLD, flight_path
+from ssa_sim.cli.render import DEFAULT_WORLD, flight_path
 
 
 def main(argv: list[str] | None = None) -> int:

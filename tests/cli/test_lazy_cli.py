@@ -39,9 +39,9 @@ def test_tables_match_what_modules_register(kind):
 
 
 def test_every_commands_module_is_in_a_table():
-    # A subpackage that grows a commands.py must be added to the tables, or its commands vanish.
+    # A module of ssa_sim/cli/ must be in the tables, or its commands vanish.
     listed = {m for m, _ in cli.COMMANDS.values()} | {m for m, _ in cli.BENCHES.values()}
-    found = {f"ssa_sim.{p.parent.name}.commands" for p in (ROOT / "ssa_sim").glob("*/commands.py")}
+    found = {f"ssa_sim.cli.{p.stem}" for p in (ROOT / "ssa_sim" / "cli").glob("*.py") if p.stem != "__init__"}
     assert found == listed
 
 
@@ -56,17 +56,17 @@ def _imports_after(args: list[str]) -> set[str]:
 
 def test_top_help_imports_no_subsystem():
     mods = _imports_after(["--help"])
-    assert not {m for m in mods if m.endswith(".commands")}, mods
+    assert not {m for m in mods if m.startswith("ssa_sim.cli.")}, mods
     assert "ssa_sim.cli" in mods
 
 
 def test_command_help_imports_only_its_module():
     mods = _imports_after(["run", "--help"])
-    assert "ssa_sim.sim.commands" in mods
-    others = {m for m in mods if m.endswith(".commands")} - {"ssa_sim.sim.commands"}
+    assert "ssa_sim.cli.sim" in mods
+    others = {m for m in mods if m.startswith("ssa_sim.cli.")} - {"ssa_sim.cli.sim"}
     assert not others, others
     mods = _imports_after(["bench", "ssa", "--help"])
-    assert {m for m in mods if m.endswith(".commands")} == {"ssa_sim.ssa.commands"}
+    assert {m for m in mods if m.startswith("ssa_sim.cli.")} == {"ssa_sim.cli.ssa"}
 
 
 def test_help_under_one_second():

@@ -7,7 +7,7 @@ import cv2
 import numpy as np
 
 from ssa_sim.cli import main
-from ssa_sim.render.commands import flight_path
+from ssa_sim.cli.render import flight_path
 
 WORLDS = Path(__file__).resolve().parents[2] / "worlds"
 

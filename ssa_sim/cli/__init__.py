@@ -1,6 +1,6 @@
 """Command-line entry point: `python -m ssa_sim COMMAND ...`.
 
-Each subpackage that offers commands has a `commands.py` with `register(subparsers)` (top-level
+Each module of this package offers the commands of one subsystem: `register(subparsers)` (top-level
 commands) and optionally `register_bench(bench_subparsers)` (benchmarks under `bench`). Handlers are set
 with `parser.set_defaults(func=...)`, take the parsed args and return an exit status.
 
@@ -28,37 +28,37 @@ from ssa_sim.errors import InputError, Interrupted  # noqa: E402
 
 # command -> (module whose register() adds it, the help line it gives)
 COMMANDS: dict[str, tuple[str, str]] = {
-    "run": ("ssa_sim.sim.commands", "run one experiment; writes results/<name>/ (or --out)"),
-    "sweep": ("ssa_sim.sweep.commands",
+    "run": ("ssa_sim.cli.sim", "run one experiment; writes results/<name>/ (or --out)"),
+    "sweep": ("ssa_sim.cli.sweep",
               "run a grid of experiments (vehicle x condition x path x seeds x parameters) on Dask"),
-    "view": ("ssa_sim.render.commands", "render one onboard-camera frame of a world (and its sky mask)"),
-    "flythrough": ("ssa_sim.render.commands",
+    "view": ("ssa_sim.cli.render", "render one onboard-camera frame of a world (and its sky mask)"),
+    "flythrough": ("ssa_sim.cli.render",
                    "render a short fly-through of a world to an MP4 and a few PNGs"),
-    "render-set": ("ssa_sim.render.commands",
+    "render-set": ("ssa_sim.cli.render",
                    "labelled frames from random flyable poses, as a mask folder (images/, masks/)"),
-    "compare-sets": ("ssa_sim.render.commands", "realism score: feature distance between two mask folders"),
-    "eval-seg": ("ssa_sim.vision.commands", "score sky segmenters (trees and baselines) on a mask folder"),
-    "train-tree": ("ssa_sim.vision.commands", "train the J48-style sky trees from labelled photographs"),
-    "export-c": ("ssa_sim.vision.commands", "write the portable C99 segmenter (tree + its features)"),
+    "compare-sets": ("ssa_sim.cli.render", "realism score: feature distance between two mask folders"),
+    "eval-seg": ("ssa_sim.cli.vision", "score sky segmenters (trees and baselines) on a mask folder"),
+    "train-tree": ("ssa_sim.cli.vision", "train the J48-style sky trees from labelled photographs"),
+    "export-c": ("ssa_sim.cli.vision", "write the portable C99 segmenter (tree + its features)"),
 }  # fmt: skip
 
 # bench name -> (module whose register_bench() adds it, the help line it gives)
 BENCHES: dict[str, tuple[str, str]] = {
-    "render": ("ssa_sim.render.commands", "camera frames/s (image + sky mask) along a path over a world"),
-    "collide": ("ssa_sim.render.commands",
+    "render": ("ssa_sim.cli.render", "camera frames/s (image + sky mask) along a path over a world"),
+    "collide": ("ssa_sim.cli.render",
                 "world collision queries: microseconds per swept-sphere query"),
-    "camera": ("ssa_sim.render.commands", "post-render camera model: ms per 160x120 frame (rendered frames)"),
-    "dynamics": ("ssa_sim.vehicles.commands", "JSBSim fixed wing + autopilot (and helicopter) steps per second"),
-    "estimator": ("ssa_sim.estimation.commands",
+    "camera": ("ssa_sim.cli.render", "post-render camera model: ms per 160x120 frame (rendered frames)"),
+    "dynamics": ("ssa_sim.cli.vehicles", "JSBSim fixed wing + autopilot (and helicopter) steps per second"),
+    "estimator": ("ssa_sim.cli.estimation",
                   "fly a scripted pattern on the estimate; ends with 'attitude_rms_deg <value>'"),
-    "segment": ("ssa_sim.vision.commands", "sky segmentation frames/s at 160x120 (features included)"),
-    "ssa": ("ssa_sim.ssa.commands", "per-frame cost of horizon binning, filtering and policy"),
-    "loop": ("ssa_sim.sim.commands", "real-time factor of the closed loop; ends with 'rtf <median>'"),
-    "env": ("ssa_sim.envs.commands",
+    "segment": ("ssa_sim.cli.vision", "sky segmentation frames/s at 160x120 (features included)"),
+    "ssa": ("ssa_sim.cli.ssa", "per-frame cost of horizon binning, filtering and policy"),
+    "loop": ("ssa_sim.cli.sim", "real-time factor of the closed loop; ends with 'rtf <median>'"),
+    "env": ("ssa_sim.cli.envs",
             "Gymnasium env steps/s (SSA baseline agent) beside run's frames/s; ends with 'env_steps_per_s <median>'"),
-    "sweep": ("ssa_sim.sweep.commands",
+    "sweep": ("ssa_sim.cli.sweep",
               "throughput of a 2-worker LocalCluster over a 1-worker one on the same small sweep"),
-    "soak": ("ssa_sim.sweep.commands",
+    "soak": ("ssa_sim.cli.sweep",
              "N short runs in one process: resident memory growth per run and open GL contexts"),
 }  # fmt: skip
 
