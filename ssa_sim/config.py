@@ -7,6 +7,7 @@ Each subpackage owns its own models (world/schema.py, vehicles/..., sim/experime
 
 from __future__ import annotations
 
+import copy
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -14,6 +15,9 @@ import yaml
 from pydantic import BaseModel, ConfigDict, ValidationError
 
 from ssa_sim.errors import ConfigError
+
+# The checkout's root: shipped worlds, experiments and aircraft are found relative to it.
+PROJECT_ROOT = Path(__file__).resolve().parents[1]
 
 M = TypeVar("M", bound=BaseModel)
 
@@ -90,3 +94,14 @@ def parse_model(model_cls: type[M], data: Any, source: str | Path, prefix: str =
 def load_model(model_cls: type[M], path: str | Path) -> M:
     """load_yaml + parse_model."""
     return parse_model(model_cls, load_yaml(path), path)
+
+
+def deep_merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
+    """`over` merged into a copy of `base`, mappings recursively."""
+    out = copy.deepcopy(base)
+    for k, v in over.items():
+        if isinstance(v, dict) and isinstance(out.get(k), dict):
+            out[k] = deep_merge(out[k], v)
+        else:
+            out[k] = copy.deepcopy(v)
+    return out

@@ -1,6 +1,6 @@
 # Issue 14, "how much wind does each vehicle stand?": steady wind from 300 deg (a head/tail wind on the
 # east-west legs with a crosswind part) from calm to 10 m/s, turbulence light to severe (MIL-F-8785C; the
-# fixed wing in JSBSim's Milspec model, the helicopter in ssa_sim.sim.wind.DrydenLite). The helicopter
+# fixed wing in JSBSim's Milspec model, the helicopter in ssa_sim.world.wind.DrydenLite). The helicopter
 # with state flies the simple path (its obstacles; crashes count), the fixed wing the 250 m control with
 # and without state (false climbs count), carrying its pitot; all runs 300 s. The fourth cell is the
 # no-state fixed wing with its attitude window narrowed to the 1.3 deg that its thresholds imply

@@ -36,7 +36,7 @@ def _bench_estimator(args: argparse.Namespace) -> int:
     if args.repeats < 1:
         raise InputError("--repeats", None, f"must be at least 1 (got {args.repeats})")
     from ssa_sim.config import parse_model
-    from ssa_sim.sim.wind import WindConfig
+    from ssa_sim.world.wind import WindConfig
 
     raw = {
         "speed_mps": args.wind,

@@ -31,7 +31,7 @@ def _fly(vehicle, seconds: float) -> tuple[int, float]:
 
     import numpy as np
 
-    from ssa_sim.vehicles.state import NavCommand, VehicleState
+    from ssa_sim.state import NavCommand, VehicleState
 
     h0 = 30.0
     corners = [(0.0, 200.0, h0 + 25.0), (200.0, 200.0, h0), (200.0, 0.0, h0 + 25.0), (0.0, 0.0, h0)]

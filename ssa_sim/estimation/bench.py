@@ -4,7 +4,7 @@ The pattern (`PATTERNS`) is a list of legs, each holding one NavCommand for a wh
 turns, speed changes (accelerations), climbs and descents and, for the helicopter, the SSA slow-down
 to 0.2 m/s with a climb rate. Targets are far away (a direction, not a point to reach) so the leg's
 heading is held. Errors are estimate minus truth, sampled every tick after a settling
-time. `wind` (a ssa_sim.sim.wind.WindConfig) flies the pattern in wind and turbulence; the fixed wing
+time. `wind` (a ssa_sim.world.wind.WindConfig) flies the pattern in wind and turbulence; the fixed wing
 then carries its pitot (sensors.pitot.enabled), as it must to fly its airspeed.
 """
 
@@ -20,7 +20,7 @@ from ssa_sim.estimation.config import EstimatorConfig
 from ssa_sim.estimation.estimator import Estimator
 from ssa_sim.frames import forward_enu
 from ssa_sim.sensors.suite import SensorsConfig, SensorSuite
-from ssa_sim.vehicles.state import NavCommand, VehicleState
+from ssa_sim.state import NavCommand, VehicleState
 
 _D = math.pi / 180.0
 FAR_M = 5000.0
@@ -110,7 +110,7 @@ def fly_pattern(
     start = initial_state(vehicle, kind, legs[0].height_m)
     sensors_cfg = sensors_cfg or SensorsConfig()
     if wind is not None and not wind.calm:
-        from ssa_sim.sim.wind import attach_wind
+        from ssa_sim.world.wind import attach_wind
 
         attach_wind(vehicle, wind, seed)
         if kind == "fixed_wing" and not sensors_cfg.pitot.enabled:

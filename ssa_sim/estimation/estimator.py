@@ -28,9 +28,9 @@ from ssa_sim.estimation.inject import Injector
 from ssa_sim.estimation.ins import POS, VEL, InsFilter
 from ssa_sim.estimation.navigation import NavigationFilter
 from ssa_sim.frames import rot_enu_from_body
-from ssa_sim.sensors._noise import delay_ticks
+from ssa_sim.noise import delay_ticks
 from ssa_sim.sensors.suite import Measurements
-from ssa_sim.vehicles.state import VehicleState
+from ssa_sim.state import VehicleState
 
 
 @dataclass(slots=True)

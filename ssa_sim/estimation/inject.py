@@ -23,8 +23,8 @@ from pydantic import Field
 
 from ssa_sim.config import StrictModel
 from ssa_sim.frames import rad
+from ssa_sim.noise import GaussianBlock
 from ssa_sim.rng import child_rng
-from ssa_sim.sensors._noise import GaussianBlock
 
 
 class InjectConfig(StrictModel):

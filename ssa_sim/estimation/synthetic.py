@@ -16,7 +16,7 @@ import math
 import numpy as np
 
 from ssa_sim.frames import G0, rot_enu_from_body
-from ssa_sim.vehicles.state import VehicleState
+from ssa_sim.state import VehicleState
 
 _D = math.pi / 180.0
 

@@ -39,9 +39,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--cprofile", action="store_true", help="also print cProfile's top functions per path")
     args = ap.parse_args(argv)
 
+    from ssa_sim.cli.render import DEFAULT_WORLD, flight_path
     from ssa_sim.frames import camera_pose_enu, gl_pose_from_cv
     from ssa_sim.render import gl_lean
-    from ssa_sim.cli.render import DEFAULT_WORLD, flight_path
     from ssa_sim.render.renderer import Renderer, _make_current, _offscreen
     from ssa_sim.world import load_world
 

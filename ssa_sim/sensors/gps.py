@@ -21,8 +21,8 @@ import numpy as np
 from pydantic import Field
 
 from ssa_sim.config import StrictModel
+from ssa_sim.noise import GaussianBlock, GaussMarkovBlock
 from ssa_sim.rng import child_rng
-from ssa_sim.sensors._noise import GaussianBlock, GaussMarkovBlock
 
 
 class GpsConfig(StrictModel):

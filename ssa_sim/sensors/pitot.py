@@ -19,8 +19,8 @@ import math
 from pydantic import Field
 
 from ssa_sim.config import StrictModel
+from ssa_sim.noise import GaussianBlock
 from ssa_sim.rng import child_rng
-from ssa_sim.sensors._noise import GaussianBlock
 
 RHO_SEA_LEVEL = 1.225  # kg/m^3; the sensor's calibration density (the runs fly within 300 m of sea level)
 

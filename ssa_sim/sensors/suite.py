@@ -20,7 +20,7 @@ from ssa_sim.sensors.gps import Gps, GpsConfig, GpsFix
 from ssa_sim.sensors.imu import AccelConfig, Accelerometer, Gyro, GyroConfig
 from ssa_sim.sensors.infrared import Infrared, InfraredConfig
 from ssa_sim.sensors.pitot import Pitot, PitotConfig
-from ssa_sim.vehicles.state import VehicleState
+from ssa_sim.state import VehicleState
 
 
 class SensorsConfig(StrictModel):

@@ -4,9 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ssa_sim.config import load_yaml
+from ssa_sim.config import PROJECT_ROOT, deep_merge, load_yaml
 from ssa_sim.errors import ConfigError
-from ssa_sim.sim.experiment import PROJECT_ROOT
 
 
 def is_file(p: Path, source, field: str) -> bool:
@@ -19,8 +18,6 @@ def is_file(p: Path, source, field: str) -> bool:
 
 def read_with_bases(path: Path, chain: tuple[Path, ...] = ()) -> dict:
     """The file's mapping over its base's (`base: other.yaml`, relative to this file), recursively."""
-    from ssa_sim.vehicles.params import deep_merge
-
     data = load_yaml(path)
     if not isinstance(data, dict):
         raise ConfigError(path, None, "expected a mapping")

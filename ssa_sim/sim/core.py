@@ -34,7 +34,7 @@ from ssa_sim.sim.observers import CameraFrame, Observer, StageTimer, TrajectoryR
 from ssa_sim.sim.state import CapturedFrame, LoopState, PendingFrame, RunResult
 from ssa_sim.sim.stops import StopRule, default_stop_rules
 from ssa_sim.ssa.avoidance import FrameInput, PolicyContext, make_policy
-from ssa_sim.vehicles.state import VehicleState
+from ssa_sim.state import VehicleState
 
 log = logging.getLogger(__name__)
 
@@ -108,7 +108,7 @@ class Simulation:
         from ssa_sim.estimation import Estimator
         from ssa_sim.sensors import SensorSuite
         from ssa_sim.sim.mission import Mission
-        from ssa_sim.sim.wind import attach_wind
+        from ssa_sim.world.wind import attach_wind
 
         if seed is not None and int(seed) != self.cfg.seed:
             self.cfg = self.cfg.model_copy(update={"seed": int(seed)})

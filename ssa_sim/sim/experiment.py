@@ -18,7 +18,7 @@ from typing import Any, Literal
 import yaml
 from pydantic import Field, field_validator
 
-from ssa_sim.config import StrictModel, parse_model
+from ssa_sim.config import PROJECT_ROOT, StrictModel, parse_model
 from ssa_sim.errors import ConfigError
 from ssa_sim.estimation.config import EstimatorConfig
 from ssa_sim.rates import ticks_per
@@ -26,13 +26,14 @@ from ssa_sim.render.camera import CameraModel
 from ssa_sim.render.camera_effects import CameraEffectsConfig
 from ssa_sim.sensors import SensorsConfig
 from ssa_sim.sensors.infrared import SkyPreset
+from ssa_sim.sim.bases import is_file, read_with_bases
 from ssa_sim.sim.mission import MissionConfig, resolve_mission_data
-from ssa_sim.sim.overrides import SHORTHANDS, apply_overrides, parse_override  # noqa: F401 - re-exported
-from ssa_sim.sim.wind import WindConfig
+from ssa_sim.sim.overrides import SHORTHANDS, apply_overrides
+from ssa_sim.sim.presets import apply_defaults
 from ssa_sim.ssa.config import SsaConfig
 from ssa_sim.vision.registry import SegmenterConfig, check_segmenter
+from ssa_sim.world.wind import WindConfig
 
-PROJECT_ROOT = Path(__file__).resolve().parents[2]
 MAX_SEED = 2**32 - 1  # numpy's SeedSequence takes any non-negative int; a 32-bit range is plenty
 MAX_SPEED_MPS = 100.0  # small UAVs: well above any of them, far below what diverges the dynamics
 MAX_DURATION_S = 1e6  # eleven simulated days
@@ -162,7 +163,7 @@ class ExperimentConfig(StrictModel):
     ssa: SsaConfig = SsaConfig()
     sensors: SensorsConfig = SensorsConfig()
     estimator: EstimatorConfig = EstimatorConfig()
-    # Steady wind, gusts and turbulence (ssa_sim.sim.wind); calm by default (the paper's still air).
+    # Steady wind, gusts and turbulence (ssa_sim.world.wind); calm by default (the paper's still air).
     wind: WindConfig = WindConfig()
     output: OutputConfig = OutputConfig()
 
@@ -189,21 +190,17 @@ def resolve_path(p: str) -> Path:
 def load_experiment(path: str | Path, overrides: Sequence[str] = ()) -> ExperimentConfig:
     """Read an experiment YAML (and the `base:` experiments it names), apply overrides, resolve the
     mission preset and validate."""
-    from ssa_sim.sim.bases import read_with_bases
-
     path = Path(path)
     return experiment_from_dict(read_with_bases(path), path, overrides)
 
 
 def experiment_from_dict(data: dict, source: str | Path, overrides: Sequence[str] = ()) -> ExperimentConfig:
-    data = apply_overrides(data, overrides)
+    data = apply_overrides(data, overrides, ExperimentConfig)
     if "mission" not in data:
         raise ConfigError(source, "mission", "required key is missing")
     for key, inner in SHORTHANDS.items():
         if key != "mission" and isinstance(data.get(key), str):
             data[key] = {inner: data[key]}
-    from ssa_sim.sim.presets import apply_defaults
-
     data = apply_defaults(data, source)
     data["mission"] = resolve_mission_data(data["mission"], source)
     _sync_condition(data, source)
@@ -214,8 +211,6 @@ def experiment_from_dict(data: dict, source: str | Path, overrides: Sequence[str
         data["sky"] = resolve_sky("random", seed if isinstance(seed, int) and seed >= 0 else 0)
     _sync_sky(data, source)
     cfg = parse_model(ExperimentConfig, data, source)
-    from ssa_sim.sim.bases import is_file
-
     try:
         world = cfg.world_path()
     except (OSError, ValueError) as exc:

@@ -30,11 +30,8 @@ def parse_override(text: str) -> tuple[list[str], Any]:
     return parts, value
 
 
-def _check_key_path(parts: list[str]) -> None:
+def _check_key_path(parts: list[str], model: type[BaseModel] | None) -> None:
     """Walk the model classes along `parts`; an unknown key raises ConfigError naming the key path."""
-    from ssa_sim.sim.experiment import ExperimentConfig  # the schema imports this module
-
-    model: type[BaseModel] | None = ExperimentConfig
     for depth, part in enumerate(parts):
         dotted = ".".join(parts[: depth + 1])
         if model is None:
@@ -58,12 +55,13 @@ def _model_in(annotation: Any) -> type[BaseModel] | None:
 SHORTHANDS = {"mission": "preset", "vehicle": "kind", "segmenter": "name"}
 
 
-def apply_overrides(data: dict, overrides: Sequence[str]) -> dict:
-    """Return a copy of `data` with each 'dotted.key=value' applied (nested mappings created)."""
+def apply_overrides(data: dict, overrides: Sequence[str], model: type[BaseModel]) -> dict:
+    """Return a copy of `data` with each 'dotted.key=value' applied (nested mappings created); a key
+    that `model` (the experiment schema) does not have is refused."""
     data = json.loads(json.dumps(data, default=str)) if data else {}
     for text in overrides:
         parts, value = parse_override(text)
-        _check_key_path(parts)
+        _check_key_path(parts, model)
         node = data
         for part in parts[:-1]:
             if node is data and isinstance(node.get(part), str) and part in SHORTHANDS:

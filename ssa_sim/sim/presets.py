@@ -50,7 +50,7 @@ def preset_values(name: str, vehicle_kind: str) -> dict[str, Any]:
 
 def apply_defaults(data: dict, source: str | Path) -> dict:
     """`data` (shorthands expanded, mission not yet resolved) over its preset's values."""
-    from ssa_sim.vehicles.params import deep_merge
+    from ssa_sim.config import deep_merge
 
     name = data.get("defaults", DEFAULT_PRESET)
     if name not in PRESET_NAMES:

@@ -118,7 +118,7 @@ def write_run_files(
     (folder / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
     if not cfg.output.plots:
         return
-    from ssa_sim.report.plots import plot_height, plot_signal, plot_track
+    from ssa_sim.sim.plots import plot_height, plot_signal, plot_track
 
     traj = rec.trajectory()
     crashes = rec.events_of("crash")

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from ssa_sim.ssa.avoidance import FrameOutcome
-from ssa_sim.vehicles.state import NavCommand, VehicleState
+from ssa_sim.state import NavCommand, VehicleState
 
 
 @dataclass(frozen=True)

@@ -12,7 +12,7 @@ import numpy as np
 
 from ssa_sim.ssa.avoidance import AvoidancePolicy, FrameInput, FrameOutcome, PolicyContext
 from ssa_sim.ssa.policy import AGENT, CLEAR, Decision, RotorcraftPolicy, RuleHooks
-from ssa_sim.vehicles.state import NavCommand
+from ssa_sim.state import NavCommand
 
 NAN = math.nan
 _NOT_ARMED = Decision(False, CLEAR)

@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from ssa_sim.errors import ConfigError
-from ssa_sim.vehicles.state import NavCommand
+from ssa_sim.state import NavCommand
 
 NAN = math.nan
 

@@ -32,7 +32,7 @@ from ssa_sim.frames import forward_enu, wrap_pi
 from ssa_sim.ssa.avoidance import FrameInput, FrameOutcome, PolicyContext
 from ssa_sim.ssa.fixed_wing import FixedWingPolicy
 from ssa_sim.ssa.raise_waypoint import RaiseWaypointPolicy
-from ssa_sim.vehicles.state import NavCommand
+from ssa_sim.state import NavCommand
 
 NAN = math.nan
 

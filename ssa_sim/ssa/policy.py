@@ -29,7 +29,7 @@ import numpy as np
 
 from ssa_sim.ssa.config import SsaConfig
 from ssa_sim.ssa.detector import Detection
-from ssa_sim.vehicles.state import NavCommand
+from ssa_sim.state import NavCommand
 
 log = logging.getLogger(__name__)
 

@@ -13,7 +13,7 @@ import numpy as np
 
 from ssa_sim.frames import forward_enu
 from ssa_sim.ssa.avoidance import AvoidancePolicy, FrameInput, FrameOutcome, PolicyContext
-from ssa_sim.vehicles.state import NavCommand
+from ssa_sim.state import NavCommand
 
 MAX_TURN_RAD = math.pi / 2  # full deflection: fly at right angles to the waypoint's bearing
 LEAD_M = 50.0  # the steering target is this far ahead along the commanded heading

@@ -3,7 +3,7 @@
 step(cmd, nav, dt) runs the autopilot once on `nav` (the estimated state, normally) and then
 dt * physics_hz JSBSim steps with those commands (servo and motor lags advanced every step).
 
-Wind (`set_wind`, ssa_sim.sim.wind): the steady wind and the seeded gusts are written to JSBSim's
+Wind (`set_wind`, ssa_sim.world.wind): the steady wind and the seeded gusts are written to JSBSim's
 atmosphere (gusts every step), turbulence is JSBSim's own Milspec Dryden model, seeded per run. With a
 wind the initial and respawn states keep their AIRSPEED (the ground velocity is air + wind).
 """
@@ -18,11 +18,11 @@ import numpy as np
 
 from ssa_sim.frames import forward_enu
 from ssa_sim.rates import steps_in
+from ssa_sim.state import NavCommand, VehicleState
 from ssa_sim.vehicles.easystar_model import RHO_SEA_LEVEL, AircraftModel, load_aircraft_model
 from ssa_sim.vehicles.fw_autopilot import FixedWingAutopilot
 from ssa_sim.vehicles.jsbsim_fdm import JsbsimFdm
 from ssa_sim.vehicles.params import FixedWingParams, aircraft_xml_path
-from ssa_sim.vehicles.state import NavCommand, VehicleState
 from ssa_sim.vehicles.trim import TrimResult, trim
 
 log = logging.getLogger(__name__)
@@ -45,7 +45,7 @@ class FixedWing:
     def __init__(self, params: FixedWingParams, params_file: str | Path, seed: int = 0):
         self.params = params
         self.seed = int(seed)  # the wind field carries its own seed (set_wind); kept for the interface
-        self._wind = None  # a ssa_sim.sim.wind.WindField, or None: calm air, JSBSim's wind never touched
+        self._wind = None  # a ssa_sim.world.wind.WindField, or None: calm air, JSBSim's wind never touched
         xml = aircraft_xml_path(params, Path(params_file))
         self.model: AircraftModel = load_aircraft_model(xml)
         self.physics_hz = float(params.physics_hz)
@@ -118,8 +118,8 @@ class FixedWing:
         return self._state
 
     def set_wind(self, wind) -> None:
-        """Fly in `wind` (a ssa_sim.sim.wind.WindField) from the next reset on; None = calm air."""
-        from ssa_sim.sim.wind import JSBSIM_SEVERITY, W20_MPS
+        """Fly in `wind` (a ssa_sim.world.wind.WindField) from the next reset on; None = calm air."""
+        from ssa_sim.world.wind import JSBSIM_SEVERITY, W20_MPS
 
         if wind is None and self._wind is None:
             return  # calm stays calm: JSBSim's atmosphere is left exactly as loaded

@@ -21,8 +21,8 @@ from __future__ import annotations
 import math
 
 from ssa_sim.frames import G0
+from ssa_sim.state import NavCommand
 from ssa_sim.vehicles.params import FixedWingAutopilotParams
-from ssa_sim.vehicles.state import NavCommand
 from ssa_sim.vehicles.trim import TrimResult
 
 

@@ -15,8 +15,8 @@ Per physics step (dt):
 The pitch excursions when speeding up and braking are thereby visible to the camera, which is what
 makes the paper's no-state-estimate condition climb too much (section 4.2.2).
 
-Wind (`set_wind`, ssa_sim.sim.wind): the drag acts on the AIR-relative velocity v - w, w = steady wind +
-gust + turbulence (ssa_sim.sim.wind.DrydenLite), so the wind drifts the helicopter and the velocity loop
+Wind (`set_wind`, ssa_sim.world.wind): the drag acts on the AIR-relative velocity v - w, w = steady wind +
+gust + turbulence (ssa_sim.world.wind.DrydenLite), so the wind drifts the helicopter and the velocity loop
 must tilt it into the wind to hold its track. The P velocity loop alone would keep a ground-speed error
 of drag / (k_v + drag) x wind (13 %, 0.65 m/s of drift in 5 m/s); in wind the autopilot adds an integral
 term (ki_wind_per_s2: the trim tilt that holds the track, as a real rotorcraft autopilot learns it). It is
@@ -33,8 +33,8 @@ import numpy as np
 from ssa_sim.errors import DivergedError
 from ssa_sim.frames import G0, body_rates_from_euler_rates, forward_enu, rot_enu_from_body, wrap_pi
 from ssa_sim.rates import steps_in
+from ssa_sim.state import NavCommand, VehicleState
 from ssa_sim.vehicles.params import HelicopterParams
-from ssa_sim.vehicles.state import NavCommand, VehicleState
 
 _MIN_THRUST_UP = 0.2  # thrust-axis up component floor: no infinite thrust when tilted near 90 deg
 _MAX_THRUST_G = 2.5  # thrust limit per unit mass, in g
@@ -54,7 +54,7 @@ class Helicopter:
     def __init__(self, params: HelicopterParams, seed: int = 0):
         self.params = params
         self.seed = int(seed)  # the wind field carries its own seed (set_wind); kept for the interface
-        self._wind = None  # a ssa_sim.sim.wind.WindField, or None: calm air (the original code path)
+        self._wind = None  # a ssa_sim.world.wind.WindField, or None: calm air (the original code path)
         self._turb = None
         self._i_vel = np.zeros(2)  # velocity-loop integral (m/s^2, ENU), used only in wind
         self.physics_hz = float(params.physics_hz)
@@ -71,7 +71,7 @@ class Helicopter:
         return self._state
 
     def set_wind(self, wind) -> None:
-        """Fly in `wind` (a ssa_sim.sim.wind.WindField) from now on; None = calm air."""
+        """Fly in `wind` (a ssa_sim.world.wind.WindField) from now on; None = calm air."""
         self._wind = wind
         self._turb = None if wind is None else wind.turbulence_model()
         self._i_vel = np.zeros(2)

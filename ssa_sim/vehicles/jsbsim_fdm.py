@@ -22,9 +22,9 @@ import numpy as np
 
 from ssa_sim.errors import ConfigError, DivergedError, SimulationError
 from ssa_sim.frames import FT_TO_M, LBF_TO_N, M_TO_FT, SLUG_TO_KG, enu_to_ned, rot_ned_from_body
+from ssa_sim.state import VehicleState
 from ssa_sim.vehicles import jsbsim_props as P
 from ssa_sim.vehicles.params import GeoOrigin
-from ssa_sim.vehicles.state import VehicleState
 
 log = logging.getLogger(__name__)
 

@@ -7,14 +7,13 @@ override is reported with the field it names. SI units and radians throughout (d
 
 from __future__ import annotations
 
-import copy
 import math
 from pathlib import Path
 from typing import Any, Literal
 
 from pydantic import Field, model_validator
 
-from ssa_sim.config import StrictModel, load_yaml, parse_model
+from ssa_sim.config import StrictModel, deep_merge, load_yaml, parse_model
 from ssa_sim.errors import ConfigError
 
 # Repository root / aircraft: where the shipped parameter files live.
@@ -175,17 +174,6 @@ class HelicopterParams(StrictModel):
 
 
 VehicleParams = FixedWingParams | HelicopterParams
-
-
-def deep_merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
-    """`over` merged into a copy of `base`, mappings recursively."""
-    out = copy.deepcopy(base)
-    for k, v in over.items():
-        if isinstance(v, dict) and isinstance(out.get(k), dict):
-            out[k] = deep_merge(out[k], v)
-        else:
-            out[k] = copy.deepcopy(v)
-    return out
 
 
 def load_vehicle_params(

@@ -31,8 +31,8 @@ import numpy as np
 
 from ssa_sim.config import StrictModel
 from ssa_sim.errors import ConfigError
+from ssa_sim.state import NavCommand, VehicleState
 from ssa_sim.vehicles.params import AIRCRAFT_DIR, FixedWingParams, HelicopterParams, check_fixed_wing_fields
-from ssa_sim.vehicles.state import NavCommand, VehicleState
 
 
 class Vehicle(Protocol):

@@ -4,7 +4,7 @@ with light turbulence, keeps its attitude estimate within 2 deg RMS."""
 from __future__ import annotations
 
 from ssa_sim.estimation.bench import fly_pattern
-from ssa_sim.sim.wind import WindConfig
+from ssa_sim.world.wind import WindConfig
 
 
 def test_fixed_wing_attitude_rms_in_5_mps_light_turbulence():

@@ -12,7 +12,7 @@ from ssa_sim.estimation import Estimator
 from ssa_sim.estimation.config import EstimatorConfig
 from ssa_sim.estimation.inject import InjectConfig
 from ssa_sim.sensors import SensorsConfig, SensorSuite
-from ssa_sim.vehicles.state import VehicleState
+from ssa_sim.state import VehicleState
 
 HZ = 120.0
 

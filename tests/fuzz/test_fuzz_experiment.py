@@ -117,7 +117,7 @@ SET_KEYS = [
     "seed.",
     "..x",
     "sensors.gps.bias_std_vertical_m",
-    # issue 14: wind and estimate injection (ranges in ssa_sim.sim.wind / ssa_sim.estimation.inject)
+    # issue 14: wind and estimate injection (ranges in ssa_sim.world.wind / ssa_sim.estimation.inject)
     "wind.speed_mps",
     "wind.from_deg",
     "wind.gust_mps",

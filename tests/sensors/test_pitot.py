@@ -8,7 +8,7 @@ import pytest
 from ssa_sim.sensors import SensorsConfig, SensorSuite
 from ssa_sim.sensors.pitot import Pitot, PitotConfig
 from ssa_sim.sensors.suite import declarations
-from ssa_sim.vehicles.state import VehicleState
+from ssa_sim.state import VehicleState
 
 
 def test_off_by_default_and_declared_only_when_on():

@@ -6,7 +6,7 @@ import pytest
 from ssa_sim.errors import ConfigError
 from ssa_sim.sensors import SensorsConfig, SensorSuite
 from ssa_sim.sensors.suite import declarations
-from ssa_sim.vehicles.state import VehicleState
+from ssa_sim.state import VehicleState
 
 NAMES = [d.name for d in declarations(SensorsConfig())]
 

@@ -17,7 +17,7 @@ from ssa_sim.sensors import (
     SensorSuite,
     ir_counts,
 )
-from ssa_sim.vehicles.state import VehicleState
+from ssa_sim.state import VehicleState
 
 HZ = 120
 

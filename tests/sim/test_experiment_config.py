@@ -6,11 +6,12 @@ import yaml
 from ssa_sim.errors import ConfigError
 from ssa_sim.sim import mission as mission_mod
 from ssa_sim.sim.experiment import (
-    apply_overrides,
+    ExperimentConfig,
     config_hash,
     experiment_to_dict,
     load_experiment,
 )
+from ssa_sim.sim.overrides import apply_overrides
 
 BASE = {
     "name": "t",
@@ -157,7 +158,7 @@ def test_resolved_dict_round_trips_and_hash_is_stable(exp, tmp_path):
 
 def test_apply_overrides_does_not_touch_input():
     data2 = {"ssa": {"tau_b_px": 1}}
-    out = apply_overrides(data2, ["ssa.tau_b_px=2"])
+    out = apply_overrides(data2, ["ssa.tau_b_px=2"], ExperimentConfig)
     assert data2 == {"ssa": {"tau_b_px": 1}} and out["ssa"]["tau_b_px"] == 2
 
 

@@ -13,7 +13,7 @@ from ssa_sim.frames import forward_enu
 from ssa_sim.rates import ticks_per
 from ssa_sim.sim.experiment import experiment_from_dict
 from ssa_sim.sim.parts import cached_world
-from ssa_sim.vehicles.state import VehicleState
+from ssa_sim.state import VehicleState
 
 
 class StandInVehicle:

@@ -191,7 +191,7 @@ class _StandInPlane:
     body_radius_m = 0.5
 
     def __init__(self, theta_max_rad: float):
-        from ssa_sim.vehicles.state import VehicleState
+        from ssa_sim.state import VehicleState
 
         self.state = VehicleState()
         self._theta_max = theta_max_rad
@@ -204,7 +204,7 @@ class _StandInPlane:
 
     def initial_state(self, position_enu, yaw_rad, speed_mps):
         from ssa_sim.frames import forward_enu
-        from ssa_sim.vehicles.state import VehicleState
+        from ssa_sim.state import VehicleState
 
         return VehicleState(
             position_enu_m=np.asarray(position_enu, float).copy(),

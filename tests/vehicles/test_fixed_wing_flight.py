@@ -9,8 +9,8 @@ import pytest
 from vehicle_helpers import DT, arr, fly
 
 from ssa_sim.errors import DivergedError, SimulationError
+from ssa_sim.state import NavCommand, VehicleState
 from ssa_sim.vehicles import make_vehicle
-from ssa_sim.vehicles.state import NavCommand, VehicleState
 
 
 def level_start(height: float, yaw: float = 0.0, speed: float = 12.0) -> VehicleState:

@@ -9,8 +9,8 @@ import pytest
 from vehicle_helpers import DT, arr, fly
 
 from ssa_sim.frames import G0, rot_enu_from_body
+from ssa_sim.state import NavCommand, VehicleState
 from ssa_sim.vehicles import make_vehicle
-from ssa_sim.vehicles.state import NavCommand, VehicleState
 
 
 def start(heli, pos=(0.0, 0.0, 10.0), yaw=0.0, vel=(0.0, 0.0, 0.0)):

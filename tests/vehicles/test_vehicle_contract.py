@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 
 from ssa_sim.ssa.avoidance import policy_class
+from ssa_sim.state import NavCommand
 from ssa_sim.vehicles.params import load_vehicle_params
 from ssa_sim.vehicles.registry import VEHICLES, VehicleSpec, make_vehicle, register_vehicle
-from ssa_sim.vehicles.state import NavCommand
 
 KINDS = sorted(VEHICLES)
 

@@ -114,7 +114,7 @@ def test_broken_aircraft_xml(tmp_path):
 )
 def test_bad_values_name_the_field(tmp_path, kind, override, field):
     data = yaml.safe_load(DEFAULT_FILES[kind].read_text(encoding="utf-8"))
-    from ssa_sim.vehicles.params import deep_merge
+    from ssa_sim.config import deep_merge
 
     target = tmp_path / ("easystar/params.yaml" if kind == "fixed_wing" else "helicopter.yaml")
     if kind == "fixed_wing":

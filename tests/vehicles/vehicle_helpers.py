@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ssa_sim.vehicles.state import NavCommand
+from ssa_sim.state import NavCommand
 
 DT = 1.0 / 120.0
 

@@ -26,8 +26,8 @@ from pydantic import Field
 
 from ssa_sim.config import StrictModel
 from ssa_sim.frames import KTS_TO_MS, M_TO_FT, forward_enu, rad
+from ssa_sim.noise import GaussianBlock, GaussMarkovBlock
 from ssa_sim.rng import child_rng
-from ssa_sim.sensors._noise import GaussianBlock, GaussMarkovBlock
 
 Turbulence = Literal["none", "light", "moderate", "severe"]
 

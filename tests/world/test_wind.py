@@ -17,9 +17,9 @@ import pytest
 from ssa_sim.errors import ConfigError
 from ssa_sim.frames import rot_enu_from_body
 from ssa_sim.sim.experiment import load_experiment
-from ssa_sim.sim.wind import W20_MPS, DrydenLite, WindConfig, make_wind, steady_wind_enu
+from ssa_sim.state import NavCommand
 from ssa_sim.vehicles import make_vehicle
-from ssa_sim.vehicles.state import NavCommand
+from ssa_sim.world.wind import W20_MPS, DrydenLite, WindConfig, make_wind, steady_wind_enu
 
 ROOT = Path(__file__).resolve().parents[2]
 SIMPLE = ROOT / "experiments" / "simple_path.yaml"
