@@ -23,6 +23,7 @@ test: $(STAMP)
 lint: $(STAMP)
 	$(PY) -m ruff check ssa_sim tests examples
 	$(PY) -m ruff format --check ssa_sim tests examples
+	$(VENV)/bin/lint-imports
 
 format: $(STAMP)
 	$(PY) -m ruff format ssa_sim tests examples
