@@ -30,6 +30,7 @@ from tqdm import tqdm
 from ssa_sim.atomic import atomic_dir, raise_if_interrupted, write_text
 from ssa_sim.sweep.backend import Backend
 from ssa_sim.sweep.plan import RunSpec, SweepPlan
+from ssa_sim.sweep.spec import anchored
 
 log = logging.getLogger(__name__)
 
@@ -141,6 +142,15 @@ def write_manifest(out_dir: Path, plan: SweepPlan, records: list[dict], **extra:
     write_text(Path(out_dir) / "manifest.json", json.dumps(doc, indent=1, default=str) + "\n")
 
 
+def write_effective_sweep(out_dir: Path, plan: SweepPlan) -> Path:
+    """OUT/sweep.yaml: the sweep as run (command-line --set/--seeds applied), its experiment paths made
+    absolute so that `sweep OUT/sweep.yaml` expands to the same runs."""
+    effective = yaml.safe_dump(anchored(plan.spec, plan.source).model_dump(mode="json"), sort_keys=False)
+    path = Path(out_dir) / "sweep.yaml"
+    write_text(path, f"# effective sweep; source: {plan.source.resolve()}\n{effective}")
+    return path
+
+
 def run_plan(
     plan: SweepPlan,
     out_dir: str | Path,
@@ -164,9 +174,7 @@ def run_plan(
 
     out_dir = Path(out_dir)
     (out_dir / "runs").mkdir(parents=True, exist_ok=True)
-    # The sweep as run (command-line --set/--seeds applied); paths relative to the source file's folder.
-    effective = yaml.safe_dump(plan.spec.model_dump(mode="json"), sort_keys=False)
-    write_text(out_dir / "sweep.yaml", f"# effective sweep; source: {plan.source.resolve()}\n{effective}")
+    write_effective_sweep(out_dir, plan)
     t0 = time.perf_counter()
     records = [_record(r, "pending") for r in plan.runs]
     todo: list[int] = []

@@ -129,6 +129,23 @@ def resolve_path(sweep_path: str | Path, p: str) -> Path:
     return q if q.is_absolute() else (Path(sweep_path).parent / q)
 
 
+def anchored(spec: SweepSpec, sweep_path: str | Path) -> SweepSpec:
+    """`spec` with every experiment path it names made absolute, so a copy of it (the sweep.yaml kept in
+    the output folder) expands to the same runs wherever it lies."""
+
+    def fix(p: str | None) -> str | None:
+        return None if p is None else str(resolve_path(sweep_path, p).resolve())
+
+    grid = {
+        axis: levels if isinstance(levels, list) else
+        {name: ({**lv, BASE_KEY: fix(lv[BASE_KEY])} if isinstance(lv, dict) and isinstance(lv.get(BASE_KEY), str) else lv)
+         for name, lv in levels.items()}
+        for axis, levels in spec.grid.items()
+    }  # fmt: skip
+    cells = [c.model_copy(update={"base": fix(c.base)}) for c in spec.cells]
+    return spec.model_copy(update={"base": fix(spec.base), "cells": cells, "grid": grid})
+
+
 def _level_label(value: Any) -> str:
     """The level name of a parameter-axis value (what cell names and `exclude` use)."""
     if isinstance(value, bool):
