@@ -8,6 +8,7 @@ Each subpackage owns its own models (world/schema.py, vehicles/..., sim/experime
 from __future__ import annotations
 
 import copy
+import difflib
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -63,8 +64,64 @@ def field_path(loc: tuple[Any, ...]) -> str:
     return out or "(top level)"
 
 
+def model_in(annotation: Any) -> type[BaseModel] | None:
+    """The pydantic model an annotation holds (`Model`, `Model | None`, `list[Model]`...), or None."""
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    for arg in getattr(annotation, "__args__", ()) or ():
+        found = model_in(arg)
+        if found is not None:
+            return found
+    return None
+
+
+def did_you_mean(model_cls: type[BaseModel] | None, key: str) -> str:
+    """' (did you mean 'x'?)' when `model_cls` has a field spelt like `key`, else ''."""
+    if model_cls is None:
+        return ""
+    close = difflib.get_close_matches(str(key), list(model_cls.model_fields), n=1, cutoff=0.6)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+def _model_at(model_cls: type[BaseModel], loc: tuple[Any, ...]) -> type[BaseModel] | None:
+    """The model that holds the last key of `loc` (indices skipped), walking the field annotations."""
+    model: type[BaseModel] | None = model_cls
+    for part in loc[:-1]:
+        if model is None:
+            return None
+        if isinstance(part, int) or part not in model.model_fields:
+            continue
+        model = model_in(model.model_fields[part].annotation)
+    return model
+
+
+def _one_error(model_cls: type[BaseModel], err: dict, prefix: str) -> tuple[str, str]:
+    """(field path, message) of one pydantic error."""
+    raw_loc = tuple(err.get("loc", ()))
+    loc = field_path(raw_loc)
+    if prefix:
+        loc = f"{prefix}.{loc}" if loc != "(top level)" else prefix
+    msg = err.get("msg", "invalid value")
+    if err.get("type") == "extra_forbidden":
+        msg = "unknown key" + (did_you_mean(_model_at(model_cls, raw_loc), raw_loc[-1]) if raw_loc else "")
+    elif err.get("type") == "missing":
+        msg = "required key is missing"
+    elif err.get("type") == "union_tag_invalid":  # a tagged union's `kind:` names no member
+        ctx = err.get("ctx") or {}
+        loc = f"{loc}.kind" if loc != "(top level)" else "kind"
+        msg = f"unknown kind {ctx.get('tag')!r} (one of {ctx.get('expected_tags', '?')})"
+    inp = err.get("input")
+    if err.get("type") not in ("missing", "extra_forbidden") and not isinstance(inp, (dict, list)):
+        msg = f"{msg} (got {inp!r})"
+    return loc, msg
+
+
+MAX_REPORTED = 5  # mistakes named in one error line; a file with more is far from any schema
+
+
 def parse_model(model_cls: type[M], data: Any, source: str | Path, prefix: str = "") -> M:
-    """Validate `data` against `model_cls`; the first error becomes a ConfigError naming the field."""
+    """Validate `data` against `model_cls`; every problem (up to MAX_REPORTED) goes into one ConfigError
+    line: the first names the field, the others follow as '; also FIELD: message'."""
     if data is None:
         data = {}
     if not isinstance(data, dict):
@@ -72,22 +129,13 @@ def parse_model(model_cls: type[M], data: Any, source: str | Path, prefix: str =
     try:
         return model_cls.model_validate(data)
     except ValidationError as exc:
-        err = exc.errors()[0]
-        loc = field_path(tuple(err.get("loc", ())))
-        if prefix:
-            loc = f"{prefix}.{loc}" if loc != "(top level)" else prefix
-        msg = err.get("msg", "invalid value")
-        if err.get("type") == "extra_forbidden":
-            msg = "unknown key"
-        elif err.get("type") == "missing":
-            msg = "required key is missing"
-        elif err.get("type") == "union_tag_invalid":  # a tagged union's `kind:` names no member
-            ctx = err.get("ctx") or {}
-            loc = f"{loc}.kind" if loc != "(top level)" else "kind"
-            msg = f"unknown kind {ctx.get('tag')!r} (one of {ctx.get('expected_tags', '?')})"
-        inp = err.get("input")
-        if err.get("type") not in ("missing", "extra_forbidden") and not isinstance(inp, (dict, list)):
-            msg = f"{msg} (got {inp!r})"
+        errors = [_one_error(model_cls, e, prefix) for e in exc.errors()]
+        loc, msg = errors[0]
+        more = [f"{f}: {m}" for f, m in errors[1:MAX_REPORTED]]
+        if len(errors) > MAX_REPORTED:
+            more.append(f"{len(errors) - MAX_REPORTED} more")
+        if more:
+            msg += "; also " + "; ".join(more)
         raise ConfigError(source, loc, msg) from None
 
 

@@ -10,6 +10,7 @@ from typing import Any
 import yaml
 from pydantic import BaseModel
 
+from ssa_sim.config import did_you_mean, model_in
 from ssa_sim.errors import ConfigError
 
 
@@ -37,18 +38,19 @@ def _check_key_path(parts: list[str], model: type[BaseModel] | None) -> None:
         if model is None:
             return  # inside a free-form mapping (vehicle_params) or a list: anything goes
         if part not in model.model_fields:
-            raise ConfigError("--set", dotted, "unknown key")
-        ann = model.model_fields[part].annotation
-        model = _model_in(ann)
+            raise ConfigError("--set", dotted, "unknown key" + did_you_mean(model, part))
+        model = model_in(model.model_fields[part].annotation)
 
 
-def _model_in(annotation: Any) -> type[BaseModel] | None:
-    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
-        return annotation
-    for arg in getattr(annotation, "__args__", ()) or ():
-        if isinstance(arg, type) and issubclass(arg, BaseModel):
-            return arg
-    return None
+def blame_overrides(exc: ConfigError, overrides: Sequence[str]) -> ConfigError:
+    """`exc` (raised validating the merged experiment) re-addressed to `--set KEY=VALUE` when the field it
+    names was set on the command line, not in the file."""
+    field = exc.field or ""
+    for text in reversed(overrides):  # the last --set of a key is the one that counts
+        key = text.partition("=")[0].strip()
+        if key and (field == key or field.startswith(key + ".") or field.startswith(key + "[")):
+            return ConfigError(f"--set {text}", field, exc.message)
+    return exc
 
 
 # Top-level keys that may be written as a plain string: `mission: simple`, `vehicle: helicopter`.
