@@ -80,6 +80,19 @@ def _placeholder(sub, name: str, help_text: str) -> None:
     p.set_defaults(func=None, _lazy=name)
 
 
+class _VersionAction(argparse.Action):
+    """--version: reads the commit only when asked (git is not started for every command)."""
+
+    def __init__(self, option_strings, dest=argparse.SUPPRESS, default=argparse.SUPPRESS, help=None):
+        super().__init__(option_strings, dest=dest, default=default, nargs=0, help=help)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        from ssa_sim.provenance import commit, version
+
+        print(f"ssa_sim {version()} (commit {commit() or 'unknown'})")
+        parser.exit()
+
+
 def build_parser(argv: list[str] | None = None, *, full: bool = False) -> argparse.ArgumentParser:
     """The parser for `argv`: only the module of the command it names is imported (all with `full`)."""
     parser = argparse.ArgumentParser(
@@ -89,6 +102,9 @@ def build_parser(argv: list[str] | None = None, *, full: bool = False) -> argpar
         "130 interrupted (SIGINT), 143 terminated (SIGTERM); see docs/exit_status.md",
     )
     parser.add_argument("-v", "--verbose", action="store_true", help="log debug messages")
+    parser.add_argument(
+        "-V", "--version", action=_VersionAction, help="print the version and commit, and exit"
+    )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     words = _positionals(list(sys.argv[1:] if argv is None else argv))
     cmd = words[0] if words else None

@@ -28,6 +28,7 @@ import yaml
 from tqdm import tqdm
 
 from ssa_sim.atomic import atomic_dir, raise_if_interrupted, write_text
+from ssa_sim.provenance import provenance
 from ssa_sim.sweep.backend import Backend
 from ssa_sim.sweep.plan import RunSpec, SweepPlan
 from ssa_sim.sweep.spec import anchored
@@ -126,6 +127,7 @@ def write_manifest(out_dir: Path, plan: SweepPlan, records: list[dict], **extra:
         for s in ("ok", "skipped", "failed", "pending", "cancelled", "not_selected")
     }
     doc = {
+        **provenance(),
         "sweep": plan.name,
         "source": str(plan.source),
         "axes": list(plan.axes),
