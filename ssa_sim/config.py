@@ -17,8 +17,10 @@ from pydantic import BaseModel, ConfigDict, ValidationError
 
 from ssa_sim.errors import ConfigError
 
-# The checkout's root: shipped worlds, experiments and aircraft are found relative to it.
+# The checkout's root, and where the shipped worlds/, aircraft/ and experiments/ are: the checkout itself
+# (editable install), else the copy a built wheel carries (setup.py) in the package's _data folder.
 PROJECT_ROOT = Path(__file__).resolve().parents[1]
+DATA_ROOT = PROJECT_ROOT if (PROJECT_ROOT / "worlds").is_dir() else Path(__file__).resolve().parent / "_data"
 
 M = TypeVar("M", bound=BaseModel)
 

@@ -8,10 +8,11 @@ import logging
 import os
 from pathlib import Path
 
+from ssa_sim.config import DATA_ROOT
 from ssa_sim.sweep.backend import DEFAULT_BACKEND
 
-DEFAULT_SMOKE = Path(__file__).resolve().parents[2] / "experiments" / "sweeps" / "smoke.yaml"
-DEFAULT_SOAK = Path(__file__).resolve().parents[2] / "experiments" / "simple_path.yaml"
+DEFAULT_SMOKE = DATA_ROOT / "experiments" / "sweeps" / "smoke.yaml"
+DEFAULT_SOAK = DATA_ROOT / "experiments" / "simple_path.yaml"
 
 
 def register(sub) -> None:

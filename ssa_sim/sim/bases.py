@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ssa_sim.config import PROJECT_ROOT, deep_merge, load_yaml
+from ssa_sim.config import DATA_ROOT, deep_merge, load_yaml
 from ssa_sim.errors import ConfigError
 
 
@@ -44,6 +44,6 @@ def _anchor_world(data: dict, path: Path) -> None:
     if is_file(path.parent / world, path, "world"):
         here = (path.parent / world).resolve()
         try:
-            data["world"] = here.relative_to(PROJECT_ROOT).as_posix()
+            data["world"] = here.relative_to(DATA_ROOT).as_posix()
         except ValueError:
             data["world"] = str(here)
