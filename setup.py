@@ -6,13 +6,13 @@ import shutil
 import subprocess
 from pathlib import Path
 
+from setuptools import setup
+from setuptools.command.build_py import build_py
+
 HERE = Path(__file__).resolve().parent
 # What a run may name relative to the checkout: the YAML and JSBSim files, not the research scripts.
 DATA_DIRS = ("worlds", "aircraft", "experiments")
 DATA_SUFFIXES = (".yaml", ".yml", ".xml", ".json")
-
-from setuptools import setup
-from setuptools.command.build_py import build_py
 
 
 class BuildPyWithCommit(build_py):
