@@ -20,7 +20,8 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
 from ssa_sim.atomic import write_text  # noqa: E402
-from ssa_sim.vision import train as T  # noqa: E402
+from ssa_sim.vision.training import config as TC  # noqa: E402
+from ssa_sim.vision.training import train as T  # noqa: E402
 
 GROUPS = {
     "frame": [*range(35, 45), 63, 64, 65],  # Otsu-, top-row- and percentile-relative, separability
@@ -36,7 +37,7 @@ VAL = {
 }
 
 
-def variants(cfg: T.TrainConfig):
+def variants(cfg: TC.TrainConfig):
     yield "shipped (all data, all features)", cfg.sources, None
     for drop in (["horizon_train"], ["labelme_train"], ["horizon_train", "labelme_train"]):
         kept = {k: v for k, v in cfg.sources.items() if k not in drop}
@@ -52,12 +53,12 @@ def main() -> int:
     ap.add_argument("--config", default=str(ROOT / "experiments/segmentation/train_flight_trees.yaml"))
     ap.add_argument("--out", required=True)
     args = ap.parse_args()
-    base = T.load_config(args.config)
+    base = TC.load_config(args.config)
     droot = (ROOT / base.data_root).resolve()
-    val = T.load_sources(base, droot, Path(args.config), {k: T.SourceConfig(**v) for k, v in VAL.items()}, "val")
+    val = T.load_sources(base, droot, Path(args.config), {k: TC.SourceConfig(**v) for k, v in VAL.items()}, "val")
     rows = []
     for label, sources, extra in variants(base):
-        trees = {"flight_tree": T.TreeSpec(features="flight")} if extra is None else {"flight_tree": T.TreeSpec(features=[*range(1, 35), *extra])}
+        trees = {"flight_tree": TC.TreeSpec(features="flight")} if extra is None else {"flight_tree": TC.TreeSpec(features=[*range(1, 35), *extra])}
         if extra is None:
             trees["flight_bf_tree"] = base.trees["flight_bf_tree"]
         cfg = base.model_copy(update={"sources": sources, "trees": trees, "calibration": None})

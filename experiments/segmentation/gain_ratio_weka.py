@@ -22,9 +22,11 @@ sys.path.insert(0, str(ROOT))
 
 import numpy as np  # noqa: E402
 
-from ssa_sim.vision.features import FEATURE_NAMES  # noqa: E402
-from ssa_sim.vision.train import _fit, _prepare, feature_set, load_config, load_sources, source_ious  # noqa: E402
-from ssa_sim.vision.tree import tree_from_dict, write_arff  # noqa: E402
+from ssa_sim.vision.features.spec import FEATURE_NAMES  # noqa: E402
+from ssa_sim.vision.training.config import feature_set, load_config  # noqa: E402
+from ssa_sim.vision.training.train import _fit, _prepare, load_sources, source_ious  # noqa: E402
+from ssa_sim.vision.trees.arff import write_arff  # noqa: E402
+from ssa_sim.vision.trees.model_file import tree_from_dict  # noqa: E402
 
 WEKA_JAR = "/usr/share/java/weka.jar"
 LINE = re.compile(r"^((?:\|   )*)(\S+) (<=|>) (\S+?)(?:: (\S+) \(([\d.]+)(?:/([\d.]+))?\))?$")

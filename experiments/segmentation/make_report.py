@@ -20,9 +20,9 @@ sys.path.insert(0, str(ROOT))
 
 from ssa_sim.vision.datasets import read_mask_folder  # noqa: E402
 from ssa_sim.vision.evaluate import evaluate, format_table, write_report  # noqa: E402
-from ssa_sim.vision.features import FEATURE_NAMES  # noqa: E402
+from ssa_sim.vision.features.spec import FEATURE_NAMES  # noqa: E402
 from ssa_sim.vision.segmenter import MODEL_NAMES, load_segmenter  # noqa: E402
-from ssa_sim.vision.treeplot import draw_tree  # noqa: E402
+from ssa_sim.vision.trees.plot import draw_tree  # noqa: E402
 
 SPLITS = {"camvid_test": "camvid/test", "ade20k_val": "ade20k_sky/val"}
 

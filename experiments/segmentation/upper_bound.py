@@ -28,7 +28,8 @@ THRESHOLDS = (0.1, 0.2, 0.3, 0.4, 0.5)
 
 def load(root: Path, rel: str, keep=None, sky_only: bool = False) -> dict:
     from ssa_sim.vision.datasets import read_mask_folder, sequence_prefix
-    from ssa_sim.vision.features import ALL_FEATURES, compute_features
+    from ssa_sim.vision.features.compute import compute_features
+    from ssa_sim.vision.features.spec import ALL_FEATURES
 
     imgs = read_mask_folder(root / rel, size=120)
     if keep is not None:

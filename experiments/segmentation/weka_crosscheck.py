@@ -16,9 +16,11 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
-from ssa_sim.vision.features import BF_FEATURES, FEATURE_NAMES  # noqa: E402
-from ssa_sim.vision.train import load_config, load_sources, sample_training_pixels  # noqa: E402
-from ssa_sim.vision.tree import J48Tree, write_arff  # noqa: E402
+from ssa_sim.vision.features.spec import BF_FEATURES, FEATURE_NAMES  # noqa: E402
+from ssa_sim.vision.training.config import load_config  # noqa: E402
+from ssa_sim.vision.training.train import load_sources, sample_training_pixels  # noqa: E402
+from ssa_sim.vision.trees.arff import write_arff  # noqa: E402
+from ssa_sim.vision.trees.j48 import J48Tree  # noqa: E402
 
 WEKA_JAR = "/usr/share/java/weka.jar"
 

@@ -297,8 +297,8 @@ def _camera_preset(name: str):
 
 def _render_set(args: argparse.Namespace) -> int:
     from ssa_sim.errors import InputError
-    from ssa_sim.render.render_set import render_set
     from ssa_sim.render.sky import resolve_sky
+    from ssa_sim.tools.render_set import render_set
     from ssa_sim.world import load_world
 
     if not (1 <= args.frames <= 100000):
@@ -314,8 +314,8 @@ def _render_set(args: argparse.Namespace) -> int:
 
 def _compare_sets(args: argparse.Namespace) -> int:
     from ssa_sim.errors import InputError
-    from ssa_sim.render.realism import CLASSES, FEATURE_IDS, distance_table, sample_folder
-    from ssa_sim.vision.features import FEATURE_NAMES
+    from ssa_sim.tools.realism import CLASSES, FEATURE_IDS, distance_table, sample_folder
+    from ssa_sim.vision.features.spec import FEATURE_NAMES
 
     a, b = sample_folder(args.a), sample_folder(args.b)
     try:

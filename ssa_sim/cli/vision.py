@@ -96,10 +96,12 @@ def _eval_seg(args: argparse.Namespace) -> int:
 
 
 def _train_tree(args: argparse.Namespace) -> int:
-    from ssa_sim.vision.train import load_config, train_trees
+    from ssa_sim.vision.training.config import load_config
+    from ssa_sim.vision.training.train import train_trees
 
     cfg = load_config(args.config)
-    out = Path(args.out) if args.out else Path(__file__).resolve().parent / "models"
+    # default: the shipped models, ssa_sim/vision/models (this file is ssa_sim/cli/vision.py)
+    out = Path(args.out) if args.out else Path(__file__).resolve().parents[1] / "vision" / "models"
     summary = train_trees(cfg, args.config, out, data_root=args.data_root)
     for name, t in summary["trees"].items():
         acc = t["holdout_accuracy"]
@@ -113,7 +115,7 @@ def _train_tree(args: argparse.Namespace) -> int:
 
 def _export_c(args: argparse.Namespace) -> int:
     from ssa_sim.atomic import write_text
-    from ssa_sim.vision.cexport import generate_c
+    from ssa_sim.vision.cgen.export import generate_c
 
     seg = _segmenter(args.tree, args.m)
     write_text(args.out, generate_c(seg.tree, seg.name, m=seg.m))
@@ -175,7 +177,8 @@ def _bench_segment(args: argparse.Namespace) -> int:
     if args.backend == "c":
         import numpy as np
 
-        from ssa_sim.vision.cexport import CFLAGS, CSegmenter
+        from ssa_sim.vision.cgen.compile import CFLAGS
+        from ssa_sim.vision.cgen.csegmenter import CSegmenter
 
         native = not args.portable
         cseg = CSegmenter.build(seg.tree, seg.name, m=seg.m, native=native)

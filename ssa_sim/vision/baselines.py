@@ -18,7 +18,8 @@ from collections.abc import Callable
 import cv2
 import numpy as np
 
-from ssa_sim.vision.features import check_rgb, compute_features, feature_index, grey8, hsv_float
+from ssa_sim.vision.features.compute import check_rgb, compute_features, grey8, hsv_float
+from ssa_sim.vision.features.spec import feature_index
 
 HSV_H_LO, HSV_H_HI = np.float32(0.4), np.float32(0.7)
 

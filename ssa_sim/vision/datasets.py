@@ -24,7 +24,7 @@ import numpy as np
 from tqdm import tqdm
 
 from ssa_sim.errors import InputError
-from ssa_sim.vision.features import compute_features
+from ssa_sim.vision.features.compute import compute_features
 
 log = logging.getLogger(__name__)
 

@@ -110,7 +110,7 @@ def evaluate(
     from tqdm import tqdm
 
     from ssa_sim.vision.baselines import BASELINE_DEFAULTS, BASELINE_PARAM_RANGES, BASELINES
-    from ssa_sim.vision.features import compute_features
+    from ssa_sim.vision.features.compute import compute_features
     from ssa_sim.vision.segmenter import load_segmenter
 
     unknown = [m for m in methods if m not in TREE_METHODS and m not in BASELINES]

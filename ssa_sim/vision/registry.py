@@ -59,7 +59,7 @@ class TreeSegmenter:
         self.name = ref.name
         self.backend = backend
         if backend == "c":
-            from ssa_sim.vision.cexport import CSegmenter
+            from ssa_sim.vision.cgen.csegmenter import CSegmenter
 
             self._impl = CSegmenter.build(ref.tree, ref.name, m=ref.m)
         else:

@@ -1,6 +1,6 @@
 """Whole-image sky segmentation with a trained J48-style tree.
 
-`segment(rgb)` computes only the features the tree tests (features.compute_features) and walks the tree
+`segment(rgb)` computes only the features the tree tests (features/compute.py) and walks the tree
 for every pixel at once. The walk uses scikit-learn's compiled tree (`sklearn.tree._tree.Tree.apply`,
 rebuilt from our JSON nodes; comparisons `float32(x) <= float32 threshold`, done in double, are exact),
 with a pure-numpy fallback (`apply_flat`) used if that private sklearn structure ever changes.
@@ -19,10 +19,24 @@ import logging
 from importlib import resources
 from pathlib import Path
 
+import cv2
 import numpy as np
 
 from ssa_sim.errors import InputError, ModelFileError
-from ssa_sim.vision.tree import FlatTree, J48Tree, apply_flat, load_tree, shifted_thresholds
+from ssa_sim.vision.features.compute import check_rgb, compute_features
+from ssa_sim.vision.features.frame import Frame
+from ssa_sim.vision.features.spec import (
+    OTSU_ABOVE,
+    OTSU_ETA,
+    OTSU_HORIZON,
+    OTSU_MEANS,
+    OTSU_REL,
+    OTSU_STRAIGHT,
+)
+from ssa_sim.vision.features.thresholds import threshold_test
+from ssa_sim.vision.trees.flat import FlatTree, apply_flat, shifted_thresholds
+from ssa_sim.vision.trees.j48 import J48Tree
+from ssa_sim.vision.trees.model_file import load_tree
 
 log = logging.getLogger(__name__)
 
@@ -153,8 +167,6 @@ class Segmenter:
         mask walk must equal bit for bit; the tests compare the two)."""
         h, w = rgb.shape[:2]
         if self.used_ids:
-            from ssa_sim.vision.features import compute_features
-
             feats = compute_features(rgb, self.used_ids).reshape(h * w, len(self.used_ids))
             leaf = self.leaves(feats)
         else:
@@ -168,7 +180,7 @@ class Segmenter:
 class _MaskWalk:
     """The tree walked over whole-frame masks (numpy/OpenCV), the numpy backend's fast path.
 
-    From the root down, each node splits its pixel mask by its test (features.threshold_test: integer keys
+    From the root down, each node splits its pixel mask by its test (features/thresholds.py threshold_test: integer keys
     against bounds found once, tests on one value per frame decided once for the frame) and subtrees no
     pixel reaches are skipped, so their features are never computed. The leaf each pixel reaches is
     written into a uint8 leaf-index plane (the heaviest training leaf as the fill), then two look-ups give
@@ -176,8 +188,6 @@ class _MaskWalk:
     """
 
     def __init__(self, seg: Segmenter):
-        from ssa_sim.vision.features import threshold_test
-
         t = seg.tree.tree_
         self.left, self.right = t.left.tolist(), t.right.tolist()
         leaves = [k for k in range(t.n_nodes) if t.feature[k] < 0]
@@ -189,19 +199,19 @@ class _MaskWalk:
         for k, j in self.leaf_pos.items():
             self.sky_lut[j] = seg._cls[k]
             self.unc_lut[j] = seg._unc[k]
-        from ssa_sim.vision import flight_features as FF
-
         used = {int(seg.tree.feature_ids_[f]) for f in t.feature if f >= 0}
         otsu_maps = (
-            FF.OTSU_REL,
-            FF.OTSU_MEANS,
-            FF.OTSU_ABOVE,
-            FF.OTSU_ETA,
-            FF.OTSU_HORIZON,
-            FF.OTSU_STRAIGHT,
+            OTSU_REL,
+            OTSU_MEANS,
+            OTSU_ABOVE,
+            OTSU_ETA,
+            OTSU_HORIZON,
+            OTSU_STRAIGHT,
         )
         chans = {m[i] if isinstance(m[i], str) else m[i][0] for m in otsu_maps for i in used if i in m}
-        self.otsu_group = tuple(sorted(chans))  # their Otsu statistics in one go (flight_features.otsu_many)
+        self.otsu_group = tuple(
+            sorted(chans)
+        )  # their Otsu statistics in one go (features/flight.py otsu_many)
         tests: dict = {}
         self.test: list = [None] * t.n_nodes
         for k in range(t.n_nodes):
@@ -212,11 +222,7 @@ class _MaskWalk:
                 self.test[k] = tests[key]
 
     def segment(self, rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        import cv2
-
-        from ssa_sim.vision.features import _Frame, check_rgb
-
-        frame = _Frame(check_rgb(rgb))
+        frame = Frame(check_rgb(rgb))
         if self.otsu_group:
             frame.flight.otsu_group = self.otsu_group
         h, w = frame.h, frame.w

@@ -15,8 +15,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ssa_sim.vision.datasets import list_mask_folder, read_pair
-from ssa_sim.vision.train import load_config
-from ssa_sim.vision.tree import load_tree
+from ssa_sim.vision.training.config import load_config
+from ssa_sim.vision.trees.model_file import load_tree
 
 MODELS = ROOT / "ssa_sim" / "vision" / "models"
 TREES = {n: json.loads((MODELS / f"{n}.json").read_text()) for n in ("hsv_tree", "bf_tree")}

@@ -1,4 +1,4 @@
-"""compare-sets' measure (ssa_sim.render.realism): symmetric, zero on itself, grows with a shift."""
+"""compare-sets' measure (ssa_sim.tools.realism): symmetric, zero on itself, grows with a shift."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from ssa_sim.errors import InputError
-from ssa_sim.render.realism import feature_distance, sample_folder
+from ssa_sim.tools.realism import feature_distance, sample_folder
 
 REAL = Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "sky"
 

@@ -13,7 +13,7 @@ import pytest
 from ssa_sim import cli
 from ssa_sim.render import sky as skymod
 from ssa_sim.render.camera import CameraModel
-from ssa_sim.render.render_set import sample_poses
+from ssa_sim.tools.render_set import sample_poses
 from ssa_sim.world import load_world
 
 WORLDS = Path(__file__).resolve().parents[2] / "worlds"

@@ -8,10 +8,13 @@ import cv2
 import numpy as np
 import pytest
 
-from ssa_sim.vision import features as F
-from ssa_sim.vision.cexport import CSegmenter, compile_shared, generate_c
+from ssa_sim.vision.cgen.compile import compile_shared
+from ssa_sim.vision.cgen.csegmenter import CSegmenter
+from ssa_sim.vision.cgen.export import generate_c
+from ssa_sim.vision.features.compute import compute_features
+from ssa_sim.vision.features.spec import FEATURE_NAMES, TAB
 from ssa_sim.vision.segmenter import Segmenter
-from ssa_sim.vision.tree import tree_from_dict
+from ssa_sim.vision.trees.model_file import tree_from_dict
 
 pytestmark = pytest.mark.skipif(
     shutil.which("cc") is None and shutil.which("gcc") is None, reason="no C compiler"
@@ -64,7 +67,7 @@ def _chain_tree(ids, thresholds):
 def chain_lib(request, tmp_path_factory):
     ids = list(range(1, 35))
     ref = IMAGES[1] if len(IMAGES) > 3 else IMAGES[-2]
-    feats = F.compute_features(ref, ids).reshape(-1, 34)
+    feats = compute_features(ref, ids).reshape(-1, 34)
     # Thresholds that are feature values (ties at `<=` make any rounding difference visible).
     thr = [float(np.quantile(feats[:, k], 0.6, method="lower")) for k in range(34)]
     tree = _chain_tree(ids, thr)
@@ -89,11 +92,11 @@ def test_every_feature_is_bit_exact(chain_lib):
         sky = np.zeros((h, w), np.uint8)
         unc = np.zeros((h, w), np.float32)
         assert fn(img.ctypes.data, w, h, sky.ctypes.data, unc.ctypes.data) == 0
-        py = F.compute_features(img, ids)
+        py = compute_features(img, ids)
         for k, i in enumerate(ids):
             diff = planes[k].view(np.uint32) != np.ascontiguousarray(py[:, :, k]).view(np.uint32)
             assert not diff.any(), (
-                f"feature {i} ({F.FEATURE_NAMES[i]}) differs at {diff.sum()} pixels of {img.shape}"
+                f"feature {i} ({FEATURE_NAMES[i]}) differs at {diff.sum()} pixels of {img.shape}"
             )
     dbg.value = None
 
@@ -137,7 +140,7 @@ def test_shipped_tree_agrees(name, native, tmp_path):
 
 
 def test_missing_compiler_is_a_clear_error(monkeypatch):
-    import ssa_sim.vision.cexport as cx
+    import ssa_sim.vision.cgen.compile as cx
     from ssa_sim.errors import InputError
 
     monkeypatch.delenv("CC", raising=False)
@@ -206,7 +209,7 @@ def test_lazy_window_features_equal_the_direct_ones_on_random_images(window_lib)
     cseg, pseg = CSegmenter(lib_path), Segmenter(tree)
     for img in _noise_images():
         planes = _debug_planes(lib_path, img, len(ids))
-        py = F.compute_features(img, ids)
+        py = compute_features(img, ids)
         for k, i in enumerate(ids):
             diff = planes[k].view(np.uint32) != np.ascontiguousarray(py[:, :, k]).view(np.uint32)
             assert not diff.any(), f"feature {i} differs at {diff.sum()} pixels of {img.shape}"
@@ -221,7 +224,7 @@ def test_ycbcr_is_exact_for_all_2_24_colours(plain_c, tmp_path):
     tree = _chain_tree([7, 8, 9], [0.5, 0.5, 0.5])
     flags = ("-DSSA_NO_SIMD",) if plain_c else ()
     lib_path = compile_shared(generate_c(tree, "ycc", debug_planes=True), tmp_path, extra_flags=flags)
-    lut = F.TAB
+    lut = TAB
     for g0 in range(0, 256, 64):  # 4 images of 2048 x 2048: 64 green levels x all red x all blue each
         r, g, b = np.meshgrid(np.arange(256), np.arange(g0, g0 + 64), np.arange(256), indexing="ij")
         img = np.stack([r, g, b], axis=-1).astype(np.uint8).reshape(2048, 2048, 3)
@@ -342,10 +345,10 @@ def test_workspace_checks(tmp_path):
 
 def test_integer_bounds_are_exact():
     """k <= int_bound(t) exactly when f(k) <= t, for the integer-key features, at feature values and between."""
-    from ssa_sim.vision.cfeatures import INT_KEYS, int_bound
+    from ssa_sim.vision.features.keys import INT_KEYS, int_bound
 
     rng = np.random.default_rng(3)
-    for fid, (_, kmax, f) in INT_KEYS.items():
+    for fid, (kmax, f) in INT_KEYS.items():
         ks = np.unique(np.concatenate([rng.integers(0, kmax + 1, 40), [0, 1, kmax - 1, kmax]]))
         for k in ks:
             for t in (

@@ -23,7 +23,7 @@ from ssa_sim.vision.datasets import (
     sequence_prefix,
     split_by_prefix,
 )
-from ssa_sim.vision.features import compute_features
+from ssa_sim.vision.features.compute import compute_features
 
 
 def write_pair(root, name, rgb, mask, ext=".png"):

@@ -9,14 +9,8 @@ import numpy as np
 import pytest
 
 from ssa_sim.errors import InputError
-from ssa_sim.vision.features import (
-    ALL_FEATURES,
-    BF_FEATURES,
-    FEATURE_NAMES,
-    compute_features,
-    feature_index,
-    feature_planes,
-)
+from ssa_sim.vision.features.compute import compute_features, feature_planes
+from ssa_sim.vision.features.spec import ALL_FEATURES, BF_FEATURES, FEATURE_NAMES, feature_index
 
 
 def solid(colour, h=3, w=3):

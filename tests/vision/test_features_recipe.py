@@ -10,7 +10,8 @@ import cv2
 import numpy as np
 import pytest
 
-from ssa_sim.vision import features as F
+from ssa_sim.vision.features.compute import compute_features
+from ssa_sim.vision.features.spec import ALL_FEATURES, ENTROPY_TERM, FEATURE_NAMES, FISHER_WEIGHTS
 
 f32 = np.float32
 
@@ -51,7 +52,7 @@ def hsv(r: int, g: int, b: int) -> tuple[np.float32, np.float32, np.float32]:
 
 
 def fisher(name: str, chans: dict[str, np.float32]) -> np.float32:
-    names, weights, bias = F.FISHER_WEIGHTS[name]
+    names, weights, bias = FISHER_WEIGHTS[name]
     f = f32(weights[0]) * chans[names[0]]
     for c, w in zip(names[1:], weights[1:], strict=True):
         f = f + f32(w) * chans[c]
@@ -119,7 +120,7 @@ def reference(rgb: np.ndarray) -> np.ndarray:
             x[13] = f32(sum(c * c for c in counts) / 625.0)
             e = 0.0
             for c in counts:  # bins in order
-                e = e + float(F._ENTROPY_TERM[c])
+                e = e + float(ENTROPY_TERM[c])
             x[14] = f32(e)
             x[15] = f32(sum(abs(v - y8[i, j]) for v in win) / 6120.0)
             x[16] = f32(i) / f32(h)
@@ -164,7 +165,7 @@ def test_vectorised_code_equals_the_recipes_bit_for_bit(seed):
     if seed == 2:  # sky-like blues (the blue-spectrum mask is on) and ties between channels
         rgb[..., 2] = 255
         rgb[:3, :, 1] = rgb[:3, :, 0]
-    got = F.compute_features(rgb, F.ALL_FEATURES)
+    got = compute_features(rgb, ALL_FEATURES)
     want = reference(rgb)
     for k in range(34):
-        assert np.array_equal(got[..., k], want[..., k]), f"feature {k + 1} {F.FEATURE_NAMES[k + 1]}"
+        assert np.array_equal(got[..., k], want[..., k]), f"feature {k + 1} {FEATURE_NAMES[k + 1]}"

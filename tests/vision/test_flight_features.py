@@ -10,11 +10,18 @@ import pytest
 
 from ssa_sim.cli import main
 from ssa_sim.errors import ModelFileError
-from ssa_sim.vision import features as F
-from ssa_sim.vision import flight_features as FF
 from ssa_sim.vision.evaluate import DEFAULT_METHODS
+from ssa_sim.vision.features.compute import compute_features, grey8
+from ssa_sim.vision.features.flight import box_sum, hist8, otsu, otsu_threshold
+from ssa_sim.vision.features.spec import (
+    FEATURE_NAMES,
+    FLIGHT_BF_FEATURES,
+    FLIGHT_FEATURES,
+    FLIGHT_NAMES,
+    RGB_BASED,
+)
 from ssa_sim.vision.segmenter import ALIASES, MODEL_NAMES, Segmenter, load_segmenter, model_path
-from ssa_sim.vision.tree import load_tree, tree_from_dict
+from ssa_sim.vision.trees.model_file import load_tree, tree_from_dict
 
 SKY = Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "sky"
 FLIGHT = list(range(35, 71))
@@ -65,36 +72,36 @@ def test_box_sums_are_exact_with_replicate_border(k):
     rng = np.random.default_rng(k)
     for shape in ((3, 3), (5, 40), (120, 160)):
         img = rng.integers(0, 256, shape, dtype=np.uint8)
-        assert np.array_equal(FF.box_sum(img, k), _brute_box(img, k))
+        assert np.array_equal(box_sum(img, k), _brute_box(img, k))
         sq = img.astype(np.int32) ** 2
-        assert np.array_equal(FF.box_sum(sq, k), _brute_box(sq, k))
+        assert np.array_equal(box_sum(sq, k), _brute_box(sq, k))
 
 
 def test_otsu_matches_opencv_and_separability():
     for img in FRAMES[:-3]:
-        y = F.grey8(img)
+        y = grey8(img)
         t_cv, _ = cv2.threshold(y, 0, 255, cv2.THRESH_BINARY | cv2.THRESH_OTSU)
-        t, eta = FF.otsu(FF.hist8(y))
+        t, eta = otsu(hist8(y))
         assert abs(t - t_cv) <= 1  # same criterion; OpenCV's float means may break a near-tie differently
         assert 0.0 <= eta <= 1.0
     two = np.zeros(100, np.uint8)
     two[50:] = 200
-    assert FF.otsu(FF.hist8(two)) == (0, 1.0)  # two values: split between them, all variance explained
-    assert FF.otsu(FF.hist8(np.full(10, 77, np.uint8))) == (77, 0.0)
+    assert otsu(hist8(two)) == (0, 1.0)  # two values: split between them, all variance explained
+    assert otsu(hist8(np.full(10, 77, np.uint8))) == (77, 0.0)
 
 
 def test_flight_features_on_a_horizon_frame():
     img = _horizon_frame()
-    f = {i: F.compute_features(img, [i])[:, :, 0] for i in FLIGHT}
-    y = F.grey8(img)
-    t = FF.otsu_threshold(FF.hist8(y))
+    f = {i: compute_features(img, [i])[:, :, 0] for i in FLIGHT}
+    y = grey8(img)
+    t = otsu_threshold(hist8(y))
     assert np.array_equal(f[36] > 0, y > t)  # y_otsu: Otsu's decision is its sign
     assert np.all(f[61][:25] == 0) and np.all(f[61][26:] > 0)  # nothing Otsu calls ground above the sky
     assert np.all(f[67][:25] > 0) and np.all(f[67][25:] <= 0)  # above / below Otsu's horizon row 25
     for i in (41, 42, 43, 63, 64, 65):
         assert np.all(f[i] == f[i][0, 0])  # one value per frame
     assert f[43][0, 0] == np.float32(
-        F.grey8(img)[0, 0] / 255.0
+        grey8(img)[0, 0] / 255.0
     )  # p90 is the grey of the sky (42 % of the frame)
     assert np.all(f[57][:25] == np.float32((235 - 150) / 255.0))
     assert np.all(f[56][:20] == 0) and f[56][40, 40] > 0  # flat sky, textured ground
@@ -102,9 +109,9 @@ def test_flight_features_on_a_horizon_frame():
 
 
 def test_flight_feature_sets():
-    assert F.FLIGHT_FEATURES == tuple(range(1, 71))
-    assert not set(F.FLIGHT_BF_FEATURES) & set(FF.RGB_BASED)
-    assert all(F.FEATURE_NAMES[i] == FF.FLIGHT_NAMES[i] for i in FLIGHT)
+    assert FLIGHT_FEATURES == tuple(range(1, 71))
+    assert not set(FLIGHT_BF_FEATURES) & set(RGB_BASED)
+    assert all(FEATURE_NAMES[i] == FLIGHT_NAMES[i] for i in FLIGHT)
 
 
 def test_shipped_flight_trees_load_and_segment():
@@ -124,7 +131,7 @@ def test_shipped_flight_trees_load_and_segment():
         assert old in DEFAULT_METHODS
     assert {"flight_tree", "flight_bf_tree"} <= set(DEFAULT_METHODS)
     bf = load_segmenter("flight_bf_tree")
-    assert set(bf.used_ids) <= set(F.FLIGHT_BF_FEATURES)
+    assert set(bf.used_ids) <= set(FLIGHT_BF_FEATURES)
     assert any(i > 34 for i in load_segmenter("flight_tree").used_ids)
     img = _horizon_frame()
     img[:25] = (205, 212, 232)  # a bright hazy sky: the trees call frames whose p90 grey is below ~0.73 dark
@@ -135,7 +142,7 @@ def test_shipped_flight_trees_load_and_segment():
 
 
 def _chain(ids, ref):
-    feats = F.compute_features(ref, ids).reshape(-1, len(ids))
+    feats = compute_features(ref, ids).reshape(-1, len(ids))
     nodes = []
     for k, i in enumerate(ids):
         me = len(nodes)
@@ -156,7 +163,7 @@ def _chain(ids, ref):
 @pytest.mark.skipif(not HAS_CC, reason="no C compiler")
 @pytest.mark.parametrize("native", [False, True])
 def test_flight_trees_bit_exact_in_c(native, tmp_path):
-    from ssa_sim.vision.cexport import CSegmenter
+    from ssa_sim.vision.cgen.csegmenter import CSegmenter
 
     segs = [
         load_segmenter("flight_tree"),
@@ -177,12 +184,11 @@ def test_flight_trees_bit_exact_in_c(native, tmp_path):
 def test_flight_feature_planes_bit_exact_in_c(tmp_path):
     import ctypes
 
-    from ssa_sim.vision import cfeatures
-    from ssa_sim.vision.cexport import compile_shared
+    from ssa_sim.vision.cgen.compile import compile_shared
+    from ssa_sim.vision.cgen.plan import plan
+    from ssa_sim.vision.cgen.render import render
 
-    src = cfeatures.render(
-        cfeatures.plan(FLIGHT, debug_planes=True), "sky = 0; unc = 0.0f;", debug_planes=True
-    )
+    src = render(plan(FLIGHT, debug_planes=True), "sky = 0; unc = 0.0f;", debug_planes=True)
     lib = ctypes.CDLL(str(compile_shared(src, tmp_path)))
     for img in FRAMES:
         img = np.ascontiguousarray(img)
@@ -194,7 +200,7 @@ def test_flight_feature_planes_bit_exact_in_c(tmp_path):
             lib.ssa_segment(ctypes.c_void_p(img.ctypes.data), w, h, ctypes.c_void_p(sky.ctypes.data), None)
             == 0
         )
-        ref = F.compute_features(img, FLIGHT).reshape(h * w, -1).T
+        ref = compute_features(img, FLIGHT).reshape(h * w, -1).T
         for k, fid in enumerate(FLIGHT):
             assert np.array_equal(ref[k].view(np.uint32), planes[k].view(np.uint32)), (fid, img.shape)
 
@@ -211,7 +217,7 @@ def _flight_json():
             lambda d: d["feature_names"].__setitem__(0, "b_otsu"),
             "feature_names[0]",
         ),  # feature 35's name for 8
-        (lambda d: d["feature_names"].__setitem__(-1, F.FEATURE_NAMES[36]), "feature_names"),
+        (lambda d: d["feature_names"].__setitem__(-1, FEATURE_NAMES[36]), "feature_names"),
         (
             lambda d: d["feature_names"].__setitem__(1, []),
             "feature_names[1]",
@@ -307,9 +313,7 @@ trees:
         assert a == (tmp_path / "b" / f"{name}.json").read_text()
         data = json.loads(a)
         assert data["training"]["sources"]["toy"]["images"] == 4  # clip2 left out
-        assert data["features"] == list(
-            F.FLIGHT_BF_FEATURES if name == "flight_bf_tree" else F.FLIGHT_FEATURES
-        )
+        assert data["features"] == list(FLIGHT_BF_FEATURES if name == "flight_bf_tree" else FLIGHT_FEATURES)
         assert data["training"]["min_leaf"] == (200 if name == "flight_bf_tree" else 50)  # per-tree override
     assert (tmp_path / "a" / "flight_summary.json").is_file() and not (
         tmp_path / "a" / "training_summary.json"

@@ -7,9 +7,10 @@ import numpy as np
 import pytest
 
 from ssa_sim.cli import main
-from ssa_sim.vision.features import compute_features
+from ssa_sim.vision.features.compute import compute_features
 from ssa_sim.vision.segmenter import Segmenter
-from ssa_sim.vision.tree import J48Tree, tree_from_dict
+from ssa_sim.vision.trees.j48 import J48Tree
+from ssa_sim.vision.trees.model_file import tree_from_dict
 
 ETA_B = 63
 
@@ -111,7 +112,7 @@ def test_a_bad_gate_exits_2_naming_the_field(setup, capsys, old, new, field):
 
 
 def test_straightness_tells_a_horizon_from_a_skyline():
-    from ssa_sim.vision.flight_features import straight_line_rms
+    from ssa_sim.vision.features.flight import straight_line_rms
 
     h, w = 40, 48
     tilted = np.zeros((h, w, 3), np.uint8)

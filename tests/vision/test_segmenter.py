@@ -4,9 +4,10 @@ import numpy as np
 import pytest
 
 from ssa_sim.errors import InputError, ModelFileError
-from ssa_sim.vision.features import FLIGHT_BF_FEATURES, FLIGHT_FEATURES
+from ssa_sim.vision.features.spec import FLIGHT_BF_FEATURES, FLIGHT_FEATURES
 from ssa_sim.vision.segmenter import MODEL_NAMES, Segmenter, load_segmenter, model_path
-from ssa_sim.vision.tree import J48Tree, tree_from_dict
+from ssa_sim.vision.trees.j48 import J48Tree
+from ssa_sim.vision.trees.model_file import tree_from_dict
 
 
 def _blue_tree():
@@ -103,7 +104,7 @@ def test_threshold_shift_trades_recall_for_precision():
 
 
 def test_compiled_walk_matches_numpy_walk():
-    from ssa_sim.vision.tree import apply_flat
+    from ssa_sim.vision.trees.flat import apply_flat
 
     seg = load_segmenter("full_tree", m=-0.3)
     rng = np.random.default_rng(1)

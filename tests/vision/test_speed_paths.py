@@ -13,10 +13,12 @@ import cv2
 import numpy as np
 import pytest
 
-from ssa_sim.vision import features as F
-from ssa_sim.vision import flight_features as FF
+from ssa_sim.vision.features.compute import compute_features, grey8
+from ssa_sim.vision.features.flight import hist8, otsu, otsu_many
+from ssa_sim.vision.features.frame import Frame
+from ssa_sim.vision.features.thresholds import threshold_test
 from ssa_sim.vision.segmenter import MODEL_NAMES, Segmenter, load_segmenter
-from ssa_sim.vision.tree import tree_from_dict
+from ssa_sim.vision.trees.model_file import tree_from_dict
 
 SKY = Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "sky"
 HAS_CC = shutil.which("cc") is not None or shutil.which("gcc") is not None
@@ -66,7 +68,7 @@ def _same(a, b):
 
 def _random_tree(ids, frame, rng, depth=7):
     """A random full tree over `ids`, thresholds at feature values of `frame` (ties at `<=`)."""
-    planes = F.compute_features(frame, ids).reshape(-1, len(ids))
+    planes = compute_features(frame, ids).reshape(-1, len(ids))
     nodes = []
 
     def grow(d):
@@ -119,7 +121,7 @@ def test_every_threshold_test_equals_the_float_test():
     rng = np.random.default_rng(3)
     for img in FRAMES[::2]:
         h = img.shape[0]
-        planes = F.compute_features(img, ALL)
+        planes = compute_features(img, ALL)
         for j, fid in enumerate(ALL):
             col = planes[:, :, j]
             cands = [col.min(), col.max(), np.median(col), *rng.choice(col.ravel(), 3)]
@@ -129,8 +131,8 @@ def test_every_threshold_test_equals_the_float_test():
                 np.float32(1e30),
             ]
             for thr in np.asarray(cands, np.float32):
-                test = F.threshold_test(fid, thr)
-                fr = F._Frame(img)
+                test = threshold_test(fid, thr)
+                fr = Frame(img)
                 want = col <= thr
                 got = test(fr, None)
                 if isinstance(got, bool):  # decided for the whole frame
@@ -141,7 +143,7 @@ def test_every_threshold_test_equals_the_float_test():
                     assert np.array_equal(got == 255, want), (fid, float(thr), img.shape)
                 if getattr(test, "rows_hint", False) and h > 2:  # a band: right inside it, 0 outside
                     y0, y1 = sorted(rng.integers(0, h + 1, 2).tolist())
-                    got = test(F._Frame(img), (y0, y1))
+                    got = test(Frame(img), (y0, y1))
                     if not isinstance(got, bool):
                         assert np.array_equal(got[y0:y1] == 255, want[y0:y1]), (fid, y0, y1)
                         assert not got[:y0].any() and not got[y1:].any()
@@ -149,14 +151,14 @@ def test_every_threshold_test_equals_the_float_test():
 
 def test_bands_extend_and_equal_the_full_planes():
     img = FRAMES[0]
-    fr = F._Frame(img)
+    fr = Frame(img)
     full = fr.texture_sum()
     h = img.shape[0]
     for y0, y1 in ((10, 20), (5, 25), (0, 3), (h - 4, h), (0, h), (7, 8)):
         assert np.array_equal(fr.texture_rows(y0, y1), full[y0:y1])
         assert np.array_equal(fr.uniformity_band(y0, y1), fr.uniformity_total[y0:y1])
     for small in [f for f in FRAMES if f.shape[:2] in ((3, 3), (5, 200))]:  # every band
-        fs = F._Frame(small)
+        fs = Frame(small)
         for y0 in range(small.shape[0]):
             for y1 in range(y0 + 1, small.shape[0] + 1):
                 assert np.array_equal(fs.uniformity_band(y0, y1), fs.uniformity_total[y0:y1])
@@ -189,9 +191,9 @@ def test_otsu_many_equals_otsu():
             h[rng.integers(0, 256, rng.integers(1, 10))] = rng.integers(0, 100000)
         hists.append(h)
     hists.append(np.zeros(256, np.int64))
-    got = FF.otsu_many(np.stack(hists))
+    got = otsu_many(np.stack(hists))
     for h, (t, eta) in zip(hists, got, strict=True):
-        t0, eta0 = FF.otsu(h)
+        t0, eta0 = otsu(h)
         assert t == t0 and np.float64(eta).view(np.uint64) == np.float64(eta0).view(np.uint64)
 
 
@@ -216,14 +218,14 @@ def test_otsu_matches_the_session_8_recipe():
 
     rng = np.random.default_rng(6)
     for img in FRAMES:
-        for c8 in (F.grey8(img), cv2.split(img)[2]):
-            h = FF.hist8(c8)
-            assert FF.otsu(h) == old(h)
+        for c8 in (grey8(img), cv2.split(img)[2]):
+            h = hist8(c8)
+            assert otsu(h) == old(h)
     for _ in range(2000):
         h = rng.integers(0, 40, 256) * (rng.random(256) < rng.random())
         if h.sum() == 0:
             h[rng.integers(256)] = 3
-        a, b = FF.otsu(h), old(h)
+        a, b = otsu(h), old(h)
         assert a[0] == b[0] and np.float64(a[1]).view(np.uint64) == np.float64(b[1]).view(np.uint64)
 
 
@@ -233,7 +235,8 @@ WINDOWS = [*range(45, 57), 58, 59, 60, 61, 62, 63, 66]  # row-lazy window sums i
 @pytest.mark.skipif(not HAS_CC, reason="no C compiler")
 @pytest.mark.parametrize("seed", [11, 12, 13, 14, 15])
 def test_random_trees_in_c_equal_numpy(seed, tmp_path):
-    from ssa_sim.vision.cexport import CSegmenter, _peel_path
+    from ssa_sim.vision.cgen.csegmenter import CSegmenter
+    from ssa_sim.vision.cgen.export import _peel_path
 
     rng = np.random.default_rng(seed)
     pool = WINDOWS if seed >= 14 else ALL
@@ -250,7 +253,7 @@ def test_random_trees_in_c_equal_numpy(seed, tmp_path):
 
 
 def test_peel_path_is_the_heaviest_leaf_behind_non_lazy_tests():
-    from ssa_sim.vision.cexport import _peel_path, generate_c
+    from ssa_sim.vision.cgen.export import _peel_path, generate_c
 
     def leaf(a, b):
         return {"counts": [a, b]}
@@ -283,11 +286,12 @@ def test_peel_path_is_the_heaviest_leaf_behind_non_lazy_tests():
 @pytest.mark.skipif(not HAS_CC, reason="no C compiler")
 def test_frame_level_tests_split_the_c_walk(tmp_path):
     """Tests on one value per frame (gated trees) at the top: decided once per frame in C and numpy."""
-    from ssa_sim.vision.cexport import CSegmenter, generate_c
+    from ssa_sim.vision.cgen.csegmenter import CSegmenter
+    from ssa_sim.vision.cgen.export import generate_c
 
     rng = np.random.default_rng(21)
     frame_ids = [41, 42, 43, 63, 64, 65]
-    vals = {i: F.compute_features(img, [i])[0, 0, 0] for img in FRAMES[:4] for i in frame_ids}
+    vals = {i: compute_features(img, [i])[0, 0, 0] for img in FRAMES[:4] for i in frame_ids}
     sub = [_random_tree([8, 9, 16, 36, 61, 62, 48], FRAMES[k], rng, depth=5) for k in range(3)]
 
     def nodes_of(tree, base):
@@ -346,7 +350,7 @@ def test_frame_level_tests_split_the_c_walk(tmp_path):
 @pytest.mark.skipif(not HAS_CC, reason="no C compiler")
 def test_segment_into_reused_outputs(tmp_path):
     """The call that reuses the previous outputs (cached addresses) writes what a fresh call writes."""
-    from ssa_sim.vision.cexport import CSegmenter
+    from ssa_sim.vision.cgen.csegmenter import CSegmenter
 
     seg = load_segmenter("bf_tree")
     c = CSegmenter.build(seg.tree, "bf", m=seg.m, out_dir=tmp_path)

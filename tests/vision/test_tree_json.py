@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from ssa_sim.errors import ModelFileError
-from ssa_sim.vision.tree import J48Tree, load_tree
+from ssa_sim.vision.trees.j48 import J48Tree
+from ssa_sim.vision.trees.model_file import load_tree
 
 
 @pytest.fixture(scope="module")

@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from ssa_sim.vision.tree import J48Tree, _counts, _Node, add_errs, estimated_errors, java_float, prune
+from ssa_sim.vision.trees.j48 import J48Tree
+from ssa_sim.vision.trees.pruning import _counts, _Node, add_errs, estimated_errors, java_float, prune
 
 
 def _wilson_cc(n, e, z):

@@ -86,7 +86,8 @@ def test_bad_config_exits_2(setup, capsys, edit, field):
 
 def test_sky_images_only_and_extra_folds(setup):
     """`sky_images_only` drops images without sky; `extra_folds` adds its (fold, source) scores."""
-    from ssa_sim.vision.train import load_config, load_sources, train_trees
+    from ssa_sim.vision.training.config import load_config
+    from ssa_sim.vision.training.train import load_sources, train_trees
 
     cfg_path, tmp = setup
     d = tmp / "sky" / "toy"

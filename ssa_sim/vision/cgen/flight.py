@@ -1,4 +1,4 @@
-"""C99 code of the flight features 35-70 (recipes in flight_features.py), used by cfeatures.render.
+"""C99 code of the flight features 35-70 (recipes in features/spec.py), used by render.render.
 
 Frame statistics (Otsu threshold and separability, top-row median, y8 percentiles) are integers or one
 double per frame; window sums are exact int32 running sums with a replicate border; each feature plane
@@ -7,59 +7,12 @@ is then one double operation rounded to float32, as the numpy code does it, so t
 
 from __future__ import annotations
 
-from ssa_sim.vision import flight_features as FF
+from ssa_sim.vision.cgen.source import c_double, template
+from ssa_sim.vision.features import spec
 
 CHANNEL = {"b": "B8", "y": "y8", "cb": "cb8", "d": "D8"}
 # Features that are one value per frame: tested as a scalar, no plane.
-CONSTANT = (*FF.PERCENTILE, *FF.OTSU_ETA, *FF.OTSU_STRAIGHT)
-
-HELPERS = r"""
-/* Flight features (flight_features.py). Otsu threshold t and separability eta of a uint8 plane:
-   integer histogram sums, the score (S n1 - N s1)^2 / (n1 n2) in double, the first maximum. */
-static void histogram(const uint8_t *restrict p, int n, long long *restrict hist) {
-    uint32_t h4[4][256];  /* four interleaved counts: no store-to-load stall on runs of equal values */
-    memset(h4, 0, sizeof h4);
-    int i = 0;
-    for (; i + 4 <= n; i += 4) { h4[0][p[i]]++; h4[1][p[i + 1]]++; h4[2][p[i + 2]]++; h4[3][p[i + 3]]++; }
-    for (; i < n; ++i) h4[0][p[i]]++;
-    for (int v = 0; v < 256; ++v) hist[v] = (long long)h4[0][v] + h4[1][v] + h4[2][v] + h4[3][v];
-}
-static void otsu_stats(const long long *restrict hist, int n, int *t_out, double *eta_out) {
-    long long N = n, S = 0, Q = 0;
-    for (int v = 0; v < 256; ++v) { S += (long long)v * hist[v]; Q += (long long)v * v * hist[v]; }
-    long long n1 = 0, s1 = 0;
-    double best = -1.0;
-    int t = -1;
-    for (int v = 0; v < 256; ++v) {
-        n1 += hist[v];
-        s1 += (long long)v * hist[v];
-        long long n2 = N - n1;
-        if (n1 > 0 && n2 > 0) {
-            double d = (double)(S * n1 - N * s1);
-            double sc = d * d / ((double)n1 * (double)n2);
-            if (sc > best) { best = sc; t = v; }
-        }
-    }
-    if (t < 0) {  /* one value: t is it, eta 0 */
-        int v = 0;
-        while (v < 255 && hist[v] == 0) ++v;
-        *t_out = v; *eta_out = 0.0;
-        return;
-    }
-    *t_out = t;
-    *eta_out = best / (double)(N * Q - S * S);
-}
-/* sorted(values)[k] from their histogram. */
-static int order_stat(const long long *restrict hist, long long k) {
-    long long cum = 0;
-    for (int v = 0; v < 256; ++v) { cum += hist[v]; if (cum > k) return v; }
-    return 255;
-}
-static inline int clampi(int i, int n) { return i < 0 ? 0 : (i >= n ? n - 1 : i); }
-/* Exact (2r+1)^2 window sums of src (power 1) or src^2 (power 2), replicate border: running column
-   sums down the rows, then `row` (box_row_R) along each row. col: 2 w + 2 r + 1 int32. */
-"""
-
+CONSTANT = (*spec.PERCENTILE, *spec.OTSU_ETA, *spec.OTSU_STRAIGHT)
 
 # A row of window sums with the radius a compile-time constant: the 2 R + 1 adds stay in registers and
 # the x loop vectorises (a running sum is one serial add chain per row).
@@ -70,42 +23,38 @@ _BOX_ROW = """static void box_row_{r}(const int32_t *restrict c, int w, int32_t 
 
 
 def helpers(tokens: set[str], row_lazy: set[str] = frozenset()) -> str:
-    """HELPERS plus one box_row_R per window radius the tokens sum over (and box_row_at if needed)."""
+    """templates/flight_helpers.c plus one box_row_R per window radius the tokens sum over (and box_row_at if needed)."""
     radii = sorted({int(t.rsplit("_", 1)[1]) // 2 for t in tokens if t.startswith(("sum_", "sq_"))})
     rows = "".join(_BOX_ROW.format(r=r, d=2 * r) for r in radii)
     full = any(is_sum(t) and t not in row_lazy for t in tokens)
     return (
-        HELPERS
+        template("flight_helpers.c")
         + (
             "typedef void (*box_row_fn)(const int32_t *restrict colp, int w, int32_t *restrict o);\n"
             if radii
             else ""
         )
-        + (BOX_SUM_HELPER if full else "")
+        + (template("box_sum.c") if full else "")
         + rows
-        + (ROW_LAZY_HELPER if row_lazy else "")
+        + (template("box_row_at.c") if row_lazy else "")
     )
-
-
-def _cd(x: float) -> str:
-    return "0.0" if x == 0.0 else float(x).hex()
 
 
 def needs(fid: int) -> set[str]:
     """Flight intermediates of feature fid (tokens read by buffers / code)."""
-    if fid in FF.OTSU_REL:
-        c = FF.OTSU_REL[fid]
+    if fid in spec.OTSU_REL:
+        c = spec.OTSU_REL[fid]
         return {f"ch_{c}", f"otsu_{c}"}
-    if fid in FF.TOP_REL:
-        c = FF.TOP_REL[fid]
+    if fid in spec.TOP_REL:
+        c = spec.TOP_REL[fid]
         return {f"ch_{c}", f"top_{c}"}
-    if fid in FF.PERCENTILE or fid == 44:
+    if fid in spec.PERCENTILE or fid == 44:
         return {"ch_y", "ypct"}
-    if fid in FF.MEANS:
-        c, k = FF.MEANS[fid]
+    if fid in spec.MEANS:
+        c, k = spec.MEANS[fid]
         return {f"ch_{c}", f"sum_{c}_{k}"}
-    if fid in FF.OTSU_MEANS:
-        c, k = FF.OTSU_MEANS[fid]
+    if fid in spec.OTSU_MEANS:
+        c, k = spec.OTSU_MEANS[fid]
         return {f"ch_{c}", f"sum_{c}_{k}", f"otsu_{c}"}
     if fid == 56:
         return {"ch_y", "sum_y_9", "sq_y_9"}
@@ -113,17 +62,17 @@ def needs(fid: int) -> set[str]:
         return {"ch_d"}
     if fid == 59:
         return {"ch_y", "sum_y_33"}
-    if fid in FF.OTSU_ABOVE:
-        c = FF.OTSU_ABOVE[fid]
+    if fid in spec.OTSU_ABOVE:
+        c = spec.OTSU_ABOVE[fid]
         return {f"ch_{c}", f"otsu_{c}", f"above_{c}"}
-    if fid in FF.OTSU_ETA:
-        c = FF.OTSU_ETA[fid]
+    if fid in spec.OTSU_ETA:
+        c = spec.OTSU_ETA[fid]
         return {f"ch_{c}", f"otsu_{c}"}
-    if fid in FF.OTSU_HORIZON:
-        c = FF.OTSU_HORIZON[fid]
+    if fid in spec.OTSU_HORIZON:
+        c = spec.OTSU_HORIZON[fid]
         return {f"ch_{c}", f"otsu_{c}", f"hcol_{c}"}
-    if fid in FF.OTSU_STRAIGHT:
-        c = FF.OTSU_STRAIGHT[fid]
+    if fid in spec.OTSU_STRAIGHT:
+        c = spec.OTSU_STRAIGHT[fid]
         return {f"ch_{c}", f"otsu_{c}", f"straight_{c}"}
     raise KeyError(f"no C code for feature {fid}")
 
@@ -153,56 +102,6 @@ def _sorted(tokens: set[str]) -> list[str]:
         "straight": 8,
     }
     return sorted(tokens, key=lambda t: (order[t.split("_")[0]], t))
-
-
-BOX_SUM_HELPER = r"""
-static void box_sum_rep(const uint8_t *restrict src, int w, int h, int r, int power, int32_t *restrict out, int32_t *restrict col,
-                        box_row_fn row) {
-    int32_t *restrict colp = col + w;  /* w + 2 r + 1 more int32 (BOXCOL holds both) */
-    for (int x = 0; x < w; ++x) {
-        int32_t s = 0;
-        for (int dy = -r; dy <= r; ++dy) { int32_t v = src[clampi(dy, h) * w + x]; s += power == 1 ? v : v * v; }
-        col[x] = s;
-    }
-    for (int y = 0; y < h; ++y) {
-        int32_t *o = out + (size_t)y * (size_t)w;
-        /* col padded by replicate into colp: the row's window sums without index clamps */
-        for (int x = 0; x < r; ++x) { colp[x] = col[0]; colp[r + w + x] = col[w - 1]; }
-        memcpy(colp + r, col, sizeof(int32_t) * (size_t)w);
-        row(colp, w, o);
-        if (y + 1 < h) {
-            const uint8_t *a = src + (size_t)clampi(y + r + 1, h) * (size_t)w, *b = src + (size_t)clampi(y - r, h) * (size_t)w;
-            if (power == 1) for (int x = 0; x < w; ++x) col[x] += (int32_t)a[x] - (int32_t)b[x];
-            else for (int x = 0; x < w; ++x) col[x] += (int32_t)a[x] * a[x] - (int32_t)b[x] * b[x];
-        }
-    }
-}
-"""
-
-ROW_LAZY_HELPER = r"""
-/* Row y of a window-sum plane alone (box_sum_rep's numbers): the 2 r + 1 rows' column sums, then `row`.
-   For window features only some pixels' walks reach: computed for the rows where one does. */
-static void box_row_at(const uint8_t *restrict src, int w, int h, int y, int r, int power, int32_t *restrict out,
-                       int32_t *restrict col, box_row_fn row, int *last) {
-    int32_t *restrict colp = col + w;
-    if (*last == y - 1) {  /* the column sums of row y - 1 are in col: move them down one row */
-        const uint8_t *a = src + (size_t)clampi(y + r, h) * (size_t)w, *b = src + (size_t)clampi(y - r - 1, h) * (size_t)w;
-        if (power == 1) for (int x = 0; x < w; ++x) col[x] += (int32_t)a[x] - (int32_t)b[x];
-        else for (int x = 0; x < w; ++x) col[x] += (int32_t)a[x] * a[x] - (int32_t)b[x] * b[x];
-    } else {
-        for (int x = 0; x < w; ++x) col[x] = 0;
-        for (int dy = -r; dy <= r; ++dy) {
-            const uint8_t *restrict s = src + (size_t)clampi(y + dy, h) * (size_t)w;
-            if (power == 1) for (int x = 0; x < w; ++x) col[x] += s[x];
-            else for (int x = 0; x < w; ++x) col[x] += (int32_t)s[x] * s[x];
-        }
-    }
-    *last = y;
-    for (int x = 0; x < r; ++x) { colp[x] = col[0]; colp[r + w + x] = col[w - 1]; }
-    memcpy(colp + r, col, sizeof(int32_t) * (size_t)w);
-    row(colp, w, out);
-}
-"""
 
 
 def is_sum(token: str) -> bool:
@@ -277,7 +176,7 @@ def code(tokens: set[str], row_lazy: set[str] = frozenset()) -> list[str]:
                 f"    int OT_{rest}; double ETA_{rest}; otsu_stats(HIST_{rest}, n, &OT_{rest}, &ETA_{rest}); (void)ETA_{rest};"
             )
         elif kind == "top":
-            den = FF.TOP_FRACTION_DEN
+            den = spec.TOP_FRACTION_DEN
             L.append(
                 f"    int TOP_{rest};\n    {{ int rows = h / {den} > 1 ? h / {den} : 1; long long th[256]; "
                 f"histogram({CHANNEL[rest]}, rows * w, th); TOP_{rest} = order_stat(th, ((long long)rows * w - 1) / 2); }}"
@@ -293,7 +192,7 @@ def code(tokens: set[str], row_lazy: set[str] = frozenset()) -> list[str]:
                 f"    box_sum_rep({CHANNEL[c]}, w, h, {int(k) // 2}, 1, {t.upper()}, BOXCOL, box_row_{int(k) // 2});"
             )
         elif kind == "hcol":
-            r = FF.HORIZON_COLS // 2
+            r = spec.HORIZON_COLS // 2
             cnt, out = f"{t.upper()}_CNT", t.upper()
             L.append(
                 f"    for (int x = 0; x < w; ++x) {cnt}[x] = 0;\n"
@@ -307,7 +206,7 @@ def code(tokens: set[str], row_lazy: set[str] = frozenset()) -> list[str]:
                 f"    for (int y = 1; y < h; ++y) for (int x = 0; x < w; ++x)\n"
                 f"        {A}[y * w + x] = (int16_t)({A}[(y - 1) * w + x] + ({src}[(y - 1) * w + x] <= OT_{rest}));"
             )
-        elif kind == "straight":  # flight_features.straight_line_rms: exact int64 sums, then doubles
+        elif kind == "straight":  # features/flight.py straight_line_rms: exact int64 sums, then doubles
             cnt, src = f"{t.upper()}_CNT", CHANNEL[rest]
             L.append(
                 f"    double STR_{rest};\n    {{\n"
@@ -336,45 +235,43 @@ def _lut_plane(src: str, ref: str, out: str) -> str:
 
 def constant_expr(fid: int) -> str:
     """C float expression of a per-frame feature (CONSTANT)."""
-    if fid in FF.PERCENTILE:
-        return f"(float)((double)P{FF.PERCENTILE[fid]} / 255.0)"
-    if fid in FF.OTSU_STRAIGHT:
-        return f"(float)STR_{FF.OTSU_STRAIGHT[fid]}"
-    return f"(float)ETA_{FF.OTSU_ETA[fid]}"
+    if fid in spec.PERCENTILE:
+        return f"(float)((double)P{spec.PERCENTILE[fid]} / 255.0)"
+    if fid in spec.OTSU_STRAIGHT:
+        return f"(float)STR_{spec.OTSU_STRAIGHT[fid]}"
+    return f"(float)ETA_{spec.OTSU_ETA[fid]}"
 
 
 def plane_code(fid: int, out: str) -> str:
     loop = "    for (int i = 0; i < n; ++i) "
-    if fid in FF.OTSU_REL:
-        c = FF.OTSU_REL[fid]
+    if fid in spec.OTSU_REL:
+        c = spec.OTSU_REL[fid]
         return _lut_plane(CHANNEL[c], f"OT_{c}", out)
-    if fid in FF.TOP_REL:
-        c = FF.TOP_REL[fid]
+    if fid in spec.TOP_REL:
+        c = spec.TOP_REL[fid]
         return _lut_plane(CHANNEL[c], f"TOP_{c}", out)
     if fid == 44:
         return _lut_plane("y8", "P90", out)
-    if fid in FF.MEANS:
-        c, k = FF.MEANS[fid]
-        return f"{loop}{out}[i] = (float)((double)SUM_{c.upper()}_{k}[i] / {_cd(k * k * 255.0)});"
-    if fid in FF.OTSU_MEANS:
-        c, k = FF.OTSU_MEANS[fid]
-        return f"{loop}{out}[i] = (float)((double)((long long)SUM_{c.upper()}_{k}[i] - {k * k}LL * OT_{c}) / {_cd(k * k * 255.0)});"
+    if fid in spec.MEANS:
+        c, k = spec.MEANS[fid]
+        return f"{loop}{out}[i] = (float)((double)SUM_{c.upper()}_{k}[i] / {c_double(k * k * 255.0)});"
+    if fid in spec.OTSU_MEANS:
+        c, k = spec.OTSU_MEANS[fid]
+        return f"{loop}{out}[i] = (float)((double)((long long)SUM_{c.upper()}_{k}[i] - {k * k}LL * OT_{c}) / {c_double(k * k * 255.0)});"
     if fid == 56:
         return (
             f"{loop}{{\n        long long s1 = SUM_Y_9[i], num = 81LL * SQ_Y_9[i] - s1 * s1;\n"
-            f"        {out}[i] = (float)sqrt((double)num / {_cd(81.0 * 81.0 * 255.0 * 255.0)});\n    }}"
+            f"        {out}[i] = (float)sqrt((double)num / {c_double(81.0 * 81.0 * 255.0 * 255.0)});\n    }}"
         )
     if fid == 57:
         return f"{loop}{out}[i] = (float)((double)D8[i] / 255.0);"
     if fid == 59:
-        return (
-            f"{loop}{out}[i] = (float)((double)(1089 * (int32_t)y8[i] - SUM_Y_33[i]) / {_cd(1089 * 255.0)});"
-        )
-    if fid in FF.OTSU_ABOVE:
-        return f"{loop}{out}[i] = (float)((double)ABOVE_{FF.OTSU_ABOVE[fid].upper()}[i] / (double)h);"
-    if fid in FF.OTSU_HORIZON:
-        c = FF.OTSU_HORIZON[fid]
-        k = FF.HORIZON_COLS
+        return f"{loop}{out}[i] = (float)((double)(1089 * (int32_t)y8[i] - SUM_Y_33[i]) / {c_double(1089 * 255.0)});"
+    if fid in spec.OTSU_ABOVE:
+        return f"{loop}{out}[i] = (float)((double)ABOVE_{spec.OTSU_ABOVE[fid].upper()}[i] / (double)h);"
+    if fid in spec.OTSU_HORIZON:
+        c = spec.OTSU_HORIZON[fid]
+        k = spec.HORIZON_COLS
         return (
             f"    for (int y = 0; y < h; ++y) for (int x = 0; x < w; ++x)\n"
             f"        {out}[y * w + x] = (float)((double)(HCOL_{c.upper()}[x] - {k} * y) / ({float(k).hex()} * (double)h));"
@@ -386,33 +283,38 @@ def key(fid: int) -> tuple[str, str, str, str]:
     """Every per-pixel flight feature is a non-decreasing function f of an exact integer key: the tree tests
     key <= bound, the bound found once per frame by bisection on f (its C expression in `k`). Returns (C key
     at pixel i / (x, y), smallest key, largest key, f(k) as the float32 the numpy code computes)."""
-    if fid in FF.OTSU_REL or fid in FF.TOP_REL or fid == 44:
+    if fid in spec.OTSU_REL or fid in spec.TOP_REL or fid == 44:
         if fid == 44:
             c, ref = "y", "P90"
-        elif fid in FF.OTSU_REL:
-            c = FF.OTSU_REL[fid]
+        elif fid in spec.OTSU_REL:
+            c = spec.OTSU_REL[fid]
             ref = f"OT_{c}"
         else:
-            c = FF.TOP_REL[fid]
+            c = spec.TOP_REL[fid]
             ref = f"TOP_{c}"
         return f"{CHANNEL[c]}[i]", "0", "255", f"(float)((double)(k - {ref}) / 255.0)"
-    if fid in FF.MEANS:
-        c, w = FF.MEANS[fid]
-        return f"SUM_{c.upper()}_{w}[i]", "0", str(w * w * 255), f"(float)((double)k / {_cd(w * w * 255.0)})"
-    if fid in FF.OTSU_MEANS:
-        c, w = FF.OTSU_MEANS[fid]
+    if fid in spec.MEANS:
+        c, w = spec.MEANS[fid]
         return (
             f"SUM_{c.upper()}_{w}[i]",
             "0",
             str(w * w * 255),
-            f"(float)((double)(k - {w * w}LL * OT_{c}) / {_cd(w * w * 255.0)})",
+            f"(float)((double)k / {c_double(w * w * 255.0)})",
+        )
+    if fid in spec.OTSU_MEANS:
+        c, w = spec.OTSU_MEANS[fid]
+        return (
+            f"SUM_{c.upper()}_{w}[i]",
+            "0",
+            str(w * w * 255),
+            f"(float)((double)(k - {w * w}LL * OT_{c}) / {c_double(w * w * 255.0)})",
         )
     if fid == 56:
         return (
             "(81 * SQ_Y_9[i] - SUM_Y_9[i] * SUM_Y_9[i])",
             "0",
             str(81 * 81 * 255 * 255),
-            f"(float)sqrt((double)k / {_cd(81.0 * 81.0 * 255.0 * 255.0)})",
+            f"(float)sqrt((double)k / {c_double(81.0 * 81.0 * 255.0 * 255.0)})",
         )
     if fid == 57:
         return "D8[i]", "0", "255", "(float)((double)k / 255.0)"
@@ -421,12 +323,12 @@ def key(fid: int) -> tuple[str, str, str, str]:
             "(1089 * (int32_t)y8[i] - SUM_Y_33[i])",
             str(-1089 * 255),
             str(1089 * 255),
-            f"(float)((double)k / {_cd(1089 * 255.0)})",
+            f"(float)((double)k / {c_double(1089 * 255.0)})",
         )
-    if fid in FF.OTSU_ABOVE:
-        return f"ABOVE_{FF.OTSU_ABOVE[fid].upper()}[i]", "0", "h", "(float)((double)k / (double)h)"
-    if fid in FF.OTSU_HORIZON:
-        c, n = FF.OTSU_HORIZON[fid], FF.HORIZON_COLS
+    if fid in spec.OTSU_ABOVE:
+        return f"ABOVE_{spec.OTSU_ABOVE[fid].upper()}[i]", "0", "h", "(float)((double)k / (double)h)"
+    if fid in spec.OTSU_HORIZON:
+        c, n = spec.OTSU_HORIZON[fid], spec.HORIZON_COLS
         return (
             f"(HCOL_{c.upper()}[x] - {n} * y)",
             f"(-{n}LL * h)",

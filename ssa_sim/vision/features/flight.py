@@ -1,51 +1,6 @@
-"""Features 35-70: frame-adaptive and larger-context features for the flying camera (issue #11).
+"""The numpy flight features 35-70 (recipes in spec.py): Otsu statistics, order statistics, window sums.
 
-The paper's 34 features (features.py) describe a pixel and its 5x5 patch; a grey, hazy or dim sky seen
-from a UAV looks like ground to them. These add what Otsu's method has (the frame's own statistics) and
-wider context, each from exact integers finished by one double operation and a float32 rounding, so the
-C export (cfeatures.py) reproduces them bit for bit.
-
-Notation: c8 is one of three uint8 channels, b8 (blue), y8 (BT.601 luma, features.py) or cb8 (Cb);
-d8 = max(r8, g8, b8) - min(r8, g8, b8) (chroma). "f32(K / D)" is the double division of the exact
-integer K by the double D, rounded to float32. N = H * W.
-
-Frame statistics (integers):
-  otsu(c8): t maximising (S n1 - N s1)^2 / (n1 (N - n1)) over t = 0..255 with 0 < n1 < N, where n1 / s1
-            are the count / sum of the pixels <= t and S the sum of all (numerator an exact int64 turned
-            into a double, then d * d / ((double) n1 * (double) n2) in double); the first maximum wins;
-            a one-valued image gives t = that value. Sky is c8 > t, as cv2.THRESH_OTSU's binary output.
-  top(c8):  the lower median sorted[(n - 1) // 2] of c8 over the top R = max(1, H // 10) rows.
-  pQ:       sorted(y8)[(Q (N - 1)) // 100] over the frame, Q = 10, 50, 90.
-Window sums Sk(c8) over k x k windows (k = 9, 17, 33), border REPLICATE (the edge pixel repeated:
-  unlike reflect-101 it needs no minimum image size), exact int32.
-
-Features:
-  35-37 b/y/cb_otsu     f32((c8 - otsu(c8)) / 255.0)
-  38-40 b/y/cb_top      f32((c8 - top(c8)) / 255.0)
-  41-43 y_p10/p50/p90   f32(pQ / 255.0)                       (one value per frame)
-  44    y_p90_rel       f32((y8 - p90) / 255.0)
-  45-47 y_mean9/17/33   f32(Sk(y8) / (k^2 * 255.0))
-  48-50 cb_mean9/17/33  f32(Sk(cb8) / (k^2 * 255.0))
-  51-53 b_mean9/17/33   f32(Sk(b8) / (k^2 * 255.0))
-  54    b_otsu_mean9    f32((S9(b8) - 81 otsu(b8)) / (81 * 255.0))   (Otsu's decision, smoothed)
-  55    cb_otsu_mean9   f32((S9(cb8) - 81 otsu(cb8)) / (81 * 255.0))
-  56    y_std9          f32(sqrt((81 S9(y8^2) - S9(y8)^2) / (81^2 * 255^2)))  (numerator exact int64)
-  57    chroma          f32(d8 / 255.0)
-  58    chroma_mean9    f32(S9(d8) / (81 * 255.0))
-  59    y_local33       f32((1089 y8 - S33(y8)) / (1089 * 255.0))   (pixel against its 33 x 33 surround)
-  60-62 b/y/cb_otsu_above  f32(A / (double) H), A = the number of pixels above (same column, rows 0 .. row - 1)
-                        with c8 <= otsu(c8), i.e. not sky by Otsu: sky is what has no ground above it
-  63-65 b/y/cb_otsu_eta    f32(best / (double)(N Q - S^2)), best the maximal Otsu score and Q the sum of c8^2:
-                        Otsu's separability (between-class over total variance, one value per frame; 0 if flat)
-  66-68 b/y/cb_otsu_horizon f32((C9(x) - 9 row) / (9.0 H)), C9(x) the sum over columns x-4 .. x+4 (replicate)
-                        of each column's count of c8 > otsu(c8): positive above the horizon that Otsu's sky
-                        pixels, stacked from the top, would draw in the 9 columns around the pixel
-  69-70 b/y_otsu_straight  how far Otsu's horizon is from a straight line, one value per frame: with c_x the
-                        count of c8 > otsu(c8) in column x = 0 .. W-1 (N = W), the exact int64 sums
-                        D = N Sxx - Sx^2, P = N Sxc - Sx Sc, Q = N Scc - Sc^2 give the mean squared residual
-                        of the least-squares line r2 = ((double) Q - (double) P * (double) P / (double) D)
-                        / ((double) N * (double) N) (0 if D = 0), and the feature f32(sqrt(max(r2, 0)) / H).
-                        A UAV's horizon is a line; a street's skyline is not
+`FlightFrame(frame)` computes them for one Frame (its `flight` attribute), each intermediate at most once.
 """
 
 from __future__ import annotations
@@ -55,70 +10,19 @@ import math
 import cv2
 import numpy as np
 
-FLIGHT_NAMES: dict[int, str] = {
-    35: "b_otsu",
-    36: "y_otsu",
-    37: "cb_otsu",
-    38: "b_top",
-    39: "y_top",
-    40: "cb_top",
-    41: "y_p10",
-    42: "y_p50",
-    43: "y_p90",
-    44: "y_p90_rel",
-    45: "y_mean9",
-    46: "y_mean17",
-    47: "y_mean33",
-    48: "cb_mean9",
-    49: "cb_mean17",
-    50: "cb_mean33",
-    51: "b_mean9",
-    52: "b_mean17",
-    53: "b_mean33",
-    54: "b_otsu_mean9",
-    55: "cb_otsu_mean9",
-    56: "y_std9",
-    57: "chroma",
-    58: "chroma_mean9",
-    59: "y_local33",
-    60: "b_otsu_above",
-    61: "y_otsu_above",
-    62: "cb_otsu_above",
-    63: "b_otsu_eta",
-    64: "y_otsu_eta",
-    65: "cb_otsu_eta",
-    66: "b_otsu_horizon",
-    67: "y_otsu_horizon",
-    68: "cb_otsu_horizon",
-    69: "b_otsu_straight",
-    70: "y_otsu_straight",
-}
-FLIGHT_IDS: tuple[int, ...] = tuple(sorted(FLIGHT_NAMES))
-# Channel and window of each feature (the C export reads the same table).
-OTSU_REL = {35: "b", 36: "y", 37: "cb"}
-TOP_REL = {38: "b", 39: "y", 40: "cb"}
-PERCENTILE = {41: 10, 42: 50, 43: 90}
-MEANS = {
-    45: ("y", 9),
-    46: ("y", 17),
-    47: ("y", 33),
-    48: ("cb", 9),
-    49: ("cb", 17),
-    50: ("cb", 33),
-    51: ("b", 9),
-    52: ("b", 17),
-    53: ("b", 33),
-    58: ("d", 9),
-}
-OTSU_MEANS = {54: ("b", 9), 55: ("cb", 9)}
-OTSU_ABOVE = {60: "b", 61: "y", 62: "cb"}
-OTSU_ETA = {63: "b", 64: "y", 65: "cb"}
-OTSU_HORIZON = {66: "b", 67: "y", 68: "cb"}
-OTSU_STRAIGHT = {69: "b", 70: "y"}
-HORIZON_COLS = 9
-# Features that need the RGB channels (blue, chroma): not in the DSP's YCbCr subset.
-RGB_BASED = (35, 38, 51, 52, 53, 54, 57, 58, 60, 63, 66, 69)
-TOP_FRACTION_DEN = 10  # top rows: max(1, H // 10)
+from ssa_sim.vision.features.spec import (
+    HORIZON_COLS,
+    MEANS,
+    OTSU_ABOVE,
+    OTSU_ETA,
+    OTSU_HORIZON,
+    OTSU_MEANS,
+    OTSU_REL,
+    OTSU_STRAIGHT,
+    PERCENTILE,
+    TOP_FRACTION_DEN,
+    TOP_REL,
+)
 
 
 def otsu_threshold(hist: np.ndarray) -> int:
@@ -212,7 +116,7 @@ def _f32_div(k: np.ndarray, den: float) -> np.ndarray:
 
 
 class FlightFrame:
-    """Lazily computed intermediates of the flight features for one features._Frame."""
+    """Lazily computed intermediates of the flight features for one Frame (frame.py)."""
 
     def __init__(self, frame):
         self.f = frame
@@ -407,91 +311,3 @@ class FlightFrame:
             key = csum[None, :] + (n - HORIZON_COLS * np.arange(f.h, dtype=np.int64)[:, None])
             return table[key]
         raise KeyError(f"unknown flight feature {fid}")
-
-
-# --- threshold tests for the numpy backend's tree walk (features.threshold_test) -----------------------
-# Each per-pixel feature is a non-decreasing function f of an exact integer key (cflight.key, the same
-# arithmetic as the planes above): the test compares the key with the largest key whose f is <= t. Bounds
-# that depend only on t (and the image height) are found once; frame statistics enter as integer offsets.
-def _f32(k, den: float) -> np.float32:
-    return np.float32(np.float64(k) / den)
-
-
-def threshold_test(fid: int, t: np.float32):
-    """features.threshold_test for features 35-70."""
-    from ssa_sim.vision.features import key_le, largest_le
-
-    t = np.float32(t)
-    if fid in PERCENTILE:
-        return lambda fr, rows=None: bool(np.float32(fr.flight.percentile(PERCENTILE[fid]) / 255.0) <= t)
-    if fid in OTSU_ETA:
-        return lambda fr, rows=None: bool(np.float32(fr.flight.otsu_eta(OTSU_ETA[fid])[1]) <= t)
-    if fid in OTSU_STRAIGHT:
-        return lambda fr, rows=None: bool(fr.flight.straightness(OTSU_STRAIGHT[fid]) <= t)
-    if fid in OTSU_REL or fid in TOP_REL or fid == 44 or fid == 57:
-        d = largest_le(lambda k: _f32(k, 255.0), -255, 255, t)  # on c8 - ref
-        if fid in OTSU_REL:
-            c, ref = OTSU_REL[fid], lambda ff: ff.otsu(OTSU_REL[fid])
-        elif fid in TOP_REL:
-            c, ref = TOP_REL[fid], lambda ff: ff.top(TOP_REL[fid])
-        elif fid == 44:
-            c, ref = "y", lambda ff: ff.percentile(90)
-        else:
-            c, ref = "d", lambda ff: 0
-        return lambda fr, rows=None: key_le(fr.flight.chan8(c), ref(fr.flight) + d, 0, 255)
-    # Window sums: computed on the rows the node's pixels span (features._Frame.band), then compared.
-    if fid in MEANS or fid in OTSU_MEANS or fid in (56, 59):
-        if fid in MEANS or fid in OTSU_MEANS:
-            c, k = MEANS[fid] if fid in MEANS else OTSU_MEANS[fid]
-            lo, top, f = 0, k * k * 255, (lambda v: _f32(v, k * k * 255.0))
-            key, rows_of = ("sum", c, k), (lambda fr: lambda a, b: fr.flight.sum_band(c, k, a, b))
-        elif fid == 56:
-            lo, top = 0, 81 * 81 * 255 * 255
-            f = lambda v: np.float32(np.sqrt(np.float64(v) / (81.0 * 81.0 * 255.0 * 255.0)))  # noqa: E731
-            key, rows_of = ("std",), (lambda fr: fr.flight.std_band)
-        else:
-            lo, top, f = -1089 * 255, 1089 * 255, (lambda v: _f32(v, 1089 * 255.0))
-            key, rows_of = ("local",), (lambda fr: fr.flight.local_band)
-        if fid in OTSU_MEANS:
-            d = largest_le(f, -top, top, t)  # on S - k^2 otsu
-            offset = lambda fr: k * k * fr.flight.otsu(c)  # noqa: E731
-        else:
-            d = largest_le(f, lo, top, t)
-            offset = lambda fr: 0  # noqa: E731
-
-        def window(fr, rows=None):
-            b = d + offset(fr)
-            if b < lo or b >= top:
-                return b >= top
-            return fr.band_le(key, rows, rows_of(fr), b)
-
-        window.rows_hint = True
-        return window
-    by_h: dict[int, int] = {}  # the bounds below depend on the image height
-    if fid in OTSU_ABOVE:
-        c = OTSU_ABOVE[fid]
-
-        def above(fr, rows=None):
-            h = fr.h
-            if h not in by_h:
-                by_h[h] = largest_le(lambda v: _f32(v, float(h)), 0, h, t)
-            k = by_h[h]
-            if k < 0 or k >= h - 1:  # A is 0 .. h - 1
-                return k >= h - 1
-            return fr.flight.above_le(c, k)
-
-        return above
-    if fid in OTSU_HORIZON:
-        c = OTSU_HORIZON[fid]
-
-        def horizon(fr, rows=None):
-            h = fr.h
-            if h not in by_h:
-                n = HORIZON_COLS * h
-                by_h[h] = largest_le(lambda v: _f32(v, float(n)), -n, n, t)
-            # C9(x) - 9 y <= k  <=>  9 y >= C9(x) - k
-            rows9 = np.arange(0, HORIZON_COLS * h, HORIZON_COLS, dtype=np.int64)[:, None]
-            return np.negative((rows9 >= (fr.flight.hcol(c) - by_h[h])[None, :]).view(np.uint8))  # 0 / 255
-
-        return horizon
-    raise KeyError(f"unknown flight feature {fid}")

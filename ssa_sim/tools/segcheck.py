@@ -1,6 +1,6 @@
 """Look check: how well do the shipped sky trees (trained on real photographs) segment rendered frames?
 
-    python -m ssa_sim.render.segcheck [--world W] [--trees bf_tree,full_tree] [--every 12]
+    python -m ssa_sim.tools.segcheck [--world W] [--trees bf_tree,full_tree] [--every 12]
 
 Renders every `--every`-th frame of the 8 s fly-through (`ssa_sim.cli.render.flight_path`) under
 each sky preset and prints, per preset and tree, the sky precision and recall against the renderer's
@@ -17,9 +17,7 @@ from ssa_sim.cli.render import DEFAULT_WORLD, flight_path
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(
-        prog="python -m ssa_sim.render.segcheck", description=__doc__.splitlines()[0]
-    )
+    ap = argparse.ArgumentParser(prog="python -m ssa_sim.tools.segcheck", description=__doc__.splitlines()[0])
     ap.add_argument("--world", default=str(DEFAULT_WORLD))
     ap.add_argument("--trees", default="bf_tree,full_tree")
     ap.add_argument("--every", type=int, default=12)

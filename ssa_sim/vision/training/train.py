@@ -9,135 +9,34 @@ Everything random comes from `child_rng(seed, name)`: same config, same trees, b
 
 from __future__ import annotations
 
+import json
 import logging
 import time
 from pathlib import Path
-from typing import Literal
 
 import numpy as np
-from pydantic import Field
+from tqdm import tqdm
 
-from ssa_sim.config import StrictModel, load_model
+from ssa_sim.atomic import write_text
 from ssa_sim.errors import ConfigError
 from ssa_sim.rng import child_rng
+from ssa_sim.vision import augment as A
+from ssa_sim.vision.datasets import IGNORE, name_group, read_mask_folder, sample_pixels, sequence_prefix
+from ssa_sim.vision.evaluate import confusion, scores
+from ssa_sim.vision.features.compute import compute_features
+from ssa_sim.vision.features.spec import FEATURE_NAMES
+from ssa_sim.vision.segmenter import Segmenter
+from ssa_sim.vision.training.config import (
+    AugmentConfig,
+    TrainConfig,
+    TreeSpec,
+    check_gates,
+    feature_set,
+    sample_ids,
+)
+from ssa_sim.vision.trees.j48 import J48Tree
 
 log = logging.getLogger(__name__)
-
-FEATURE_SETS = ("all", "hsv", "no_y", "bf")
-
-
-class SourceConfig(StrictModel):
-    """One mask folder. `prefixes`: keep only names with these sequence prefixes (CamVid leakage).
-    `share`: fraction of the sampled pixels drawn from this source (None: in proportion to its pixels)."""
-
-    path: str
-    prefixes: list[str] | None = None
-    # Keep only names of these groups (datasets.name_group: a Horizon-UAV clip, a LabelMe folder, a CamVid
-    # sequence): validation folds that never split a clip.
-    groups: list[str] | None = None
-    share: float | None = Field(default=None, gt=0, le=1)
-    stride: int = Field(default=1, ge=1)  # keep every stride-th image (sorted by name) ...
-    offset: int = Field(default=0, ge=0)  # ... starting at this one (validation splits of the training data)
-    # Keep only images with at least one sky pixel (validation sources standing for an outdoor test
-    # domain: ADE20K val is outdoor scenes, ADE20K train is 63 % indoor negatives).
-    sky_images_only: bool = False
-
-
-class AugmentConfig(StrictModel):
-    """Augmented copies added to the training images before sampling (augment.AugmentParams)."""
-
-    copies: int = Field(default=0, ge=0, le=10)  # augmented copies per training image (0: off)
-    max_roll_deg: float = Field(default=45.0, ge=0, le=180)  # roll drawn in [-max, max] degrees
-    max_ev: float = Field(default=1.0, ge=0, le=4)  # exposure change in [-max, max] stops
-    max_haze: float = Field(default=0.5, ge=0, le=1)  # haze strength in [0, max]
-    max_wb: float = Field(default=0.15, ge=0, le=1)  # log2 white-balance gain per channel in [-max, max]
-    p_roll: float = Field(default=0.5, ge=0, le=1)
-    p_exposure: float = Field(default=0.5, ge=0, le=1)
-    p_haze: float = Field(default=0.3, ge=0, le=1)
-    p_wb: float = Field(default=0.3, ge=0, le=1)
-    sources: list[str] | None = None  # sources to augment (None: all)
-
-
-class GateSpec(StrictModel):
-    """A root test forced on a frame-level feature (one value per frame): the frames on `side` of
-    `threshold` learn their subtree from `sources` only ({source: share}), the others from all sources
-    as usual. Why: street photographs teach that grey or textured is a wall, which is wrong in a UAV's
-    frame, and a frame statistic tells the two apart (docs/segmentation.md, "The gated flight tree")."""
-
-    feature: int
-    threshold: float
-    side: Literal["above", "below"] = "above"
-    sources: dict[str, float]
-
-
-class TreeSpec(StrictModel):
-    features: Literal["all", "hsv", "no_y", "bf", "flight", "flight_bf"] | list[int]
-    min_leaf: int | None = Field(default=None, ge=1)  # None: the config's min_leaf
-    gate: GateSpec | None = None
-
-
-class FoldConfig(StrictModel):
-    """One more calibration fold: learn on `train_sources`, score on `val_sources`."""
-
-    train_sources: dict[str, SourceConfig]
-    val_sources: dict[str, SourceConfig]
-
-
-class CalibrationConfig(StrictModel):
-    """Choice of each tree's operating point m on validation splits of the TRAINING data.
-
-    Trees are learned (same settings) on `train_sources`, scored over `m_grid` on `val_sources` (and
-    likewise for every fold of `extra_folds`); the m with the best mean sky IoU over all (fold,
-    validation source) pairs becomes `operating_m` of the final trees, which are then learned on all of
-    `sources`. The test splits are never used.
-    """
-
-    train_sources: dict[str, SourceConfig]
-    val_sources: dict[str, SourceConfig]
-    extra_folds: list[FoldConfig] = []
-    m_grid: list[float] = [round(-1.0 + 0.1 * k, 1) for k in range(16)]  # -1.0 .. 0.5
-
-
-class TrainConfig(StrictModel):
-    seed: int = 2009
-    data_root: str = "../shared/data/sky"  # relative to the project root (the folder of pyproject.toml)
-    size: int = Field(default=120, ge=16, le=1024)
-    n_pixels: int = Field(default=250_000, ge=1000)
-    holdout_fraction: float = Field(default=0.1, ge=0.0, lt=0.9)
-    confidence: float = Field(default=0.05, gt=0, le=0.5)
-    min_leaf: int = Field(default=2000, ge=1)
-    sources: dict[str, SourceConfig]
-    augment: AugmentConfig = AugmentConfig()
-    trees: dict[str, TreeSpec]
-    calibration: CalibrationConfig | None = None
-    summary_name: str = Field(default="training_summary.json", pattern=r"^[A-Za-z0-9_.-]+\.json$")
-
-
-def feature_set(spec: TreeSpec) -> list[int]:
-    from ssa_sim.vision import features as F
-
-    if isinstance(spec.features, list):
-        bad = [i for i in spec.features if i not in F.FEATURE_NAMES]
-        if bad:
-            raise ConfigError("train config", "trees.features", f"unknown feature number(s) {bad}")
-        return sorted(set(int(i) for i in spec.features))
-    sets = {
-        "all": F.ALL_FEATURES,
-        "hsv": F.HSV_FEATURES,
-        "no_y": F.NO_Y_FEATURES,
-        "bf": F.BF_FEATURES,
-        "flight": F.FLIGHT_FEATURES,
-        "flight_bf": F.FLIGHT_BF_FEATURES,
-    }
-    return list(sets[spec.features])
-
-
-def sample_ids(cfg: TrainConfig) -> list[int]:
-    """Feature columns sampled: the paper's 34 (their columns and draws as before) plus any the trees add."""
-    from ssa_sim.vision.features import ALL_FEATURES
-
-    extra = sorted({i for spec in cfg.trees.values() for i in feature_set(spec)} - set(ALL_FEATURES))
-    return [*ALL_FEATURES, *extra]
 
 
 def project_root(start: Path) -> Path:
@@ -151,8 +50,6 @@ def load_sources(
     cfg: TrainConfig, root: Path, source: str | Path, sources: dict | None = None, where: str = "sources"
 ) -> dict[str, list]:
     """{source name: [LabelledImage]} pre-processed to cfg.size."""
-    from ssa_sim.vision.datasets import name_group, read_mask_folder, sequence_prefix
-
     out = {}
     for name, sc in (cfg.sources if sources is None else sources).items():
         folder = Path(sc.path)
@@ -177,8 +74,6 @@ def load_sources(
 
 def augment_images(images: list, cfg: AugmentConfig, rng: np.random.Generator) -> list:
     """`cfg.copies` augmented copies of each image (augment.augment_set without the originals)."""
-    from ssa_sim.vision import augment as A
-
     params = A.AugmentParams(
         max_roll_rad=float(np.deg2rad(cfg.max_roll_deg)),
         max_ev=cfg.max_ev,
@@ -201,8 +96,6 @@ def sample_training_pixels(
 ) -> tuple[np.ndarray, np.ndarray, dict]:
     """Pixel samples of `sample_ids(cfg)` over the sources (shares honoured), plus a description.
     `shares` ({source: share}) replaces the sources' own; `stream` names the random streams."""
-    from ssa_sim.vision.datasets import IGNORE, sample_pixels
-
     ids = sample_ids(cfg)
     n_lab = {k: sum(int(np.count_nonzero(s.mask != IGNORE)) for s in v) for k, v in data.items()}
     srcs = sources if sources is not None else cfg.sources
@@ -256,31 +149,8 @@ def _prepare(cfg: TrainConfig, droot: Path, config_path: Path, sources: dict, wh
     return X, y, desc, aug_desc
 
 
-def check_gates(cfg: TrainConfig, source: str | Path) -> None:
-    """Each gate: a frame-level feature among its tree's, shares of known sources adding up to 1."""
-    from ssa_sim.vision.flight_features import OTSU_ETA, OTSU_STRAIGHT, PERCENTILE
-
-    frame_level = sorted({*PERCENTILE, *OTSU_ETA, *OTSU_STRAIGHT})  # one value per frame
-    for name, spec in cfg.trees.items():
-        g, fld = spec.gate, f"trees.{name}.gate"
-        if g is None:
-            continue
-        if g.feature not in frame_level:
-            raise ConfigError(
-                source, f"{fld}.feature", f"{g.feature} is not a frame-level feature {frame_level}"
-            )
-        if g.feature not in feature_set(spec):
-            raise ConfigError(source, f"{fld}.feature", f"{g.feature} is not among the tree's features")
-        if not g.sources or set(g.sources) - set(cfg.sources) or abs(sum(g.sources.values()) - 1.0) > 1e-9:
-            raise ConfigError(
-                source, f"{fld}.sources", f"shares of sources among {sorted(cfg.sources)}, adding up to 1"
-            )
-
-
 def _gate_sides(cfg: TrainConfig, name: str, data: dict, sources: dict, source: str, where: str) -> list:
     """[(X, y, description)] of the left (x <= threshold) and right side of a gated tree (check_gates passed)."""
-    from ssa_sim.vision.features import compute_features
-
     g = cfg.trees[name].gate
     t = np.float32(g.threshold)
     up = {k: [compute_features(s.rgb, [g.feature])[0, 0, 0] > t for s in v] for k, v in data.items()}
@@ -306,8 +176,6 @@ def _n_hold(cfg: TrainConfig, y: np.ndarray) -> int:
 
 def _fit_one(cfg: TrainConfig, spec: TreeSpec, ids: list, X: np.ndarray, y: np.ndarray, cols: list):
     """(J48Tree, holdout accuracy) learned on 1 - holdout_fraction of the rows X[:, cols]."""
-    from ssa_sim.vision.tree import J48Tree
-
     n_hold = _n_hold(cfg, y)
     min_leaf = cfg.min_leaf if spec.min_leaf is None else spec.min_leaf
     tree = J48Tree(confidence=cfg.confidence, min_leaf=min_leaf, feature_ids=ids, random_state=cfg.seed)
@@ -328,10 +196,6 @@ def _fit(
 ) -> dict:
     """{tree name: (J48Tree, feature ids, holdout accuracy)} learned on 1 - holdout_fraction of X.
     A gated tree (TreeSpec.gate) samples its own pixels from `data`, the loaded images of `where`."""
-    from tqdm import tqdm
-
-    from ssa_sim.vision.tree import J48Tree
-
     gated = [name for name, spec in cfg.trees.items() if spec.gate is not None]
     if gated and data is None:
         raise ConfigError(source, f"trees.{gated[0]}.gate", "a gated tree needs the training images")
@@ -358,10 +222,6 @@ def _fit(
 def source_ious(tree, sources: dict, m_grid) -> dict[str, list[float]]:
     """{source: [sky IoU over that source's images of the tree with its thresholds shifted by m, for each m
     of m_grid]} (pixels marked 128 excluded; an empty union counts 0)."""
-    from ssa_sim.vision.evaluate import confusion, scores
-    from ssa_sim.vision.features import compute_features
-    from ssa_sim.vision.segmenter import Segmenter
-
     segs = [Segmenter(tree, m=m) for m in m_grid]
     ids = segs[0].used_ids
     out = {}
@@ -425,11 +285,6 @@ def train_trees(
 ) -> dict:
     """Train every tree of `cfg` (after choosing operating points if configured); write
     `<out_dir>/<name>.json` and `<out_dir>/training_summary.json`; return the summary."""
-    import json
-
-    from ssa_sim.atomic import write_text
-    from ssa_sim.vision.features import FEATURE_NAMES
-
     t0 = time.time()
     config_path = Path(config_path)
     root = project_root(config_path.resolve().parent)
@@ -488,7 +343,3 @@ def train_trees(
     summary["seconds"] = round(time.time() - t0, 1)
     write_text(Path(out_dir) / cfg.summary_name, json.dumps(summary, indent=1) + "\n")
     return summary
-
-
-def load_config(path: str | Path) -> TrainConfig:
-    return load_model(TrainConfig, path)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ssa_sim.vision.tree import CLASSES, J48Tree
+from ssa_sim.vision.trees.j48 import CLASSES, J48Tree
 
 
 def draw_tree(tree: J48Tree, path: str | Path, title: str = "", names: dict[int, str] | None = None) -> None:
@@ -16,7 +16,7 @@ def draw_tree(tree: J48Tree, path: str | Path, title: str = "", names: dict[int,
     from ssa_sim.atomic import atomic_file
 
     if names is None:
-        from ssa_sim.vision.features import FEATURE_NAMES as names  # noqa: N811
+        from ssa_sim.vision.features.spec import FEATURE_NAMES as names  # noqa: N811
     t = tree.tree_
     pos: dict[int, tuple[float, float]] = {}
     counter = [0]

@@ -47,7 +47,7 @@ def sample_folder(folder: str | Path, progress: bool = False) -> SetSample:
     from tqdm import tqdm
 
     from ssa_sim.vision.datasets import list_mask_folder, read_pair
-    from ssa_sim.vision.features import compute_features
+    from ssa_sim.vision.features.compute import compute_features
 
     items = list_mask_folder(folder)
     sky, non = [], []
