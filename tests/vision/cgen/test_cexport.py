@@ -20,7 +20,7 @@ pytestmark = pytest.mark.skipif(
     shutil.which("cc") is None and shutil.which("gcc") is None, reason="no C compiler"
 )
 
-SKY = Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "sky"
+SKY = Path(__file__).resolve().parents[3] / ".." / "shared" / "data" / "sky"
 
 
 def _images():
@@ -204,7 +204,7 @@ def _debug_planes(lib_path, img, k):
 
 
 def test_lazy_window_features_equal_the_direct_ones_on_random_images(window_lib):
-    """Blockwise lazy bin counts / texture (every pixel, borders included) equal features.py's box filters."""
+    """Blockwise lazy bin counts / texture (every pixel, borders included) equal the numpy box filters."""
     tree, lib_path, ids = window_lib
     cseg, pseg = CSegmenter(lib_path), Segmenter(tree)
     for img in _noise_images():

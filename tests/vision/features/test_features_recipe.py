@@ -1,4 +1,4 @@
-"""The module docstring of features.py is the contract a C port follows: check, bit for bit, that a scalar
+"""The docstring of features/spec.py is the contract a C port follows: check, bit for bit, that a scalar
 transcription of each recipe (float32 via np.float32 scalars, double via Python floats) gives exactly what
 the vectorised code gives, at every pixel of small random images."""
 

@@ -1,4 +1,4 @@
-"""Flight features 35-68 (flight_features.py), the shipped flight trees, their C export and model-file errors."""
+"""Flight features 35-70 (features/flight.py), the shipped flight trees, their C export and model-file errors."""
 
 import json
 import shutil
@@ -23,7 +23,7 @@ from ssa_sim.vision.features.spec import (
 from ssa_sim.vision.segmenter import ALIASES, MODEL_NAMES, Segmenter, load_segmenter, model_path
 from ssa_sim.vision.trees.model_file import load_tree, tree_from_dict
 
-SKY = Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "sky"
+SKY = Path(__file__).resolve().parents[3] / ".." / "shared" / "data" / "sky"
 FLIGHT = list(range(35, 71))
 HAS_CC = shutil.which("cc") is not None or shutil.which("gcc") is not None
 

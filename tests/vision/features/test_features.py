@@ -35,7 +35,7 @@ def at(img, name, r=1, c=1):
 
 
 def test_names_cover_1_to_70_and_round_trip():
-    # 1..34 the paper's, 35..70 the flight features (flight_features.py)
+    # 1..34 the paper's, 35..70 the flight features (features/flight.py)
     assert sorted(FEATURE_NAMES) == list(range(1, 71))
     assert len(set(FEATURE_NAMES.values())) == 70
     for i, n in FEATURE_NAMES.items():
