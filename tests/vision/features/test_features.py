@@ -9,14 +9,8 @@ import numpy as np
 import pytest
 
 from ssa_sim.errors import InputError
-from ssa_sim.vision.features import (
-    ALL_FEATURES,
-    BF_FEATURES,
-    FEATURE_NAMES,
-    compute_features,
-    feature_index,
-    feature_planes,
-)
+from ssa_sim.vision.features.compute import compute_features, feature_planes
+from ssa_sim.vision.features.spec import ALL_FEATURES, BF_FEATURES, FEATURE_NAMES, feature_index
 
 
 def solid(colour, h=3, w=3):
@@ -41,7 +35,7 @@ def at(img, name, r=1, c=1):
 
 
 def test_names_cover_1_to_70_and_round_trip():
-    # 1..34 the paper's, 35..70 the flight features (flight_features.py)
+    # 1..34 the paper's, 35..70 the flight features (features/flight.py)
     assert sorted(FEATURE_NAMES) == list(range(1, 71))
     assert len(set(FEATURE_NAMES.values())) == 70
     for i, n in FEATURE_NAMES.items():
