@@ -1,6 +1,6 @@
 """Where a camera frame's time goes, for both frame paths, in one process (docs/profile.md).
 
-    LP_NUM_THREADS=1 taskset -c 0 python -m ssa_sim.render.gl_profile [--frames 300] [--repeats 5] [--cprofile]
+    LP_NUM_THREADS=1 taskset -c 0 python -m ssa_sim.tools.gl_profile [--frames 300] [--repeats 5] [--cprofile]
 
 Frames are those of `bench render` (campus, scattered sky, the fly-through path). Times are process
 CPU time (all threads, so llvmpipe's rasteriser thread counts; waiting for a busy core does not),
