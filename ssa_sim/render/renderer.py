@@ -4,7 +4,7 @@
     frame = r.render(position_enu, roll, pitch, yaw)     # Frame(rgb, sky_mask, depth_m)
 
 Speed trick: the lighting of the sky preset is baked into the vertex colours of a handful of merged
-triangle batches (see ssa_sim.world.geometry), drawn with pyrender's FLAT shader (no lighting, no
+triangle batches (see ssa_sim.render.geometry), drawn with pyrender's FLAT shader (no lighting, no
 shadows, one draw call per batch); the sky, clouds, sun and haze are composited in numpy where the
 depth buffer says nothing was hit (ssa_sim.render.sky). The sky mask is that same test: ground truth.
 
@@ -32,6 +32,7 @@ os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
 from ssa_sim.errors import InputError  # noqa: E402
 from ssa_sim.frames import camera_pose_enu, gl_pose_from_cv  # noqa: E402
 from ssa_sim.render.camera import CameraModel  # noqa: E402
+from ssa_sim.render.geometry import build_geometry  # noqa: E402
 from ssa_sim.render.shadows import bake_shadows, shadow_factor  # noqa: E402
 from ssa_sim.render.sky import SkyModel, get_preset  # noqa: E402
 from ssa_sim.render.textures import facade_atlas  # noqa: E402
@@ -123,8 +124,6 @@ def _geometry(world):
     """build_geometry(world), built once per world object (the renderers never modify it)."""
     geom = _GEOMETRY.get(world)
     if geom is None:
-        from ssa_sim.world.geometry import build_geometry
-
         geom = _GEOMETRY[world] = build_geometry(world)
     return geom
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
+from ssa_sim.render.geometry import FACADE_BANDS
 from ssa_sim.rng import child_rng
 
 CELL = 32  # texels per bay / storey
@@ -62,10 +63,8 @@ def facade_texture(style: str, seed: int) -> np.ndarray:
 
 
 def facade_atlas(seed: int) -> np.ndarray:
-    """The facade atlas: the styles of ssa_sim.world.geometry.FACADE_BANDS stacked top to bottom,
+    """The facade atlas: the styles of ssa_sim.render.geometry.FACADE_BANDS stacked top to bottom,
     each CELL * TILE texels square; the last band ("plain") is white. (len * 128, 128, 3) uint8."""
-    from ssa_sim.world.geometry import FACADE_BANDS
-
     bands = [
         facade_texture(s, seed) if s != "plain" else np.full((CELL * TILE, CELL * TILE, 3), 255, np.uint8)
         for s in FACADE_BANDS

@@ -1,5 +1,5 @@
-"""Worlds: YAML scene files (schema.py) loaded into obstacles with collision queries (world.py) and
-render geometry (geometry.py)."""
+"""Worlds: YAML scene files (schema.py) loaded into obstacles with collision queries (world.py).
+Their render geometry is built in ssa_sim.render.geometry."""
 
 from ssa_sim.world.collision import Hit
 from ssa_sim.world.world import Obstacle, World, load_world

@@ -4,8 +4,8 @@
     hit = world.collide_segment(p_prev, p_next, radius_m=0.3)   # Hit | None
     world.top_height_m(x, y, radius_m=5.0)                       # 0.0 over bare ground
 
-The render geometry (one merged, vertex-coloured mesh) comes from ssa_sim.world.geometry; World only
-holds the obstacle list, the ground spec and the resolved materials.
+World holds the obstacle list, the ground spec and the resolved materials; the render geometry built
+from them lives on the render floor (ssa_sim.render.geometry).
 """
 
 from __future__ import annotations
@@ -121,12 +121,6 @@ class World:
         for o in self.obstacles:
             out.append((o.name, footprint_polygon(o), o.top_m))
         return out
-
-    def render_mesh(self, sun_dir_enu=(0.5, -0.4, 0.75)):
-        """The merged, vertex-coloured trimesh of the whole scene (lit by `sun_dir_enu`), e.g. for export."""
-        from ssa_sim.world.geometry import build_geometry
-
-        return build_geometry(self).to_trimesh(np.asarray(sun_dir_enu, dtype=float))
 
     def __repr__(self) -> str:
         return (

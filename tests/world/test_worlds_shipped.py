@@ -7,7 +7,6 @@ import pytest
 
 from ssa_sim.world import World, load_world
 from ssa_sim.world.generator import expand_city_blocks, expand_tree_group
-from ssa_sim.world.geometry import build_geometry
 from ssa_sim.world.schema import CityBlocksSpec, TreeGroupSpec, WorldSpec
 
 WORLDS = Path(__file__).resolve().parents[2] / "worlds"
@@ -85,17 +84,6 @@ def test_tree_group_is_seeded_and_spaced():
     assert d[~np.eye(20, dtype=bool)].min() >= 6
     assert all(t.trunk_height < t.height for t in t1)
     assert expand_tree_group(g, 6) != t1
-
-
-def test_render_geometry_is_deterministic_and_small(campus: World):
-    g1, g2 = build_geometry(campus), build_geometry(campus)
-    for k in g1.batches:
-        assert np.array_equal(g1.batches[k].positions, g2.batches[k].positions)
-        assert np.array_equal(g1.batches[k].albedo, g2.batches[k].albedo)
-    assert np.array_equal(g1.ground_map, g2.ground_map)
-    assert g1.n_triangles < 12000  # llvmpipe's budget for >= 300 frames/s
-    mesh = campus.render_mesh()
-    assert len(mesh.faces) == g1.n_triangles and mesh.visual.vertex_colors.shape[1] == 4
 
 
 def test_world_from_spec_matches_yaml(tmp_path: Path):

@@ -1,5 +1,8 @@
 """Render geometry of a World: a few merged, indexed triangle batches, one per surface texture.
 
+Built here, on the render floor, from the world's obstacles and materials (ssa_sim.world holds only
+the obstacles and their collision primitives and never builds meshes for drawing).
+
 Faces of different orientation never share vertices, so per-face lighting can be baked into vertex
 colours (see `Batch.lit_colours`) and the whole scene drawn with pyrender's FLAT (unlit) shader in one
 draw call per batch. Triangle counts are kept small on purpose: llvmpipe pays ~0.3 us per visible
@@ -412,3 +415,8 @@ def build_geometry(world) -> SceneGeometry:
         elif o.kind == "mesh":
             _mesh(batches, o, rng)
     return SceneGeometry({k: v.build() for k, v in batches.items()}, ground_map, _ground_region(world))
+
+
+def render_mesh(world, sun_dir_enu=(0.5, -0.4, 0.75)):
+    """The merged, vertex-coloured trimesh of the whole scene (lit by `sun_dir_enu`), e.g. for export."""
+    return build_geometry(world).to_trimesh(np.asarray(sun_dir_enu, dtype=float))
