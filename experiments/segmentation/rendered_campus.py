@@ -27,7 +27,7 @@ def main() -> int:
     from ssa_sim.atomic import atomic_dir
     from ssa_sim.cli.render import flight_path
     from ssa_sim.render.renderer import get_renderer
-    from ssa_sim.render.sky import PRESETS
+    from ssa_sim.render.sky_presets import PRESETS
     from ssa_sim.world import load_world
 
     ap = argparse.ArgumentParser()

@@ -162,7 +162,7 @@ def flight_path(seconds: float, rate_hz: float = 30.0):
 def _view(args: argparse.Namespace) -> int:
     import cv2
 
-    from ssa_sim.render.sky import get_preset
+    from ssa_sim.render.sky_presets import get_preset
     from ssa_sim.world import load_world
 
     pos, roll, pitch, yaw = _parse_pose(args.pose)
@@ -191,7 +191,7 @@ def _flythrough(args: argparse.Namespace) -> int:
     from ssa_sim.atomic import atomic_dir
     from ssa_sim.errors import InputError
     from ssa_sim.render.renderer import get_renderer
-    from ssa_sim.render.sky import get_preset
+    from ssa_sim.render.sky_presets import get_preset
     from ssa_sim.world import load_world
 
     if not (0 < args.seconds <= 600):
@@ -226,7 +226,7 @@ def _flythrough(args: argparse.Namespace) -> int:
 def _bench(args: argparse.Namespace) -> int:
     from ssa_sim.errors import InputError
     from ssa_sim.render.renderer import get_renderer
-    from ssa_sim.render.sky import get_preset
+    from ssa_sim.render.sky_presets import get_preset
     from ssa_sim.world import load_world
 
     if args.frames < 10 or args.repeats < 1:
@@ -298,7 +298,7 @@ def _camera_preset(name: str):
 def _render_set(args: argparse.Namespace) -> int:
     from ssa_sim.errors import InputError
     from ssa_sim.render.render_set import render_set
-    from ssa_sim.render.sky import resolve_sky
+    from ssa_sim.render.sky_presets import resolve_sky
     from ssa_sim.world import load_world
 
     if not (1 <= args.frames <= 100000):
@@ -347,7 +347,7 @@ def _bench_camera(args: argparse.Namespace) -> int:
     from ssa_sim.errors import InputError
     from ssa_sim.render.camera_effects import CameraEffects
     from ssa_sim.render.renderer import get_renderer
-    from ssa_sim.render.sky import get_preset
+    from ssa_sim.render.sky_presets import get_preset
     from ssa_sim.world import load_world
 
     if args.frames < 10 or args.repeats < 1:

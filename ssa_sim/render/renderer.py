@@ -34,7 +34,8 @@ from ssa_sim.frames import camera_pose_enu, gl_pose_from_cv  # noqa: E402
 from ssa_sim.render.camera import CameraModel  # noqa: E402
 from ssa_sim.render.geometry import build_geometry  # noqa: E402
 from ssa_sim.render.shadows import bake_shadows, shadow_factor  # noqa: E402
-from ssa_sim.render.sky import SkyModel, get_preset  # noqa: E402
+from ssa_sim.render.sky import SkyModel  # noqa: E402
+from ssa_sim.render.sky_presets import get_preset  # noqa: E402
 from ssa_sim.render.textures import facade_atlas  # noqa: E402
 
 log = logging.getLogger(__name__)

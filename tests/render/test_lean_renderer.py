@@ -15,7 +15,7 @@ from ssa_sim.cli.render import flight_path
 from ssa_sim.errors import InputError
 from ssa_sim.render.camera import CameraModel
 from ssa_sim.render.renderer import Renderer, get_renderer
-from ssa_sim.render.sky import PRESETS
+from ssa_sim.render.sky_presets import PRESETS
 from ssa_sim.world import World, load_world
 from ssa_sim.world.schema import WorldSpec
 

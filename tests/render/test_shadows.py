@@ -5,7 +5,7 @@ import pytest
 
 from ssa_sim.render.geometry import build_geometry
 from ssa_sim.render.shadows import bake_shadows, shadow_factor
-from ssa_sim.render.sky import get_preset
+from ssa_sim.render.sky_presets import get_preset
 from ssa_sim.world import World
 from ssa_sim.world.schema import WorldSpec
 
