@@ -290,7 +290,7 @@ def _bench_collide(args: argparse.Namespace) -> int:
 
 
 def _camera_preset(name: str):
-    from ssa_sim.render.camera_effects import parse_effects
+    from ssa_sim.render.camera_effects_config import parse_effects
 
     return parse_effects(name, "--camera")
 

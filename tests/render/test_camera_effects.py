@@ -8,7 +8,13 @@ from pydantic import ValidationError
 
 from ssa_sim.errors import InputError
 from ssa_sim.render import camera_effects as ce
-from ssa_sim.render.camera_effects import PRESETS, CameraEffects, CameraEffectsConfig, parse_effects
+from ssa_sim.render.camera_effects import CameraEffects
+from ssa_sim.render.camera_effects_config import (
+    PRESET_HELP,
+    PRESETS,
+    CameraEffectsConfig,
+    parse_effects,
+)
 
 DT = 1.0 / 30.0
 
@@ -44,7 +50,7 @@ def test_presets_listed_and_valid():
     for name, vals in PRESETS.items():
         # every preset value is inside the schema's ranges
         CameraEffectsConfig(preset=name, **vals)
-        assert name in ce.PRESET_HELP
+        assert name in PRESET_HELP
 
 
 def test_ideal_is_identity_and_draws_nothing(monkeypatch):

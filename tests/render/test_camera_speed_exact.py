@@ -24,7 +24,8 @@ import hashlib
 import numpy as np
 import pytest
 
-from ssa_sim.render.camera_effects import CameraEffects, CameraEffectsConfig
+from ssa_sim.render.camera_effects import CameraEffects
+from ssa_sim.render.camera_effects_config import CameraEffectsConfig
 
 FRAMES = 40
 
