@@ -1,4 +1,4 @@
-"""Onboard camera: intrinsics (camera.py, pure numpy) and the pyrender off-screen renderer.
+"""Onboard camera: intrinsics (camera.py, pure numpy) and the off-screen renderer (renderer.py).
 
 Importing this package does not import OpenGL; `get_renderer`, `Renderer` and `Frame` are loaded from
 ssa_sim.render.renderer on first use (which sets PYOPENGL_PLATFORM to egl unless it is set).

@@ -15,10 +15,10 @@ with boolean-indexed temporaries. Here the same data is drawn with the same shad
   skipping PyOpenGL's argument conversion and per-call error check; one glGetError per frame.
 
 The images are bit-identical to pyrender's: the same vertices in the same order, the same shader,
-the same single-sample RGBA8 / DEPTH_COMPONENT24 targets (pyrender's multisample buffer is patched
-to one sample in ssa_sim.render.renderer, and its blit of it is a copy), the same textures (uploaded
-by pyrender.Texture itself) and the depth linearised with the same float32 operations, in place.
-tests/render/test_lean_renderer.py compares both paths pixel for pixel.
+the same single-sample RGBA8 / DEPTH_COMPONENT24 targets (the test oracle patches pyrender's
+multisample buffer to one sample, and its blit of it is a copy), the same textures (uploaded by
+pyrender.Texture itself) and the depth linearised with the same float32 operations, in place.
+tests/render/test_lean_renderer.py compares both paths pixel for pixel (tests/render/pyrender_reference.py).
 """
 
 from __future__ import annotations
@@ -331,7 +331,7 @@ class LeanScene:
         self._view[...] = view  # the float32 that pyrender's set_uniform would send
         g.glBindFramebuffer(GL_FRAMEBUFFER, self._fbo)
         g.glViewport(0, 0, self.width, self.height)
-        # the whole fixed state, every frame: the pyrender path shares this context
+        # the whole fixed state, every frame: pyrender (the tests' oracle) may share this context
         g.glEnable(GL_DEPTH_TEST)
         g.glDepthMask(1)
         g.glDepthRange(0.0, 1.0)

@@ -1,4 +1,4 @@
-"""Off-screen onboard camera: pyrender on EGL (Mesa llvmpipe without a GPU), OSMesa on request.
+"""Off-screen onboard camera on EGL (Mesa llvmpipe without a GPU), OSMesa on request.
 
     r = get_renderer(world, CameraModel(), sky="scattered", seed=3)
     frame = r.render(position_enu, roll, pitch, yaw)     # Frame(rgb, sky_mask, depth_m)
@@ -8,10 +8,10 @@ triangle batches (see ssa_sim.render.geometry), drawn with pyrender's FLAT shade
 shadows, one draw call per batch); the sky, clouds, sun and haze are composited in numpy where the
 depth buffer says nothing was hit (ssa_sim.render.sky). The sky mask is that same test: ground truth.
 
-Two frame paths over the same pyrender-built scene: `backend="lean"` (default) draws each frame with a
-few raw OpenGL calls (ssa_sim.render.gl_lean: one vertex buffer, one program, uniforms once per frame,
-read-back into preallocated buffers); `backend="pyrender"` lets pyrender draw it, the reference the
-lean path is tested against pixel for pixel.
+pyrender still builds the scene (Primitive formats the vertex data, Texture uploads with its format,
+mipmaps and sampler, IntrinsicsCamera gives the projection) and owns the GL context (its EGL/OSMesa
+platform, through one OffscreenRenderer); each frame is drawn by ssa_sim.render.gl_lean with a few raw
+OpenGL calls. pyrender's own draw of the same scene is the test oracle (tests/render/pyrender_reference.py).
 
 One OpenGL context per process: every Renderer shares the module's single OffscreenRenderer.
 """
@@ -33,6 +33,7 @@ from ssa_sim.errors import InputError  # noqa: E402
 from ssa_sim.frames import camera_pose_enu, gl_pose_from_cv  # noqa: E402
 from ssa_sim.render.camera import CameraModel  # noqa: E402
 from ssa_sim.render.geometry import build_geometry  # noqa: E402
+from ssa_sim.render.gl_lean import LeanScene  # noqa: E402
 from ssa_sim.render.shadows import bake_shadows, shadow_factor  # noqa: E402
 from ssa_sim.render.sky import SkyModel  # noqa: E402
 from ssa_sim.render.sky_presets import get_preset  # noqa: E402
@@ -80,33 +81,11 @@ def _import_pyrender():
     return pyrender
 
 
-def _single_sample_framebuffers() -> None:
-    """Make pyrender (0.1.45, pinned) allocate its "multisample" framebuffer with one sample.
-
-    pyrender always renders into a 4x multisampled framebuffer and blits it. We want one sample per
-    pixel, at the pixel centre: (a) the ground-truth sky mask must be the depth at the pixel centre
-    (blitting a multisampled depth buffer keeps an arbitrary sample, offset from the centre), and
-    (b) on llvmpipe multisampling costs ~40 % of the frame time. Real 160x120 cameras alias too.
-    """
-    import pyrender.renderer as pr
-
-    orig = pr.glRenderbufferStorageMultisample
-    if getattr(orig, "_ssa_single_sample", False):
-        return
-
-    def single(target, samples, fmt, width, height):
-        return orig(target, 0, fmt, width, height)
-
-    single._ssa_single_sample = True
-    pr.glRenderbufferStorageMultisample = single
-
-
 def _offscreen(width: int, height: int):
     global _OFFSCREEN
     pyrender = _import_pyrender()
 
     if _OFFSCREEN is None:
-        _single_sample_framebuffers()
         log.debug(
             "creating OffscreenRenderer %dx%d on %s", width, height, os.environ.get("PYOPENGL_PLATFORM")
         )
@@ -116,7 +95,6 @@ def _offscreen(width: int, height: int):
     return _OFFSCREEN
 
 
-BACKENDS = ("lean", "pyrender")
 # a world's triangle batches, shared by its renderers (they differ in sky and camera only)
 _GEOMETRY: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
@@ -161,24 +139,9 @@ def _free_lean(lean) -> None:
 
 
 class Renderer:
-    """Renders `world` through `camera` under sky preset `sky` (seeded).
+    """Renders `world` through `camera` under sky preset `sky` (seeded), with ssa_sim.render.gl_lean."""
 
-    `backend`: "lean" (default) draws with ssa_sim.render.gl_lean; "pyrender" with pyrender's own
-    renderer, the bit-identical reference.
-    """
-
-    def __init__(
-        self,
-        world,
-        camera: CameraModel | None = None,
-        sky: str = "clear",
-        seed: int = 0,
-        backend: str = "lean",
-    ):
-        if backend not in BACKENDS:
-            raise InputError(
-                "backend", None, f"unknown renderer backend {backend!r} (choose from {', '.join(BACKENDS)})"
-            )
+    def __init__(self, world, camera: CameraModel | None = None, sky: str = "clear", seed: int = 0):
         pyrender = _import_pyrender()
 
         self.world = world
@@ -227,15 +190,10 @@ class Renderer:
                     mode=4,  # GL_TRIANGLES
                 )
             )
-        self.scene = pyrender.Scene(bg_color=[0.0, 0.0, 0.0, 0.0], ambient_light=[1.0, 1.0, 1.0])
-        self.scene.add(pyrender.Mesh(prims))
         c = self.camera
         # pyrender's IntrinsicsCamera uses GL window coordinates, where a pixel's centre is at +0.5;
         # ours (OpenCV) puts it at the integer, hence cx + 0.5 and cy + 0.5.
         cam = pyrender.IntrinsicsCamera(c.fx, c.fy, c.cx + 0.5, c.cy + 0.5, znear=c.near_m, zfar=c.far_m)
-        self._cam_node = self.scene.add(cam, pose=np.eye(4))
-        self._flags = pyrender.RenderFlags.FLAT
-        self.backend = backend
         self._prims, self._pr_cam = prims, cam
         self._lean = None  # built on the first lean frame, when the GL context exists
         self._lean_finalizer = None
@@ -253,13 +211,7 @@ class Renderer:
         """Frame for a camera pose given directly: R (OpenCV camera -> ENU) and the camera position."""
         r = np.asarray(r_world_from_cam, float)
         pos = np.asarray(position, float)
-        pose = gl_pose_from_cv(r, pos)
-        if self.backend == "pyrender":
-            self.scene.set_pose(self._cam_node, pose)
-            gl = _offscreen(self.camera.width, self.camera.height)
-            colour, depth = gl.render(self.scene, flags=self._flags)
-        else:
-            colour, depth = self._draw_lean(pose)
+        colour, depth = self._draw_lean(gl_pose_from_cv(r, pos))
         rgb, sky = self.sky.composite(colour, depth, r, pos)
         depth_m = np.where(sky, np.float32(np.inf), depth)
         return Frame(rgb, sky, depth_m)
@@ -269,10 +221,8 @@ class Renderer:
         c = self.camera
         _make_current(_offscreen(c.width, c.height))
         if self._lean is None:
-            from ssa_sim.render.gl_lean import LeanScene
-
             proj = self._pr_cam.get_projection_matrix(width=c.width, height=c.height)
-            # the ground may go last only if pyrender draws it first (see LeanScene)
+            # the ground may go last only if pyrender would draw it first (see LeanScene)
             last = 0 if self._ground_prim == 0 else None
             self._lean = LeanScene(
                 self._prims, proj, self._pr_cam.znear, self._pr_cam.zfar, c.width, c.height, draw_last=last
@@ -290,7 +240,7 @@ class Renderer:
 
 
 _CACHE: OrderedDict[tuple, Renderer] = OrderedDict()
-_CACHE_SIZE = 4  # a few (world, sky) scenes; pyrender keeps only the scene last drawn on the GPU
+_CACHE_SIZE = 4  # a few (world, sky) scenes, each holding its own GPU copy
 
 
 def get_renderer(world, camera: CameraModel | None = None, sky: str = "clear", seed: int = 0) -> Renderer:

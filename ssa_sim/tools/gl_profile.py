@@ -1,12 +1,13 @@
-"""Where a camera frame's time goes, for both frame paths, in one process (docs/profile.md).
+"""Where a camera frame's time goes, on the lean frame path the simulation uses (docs/profile.md).
 
     LP_NUM_THREADS=1 taskset -c 0 python -m ssa_sim.tools.gl_profile [--frames 300] [--repeats 5] [--cprofile]
 
 Frames are those of `bench render` (campus, scattered sky, the fly-through path). Times are process
 CPU time (all threads, so llvmpipe's rasteriser thread counts; waiting for a busy core does not),
-the minimum over repeats, in ms per frame. Stages: `gl` = the scene drawn and read back (pyrender's
-OffscreenRenderer.render, or the lean path's draw), `sky` = SkyModel.composite, `rest` = pose
-matrices and the Frame. The lean path's `gl` is further split by GL call group.
+the minimum over repeats, in ms per frame. Stages: `gl` = the scene drawn and read back (the lean
+path's draw), `sky` = SkyModel.composite, `rest` = pose matrices and the Frame. `gl` is further split
+by GL call group. pyrender's own draw is no longer shipped (it is the tests' oracle,
+tests/render/pyrender_reference.py), so the "before" column of docs/profile.md is not re-measured here.
 """
 
 from __future__ import annotations
@@ -36,7 +37,7 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--frames", type=int, default=300)
     ap.add_argument("--repeats", type=int, default=5)
-    ap.add_argument("--cprofile", action="store_true", help="also print cProfile's top functions per path")
+    ap.add_argument("--cprofile", action="store_true", help="also print cProfile's top functions")
     args = ap.parse_args(argv)
 
     from ssa_sim.cli.render import DEFAULT_WORLD, flight_path
@@ -55,18 +56,11 @@ def main(argv: list[str] | None = None) -> int:
     ]
     gl_poses = [gl_pose_from_cv(rw, pos) for rw, pos in cv]
     n = len(poses)
-    for backend in ("lean", "pyrender"):  # warm-up: shaders, uploads
-        r.backend = backend
-        for p, a, b, y in poses[:30]:
-            r.render(p, a, b, y)
+    for p, a, b, y in poses[:30]:  # warm-up: shaders, uploads
+        r.render(p, a, b, y)
     off = _offscreen(c.width, c.height)
     colour, depth = r._draw_lean(gl_poses[0])
     colour, depth = colour.copy(), depth.copy()
-
-    def gl_pyrender():
-        for pose in gl_poses:
-            r.scene.set_pose(r._cam_node, pose)
-            off.render(r.scene, flags=r._flags)
 
     def gl_lean_path():
         for pose in gl_poses:
@@ -76,18 +70,12 @@ def main(argv: list[str] | None = None) -> int:
         for rw, pos in cv:
             r.sky.composite(colour, depth, rw, pos)
 
-    def full(backend):
-        def run():
-            r.backend = backend
-            for p, a, b, y in poses:
-                r.render(p, a, b, y)
-
-        return run
+    def full():
+        for p, a, b, y in poses:
+            r.render(p, a, b, y)
 
     rows = {
-        "frame, pyrender path": _min_ms(full("pyrender"), n, args.repeats),
-        "frame, lean path": _min_ms(full("lean"), n, args.repeats),
-        "gl, pyrender path": _min_ms(gl_pyrender, n, args.repeats),
+        "frame, lean path": _min_ms(full, n, args.repeats),
         "gl, lean path": _min_ms(gl_lean_path, n, args.repeats),
         "sky composite": _min_ms(sky, n, args.repeats),
     }
@@ -151,15 +139,14 @@ def main(argv: list[str] | None = None) -> int:
     for k, v in split.items():
         print(f"{k:58s} {1e3 * v / n:7.3f} ms CPU per frame")
     if args.cprofile:
-        for backend in ("pyrender", "lean"):
-            pr = cProfile.Profile()
-            pr.enable()
-            full(backend)()
-            pr.disable()
-            s = io.StringIO()
-            pstats.Stats(pr, stream=s).sort_stats("tottime").print_stats(12)
-            print(f"---- cProfile, {backend} path, {n} frames (tottime) ----")
-            print("\n".join(line for line in s.getvalue().splitlines() if line.strip())[:4000])
+        pr = cProfile.Profile()
+        pr.enable()
+        full()
+        pr.disable()
+        s = io.StringIO()
+        pstats.Stats(pr, stream=s).sort_stats("tottime").print_stats(12)
+        print(f"---- cProfile, lean path, {n} frames (tottime) ----")
+        print("\n".join(line for line in s.getvalue().splitlines() if line.strip())[:4000])
     r.close()
     return 0
 

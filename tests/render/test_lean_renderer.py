@@ -1,6 +1,6 @@
 """The lean frame path (ssa_sim.render.gl_lean) against pyrender's, pixel for pixel.
 
-Both backends draw the same scene object: `Renderer.backend` selects the path per frame, so every
+The oracle (pyrender_reference) draws the Renderer's own Primitives with pyrender, so every
 comparison is of the same geometry, textures and sky, through the two ways of drawing it.
 """
 
@@ -10,9 +10,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from pyrender_reference import reference
 
 from ssa_sim.cli.render import flight_path
-from ssa_sim.errors import InputError
 from ssa_sim.render.camera import CameraModel
 from ssa_sim.render.renderer import Renderer, get_renderer
 from ssa_sim.render.sky_presets import PRESETS
@@ -64,14 +64,12 @@ def random_poses(world: World, n: int, seed: int) -> list[tuple[list[float], flo
 
 
 def assert_same_frames(r: Renderer, poses) -> int:
-    """Render every pose with both backends of `r`; assert identical rgb, mask and depth. Returns
+    """Render every pose with `r` and its pyrender oracle; assert identical rgb, mask and depth. Returns
     the number of pixels compared that were geometry (so a test cannot pass on empty frames)."""
     geometry_px = 0
     for i, (p, roll, pitch, yaw) in enumerate(poses):
-        r.backend = "lean"
         a = r.render(p, roll, pitch, yaw)
-        r.backend = "pyrender"
-        b = r.render(p, roll, pitch, yaw)
+        b = reference(r).render(p, roll, pitch, yaw)
         where = f"pose {i} {p} roll {roll:.3f} pitch {pitch:.3f} yaw {yaw:.3f}"
         assert np.array_equal(a.sky_mask, b.sky_mask), (
             f"{where}: masks differ in {(a.sky_mask != b.sky_mask).sum()} px"
@@ -83,7 +81,6 @@ def assert_same_frames(r: Renderer, poses) -> int:
             )
         assert np.array_equal(a.depth_m, b.depth_m), f"{where}: depth differs"
         geometry_px += int((~a.sky_mask).sum())
-    r.backend = "lean"
     return geometry_px
 
 
@@ -169,7 +166,7 @@ def test_backends_interleave_in_one_context(worlds):
     # pyrender changes GL state and leaves the context released; the lean path must not care
     world = worlds["park.yaml"]
     lean = Renderer(world, CameraModel(), "overcast", seed=1)
-    ref = Renderer(world, CameraModel(), "overcast", seed=1, backend="pyrender")
+    ref = reference(Renderer(world, CameraModel(), "overcast", seed=1))
     poses = random_poses(world, 4, seed=7)
     for p, roll, pitch, yaw in poses:
         a = lean.render(p, roll, pitch, yaw)
@@ -208,8 +205,3 @@ def test_cache_eviction_frees_and_keeps_working(worlds):
     frames = [r.render([0.0, 0.0, 20.0], 0.0, 0.0, 0.0) for r in rs]
     assert all(np.array_equal(frames[0].sky_mask, f.sky_mask) for f in frames)
     assert rs[0]._lean is not None  # the evicted one rebuilds when still used
-
-
-def test_unknown_backend_is_an_input_error(worlds):
-    with pytest.raises(InputError, match="unknown renderer backend 'vulkan'"):
-        Renderer(worlds["open_field.yaml"], CameraModel(), "clear", backend="vulkan")
