@@ -8,8 +8,7 @@ import statistics
 import time
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parents[2]
-DEFAULT_WORLD = REPO / "worlds" / "tudelft_campus.yaml"
+from ssa_sim.render.flight_path import DEFAULT_WORLD, flight_path
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -110,59 +109,11 @@ def _write_png(path: str | Path, img) -> None:
             raise InputError(str(path), None, "could not write the image")
 
 
-def flight_path(seconds: float, rate_hz: float = 30.0):
-    """Body poses (position ENU, roll, pitch, yaw) along a smooth pass over the campus's simple path.
-
-    A spline through waypoints at 25 m/s; yaw follows the track, roll is the coordinated-turn bank
-    (tan(phi) = v * yaw_rate / g) and pitch the climb angle, so the horizon moves as it would in flight.
-    """
-    import numpy as np
-    from scipy.interpolate import CubicSpline
-
-    from ssa_sim.frames import G0
-
-    wp = np.array(
-        [
-            [-620, 100, 22],
-            [-420, 140, 30],
-            [-260, 105, 45],
-            [-120, 150, 58],
-            [60, 120, 50],
-            [200, 150, 60],
-            [260, 40, 70],
-            [120, -120, 55],
-            [-60, -150, 45],
-            [-250, -60, 40],
-        ],
-        float,
-    )
-    seg = np.r_[0, np.cumsum(np.linalg.norm(np.diff(wp, axis=0), axis=1))]
-    spl = CubicSpline(seg, wp, axis=0)
-    speed = 25.0
-    # re-parametrise by arc length (the spline's parameter is only the chord length)
-    u = np.linspace(0, seg[-1], 20000)
-    arc = np.r_[0, np.cumsum(np.linalg.norm(np.diff(spl(u), axis=0), axis=1))]
-    s = np.minimum(np.arange(0, seconds, 1 / rate_hz) * speed, arc[-1])
-    uq = np.interp(s, arc, u)
-    pos, vel, acc = spl(uq), spl(uq, 1), spl(uq, 2)
-    out = []
-    for p, v, a in zip(pos, vel, acc, strict=True):
-        vh = math.hypot(v[0], v[1])
-        yaw = math.atan2(v[0], v[1])
-        pitch = math.atan2(v[2], vh)
-        # yaw rate = speed x curvature of the horizontal track (the curvature formula holds for any
-        # parametrisation)
-        curv = (v[0] * a[1] - v[1] * a[0]) / max(vh**3, 1e-9)
-        roll = math.atan(speed**2 * -curv / G0)  # right turn (clockwise) = positive roll
-        out.append((p, roll, pitch, yaw))
-    return out
-
-
 # ---- handlers ------------------------------------------------------------------------------------
 def _view(args: argparse.Namespace) -> int:
     import cv2
 
-    from ssa_sim.render.sky import get_preset
+    from ssa_sim.render.sky_presets import get_preset
     from ssa_sim.world import load_world
 
     pos, roll, pitch, yaw = _parse_pose(args.pose)
@@ -191,7 +142,7 @@ def _flythrough(args: argparse.Namespace) -> int:
     from ssa_sim.atomic import atomic_dir
     from ssa_sim.errors import InputError
     from ssa_sim.render.renderer import get_renderer
-    from ssa_sim.render.sky import get_preset
+    from ssa_sim.render.sky_presets import get_preset
     from ssa_sim.world import load_world
 
     if not (0 < args.seconds <= 600):
@@ -226,7 +177,7 @@ def _flythrough(args: argparse.Namespace) -> int:
 def _bench(args: argparse.Namespace) -> int:
     from ssa_sim.errors import InputError
     from ssa_sim.render.renderer import get_renderer
-    from ssa_sim.render.sky import get_preset
+    from ssa_sim.render.sky_presets import get_preset
     from ssa_sim.world import load_world
 
     if args.frames < 10 or args.repeats < 1:
@@ -290,14 +241,14 @@ def _bench_collide(args: argparse.Namespace) -> int:
 
 
 def _camera_preset(name: str):
-    from ssa_sim.render.camera_effects import parse_effects
+    from ssa_sim.render.camera_effects_config import parse_effects
 
     return parse_effects(name, "--camera")
 
 
 def _render_set(args: argparse.Namespace) -> int:
     from ssa_sim.errors import InputError
-    from ssa_sim.render.sky import resolve_sky
+    from ssa_sim.render.sky_presets import resolve_sky
     from ssa_sim.tools.render_set import render_set
     from ssa_sim.world import load_world
 
@@ -347,7 +298,7 @@ def _bench_camera(args: argparse.Namespace) -> int:
     from ssa_sim.errors import InputError
     from ssa_sim.render.camera_effects import CameraEffects
     from ssa_sim.render.renderer import get_renderer
-    from ssa_sim.render.sky import get_preset
+    from ssa_sim.render.sky_presets import get_preset
     from ssa_sim.world import load_world
 
     if args.frames < 10 or args.repeats < 1:

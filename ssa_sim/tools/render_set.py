@@ -88,7 +88,7 @@ def render_set(
     from ssa_sim.atomic import atomic_dir
     from ssa_sim.render.camera_effects import CameraEffects
     from ssa_sim.render.renderer import get_renderer
-    from ssa_sim.render.sky import resolve_sky
+    from ssa_sim.render.sky_presets import resolve_sky
 
     poses = sample_poses(world, n, seed)
     sky_rng = child_rng(seed, "render_set.sky")

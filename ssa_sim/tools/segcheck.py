@@ -13,7 +13,7 @@ import argparse
 
 import numpy as np
 
-from ssa_sim.cli.render import DEFAULT_WORLD, flight_path
+from ssa_sim.render.flight_path import DEFAULT_WORLD, flight_path
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -25,7 +25,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
 
     from ssa_sim.render.renderer import get_renderer
-    from ssa_sim.render.sky import PRESETS
+    from ssa_sim.render.sky_presets import PRESETS
     from ssa_sim.vision.segmenter import load_segmenter
     from ssa_sim.world import load_world
 

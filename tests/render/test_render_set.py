@@ -11,7 +11,9 @@ import numpy as np
 import pytest
 
 from ssa_sim import cli
+from ssa_sim.errors import InputError
 from ssa_sim.render import sky as skymod
+from ssa_sim.render import sky_presets
 from ssa_sim.render.camera import CameraModel
 from ssa_sim.tools.render_set import sample_poses
 from ssa_sim.world import load_world
@@ -43,19 +45,19 @@ def test_poses_flyable_and_in_range():
 
 
 def test_resolve_sky():
-    assert skymod.resolve_sky("dusk", 3) == "dusk"
-    draws = [skymod.resolve_sky("random", s) for s in range(300)]
-    assert draws == [skymod.resolve_sky("random", s) for s in range(300)]
-    assert set(draws) == set(skymod.PRESETS)  # every preset can occur
-    with pytest.raises(skymod.InputError):
-        skymod.resolve_sky("purple", 0)
+    assert sky_presets.resolve_sky("dusk", 3) == "dusk"
+    draws = [sky_presets.resolve_sky("random", s) for s in range(300)]
+    assert draws == [sky_presets.resolve_sky("random", s) for s in range(300)]
+    assert set(draws) == set(sky_presets.PRESETS)  # every preset can occur
+    with pytest.raises(InputError):
+        sky_presets.resolve_sky("purple", 0)
 
 
 def _composite(name: str, z: float, pitch: float = -0.2, depth_value: float = 800.0):
     from ssa_sim.frames import camera_pose_enu
 
     cam = CameraModel()
-    m = skymod.SkyModel(skymod.PRESETS[name], 0, cam)
+    m = skymod.SkyModel(sky_presets.PRESETS[name], 0, cam)
     rgb = np.full((120, 160, 3), 40, np.uint8)
     depth = np.full((120, 160), depth_value, np.float32)
     depth[:20] = 0.0
@@ -68,7 +70,7 @@ def _composite(name: str, z: float, pitch: float = -0.2, depth_value: float = 80
 def test_new_presets_keep_old_fields_default():
     # the first four presets do not use any of the new effects, so they composite as before
     for name in FIRST_FOUR:
-        p = skymod.PRESETS[name]
+        p = sky_presets.PRESETS[name]
         assert (p.haze_scale_height_m, p.glare, p.veil, p.cloud_fade_start, p.cloud_fade_width) == (
             0.0,
             0.0,
@@ -89,7 +91,7 @@ def _sky_detail(rgb: np.ndarray, sky: np.ndarray) -> float:
 @pytest.mark.parametrize("name", ["grey_overcast", "low_clouds"])
 def test_fine_sky_texture(name):
     # the texture adds pixel-scale structure to the sky only, seeded; the mask does not change
-    base = skymod.PRESETS[name]
+    base = sky_presets.PRESETS[name]
     assert base.texture > 0.0 and base.texture_cloud > 0.0
     flat = skymod.with_overrides(base, texture=0.0, texture_cloud=0.0)
     cam = CameraModel()
@@ -122,7 +124,7 @@ def test_fog_and_layered_haze():
 def test_glare_brightens_geometry_towards_the_sun():
     # sun_glare's sun is at azimuth 90 deg (east), elevation 14: the camera looks east, pitched up 10 deg
     with_glare, _ = _composite("sun_glare", 50.0, pitch=math.radians(10), depth_value=300.0)
-    p = skymod.with_overrides(skymod.PRESETS["sun_glare"], glare=0.0, veil=0.0)
+    p = skymod.with_overrides(sky_presets.PRESETS["sun_glare"], glare=0.0, veil=0.0)
     cam = CameraModel()
     from ssa_sim.frames import camera_pose_enu
 
