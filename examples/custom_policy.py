@@ -15,11 +15,14 @@ from pathlib import Path
 
 os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
 
+from ssa_sim.policies.ascend import (
+    AscendPolicy,  # noqa: E402
+    Decision,  # noqa: E402
+)
+from ssa_sim.policies.base import FrameInput, FrameOutcome  # noqa: E402
+from ssa_sim.policies.registry import register_policy  # noqa: E402
 from ssa_sim.sim.experiment import load_experiment  # noqa: E402
 from ssa_sim.sim.run import run_experiment  # noqa: E402
-from ssa_sim.ssa.ascend import AscendPolicy  # noqa: E402
-from ssa_sim.ssa.avoidance import FrameInput, FrameOutcome, register_policy  # noqa: E402
-from ssa_sim.ssa.policy import Decision  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 

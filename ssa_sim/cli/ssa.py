@@ -21,12 +21,12 @@ def bench_ssa(args: argparse.Namespace) -> int:
 
     import numpy as np
 
+    from ssa_sim.perception.bins import HorizonBinner
+    from ssa_sim.perception.detector import Detector
+    from ssa_sim.policies.ascend import RotorcraftPolicy
+    from ssa_sim.policies.config import SsaConfig
     from ssa_sim.render.camera import CameraModel
     from ssa_sim.rng import child_rng
-    from ssa_sim.ssa.bins import HorizonBinner
-    from ssa_sim.ssa.config import SsaConfig
-    from ssa_sim.ssa.detector import Detector
-    from ssa_sim.ssa.policy import RotorcraftPolicy
 
     if args.frames < 1 or args.repeats < 1:
         from ssa_sim.errors import InputError

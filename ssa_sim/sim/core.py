@@ -11,7 +11,7 @@ the trajectory rate -> vehicle.step -> collision (crash: the policy's detail, re
 -> estimator -> stop rules. A camera frame renders from the TRUE pose, segments, projects the horizon
 from the ESTIMATED attitude (with_state) or (0, 0) (no_state) and hands the detection to the policy.
 Time is `tick / physics_hz` on an integer counter. The loop names no vehicle and no policy kind: those
-come from the registries (ssa_sim.vehicles.registry, ssa_sim.ssa.avoidance, ssa_sim.vision.registry).
+come from the registries (ssa_sim.vehicles.registry, ssa_sim.policies.registry, ssa_sim.vision.registry).
 """
 
 from __future__ import annotations
@@ -26,6 +26,8 @@ import numpy as np
 
 from ssa_sim.errors import ConfigError, DivergedError
 from ssa_sim.frames import rot_enu_from_body
+from ssa_sim.policies.base import FrameInput, PolicyContext
+from ssa_sim.policies.registry import make_policy
 from ssa_sim.rates import ticks_per
 from ssa_sim.render.camera_effects import CameraEffects
 from ssa_sim.sim import parts
@@ -33,7 +35,6 @@ from ssa_sim.sim.experiment import ExperimentConfig
 from ssa_sim.sim.observers import CameraFrame, Observer, StageTimer, TrajectoryRecorder
 from ssa_sim.sim.state import CapturedFrame, LoopState, PendingFrame, RunResult
 from ssa_sim.sim.stops import StopRule, default_stop_rules
-from ssa_sim.ssa.avoidance import FrameInput, PolicyContext, make_policy
 from ssa_sim.state import VehicleState
 
 log = logging.getLogger(__name__)
@@ -45,7 +46,7 @@ class Simulation:
     def __init__(self, cfg: ExperimentConfig, *, vehicle=None, renderer=None, segmenter=None,
                  observers: Sequence[Observer] = (), stop_rules: Sequence[StopRule] | None = None,
                  timer: StageTimer | None = None):  # fmt: skip
-        from ssa_sim.ssa import SsaPerception
+        from ssa_sim.perception import SsaPerception
 
         self.cfg = cfg
         self.world = parts.cached_world(cfg.world_path())

@@ -21,6 +21,7 @@ from pydantic import Field, field_validator
 from ssa_sim.config import PROJECT_ROOT, StrictModel, parse_model
 from ssa_sim.errors import ConfigError
 from ssa_sim.estimation.config import EstimatorConfig
+from ssa_sim.policies.config import SsaConfig
 from ssa_sim.rates import ticks_per
 from ssa_sim.render.camera import CameraModel
 from ssa_sim.render.camera_effects import CameraEffectsConfig
@@ -30,7 +31,6 @@ from ssa_sim.sim.bases import is_file, read_with_bases
 from ssa_sim.sim.mission import MissionConfig, resolve_mission_data
 from ssa_sim.sim.overrides import SHORTHANDS, apply_overrides
 from ssa_sim.sim.presets import apply_defaults
-from ssa_sim.ssa.config import SsaConfig
 from ssa_sim.vision.registry import SegmenterConfig, check_segmenter
 from ssa_sim.world.wind import WindConfig
 
@@ -224,7 +224,7 @@ def experiment_from_dict(data: dict, source: str | Path, overrides: Sequence[str
 def _check_parts(cfg: ExperimentConfig, source: str | Path) -> None:
     """Values parsed by other packages, checked at load so that a bad one names the experiment's field and
     a sweep fails before any run starts (not on the workers)."""
-    from ssa_sim.ssa.avoidance import check_policy_fit, policy_class
+    from ssa_sim.policies.registry import check_policy_fit, policy_class
     from ssa_sim.vehicles.params import load_vehicle_params
     from ssa_sim.vehicles.registry import VEHICLES
 

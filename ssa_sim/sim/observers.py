@@ -33,7 +33,7 @@ class CameraFrame:
     time_s: float
     rgb: np.ndarray
     sky_mask: np.ndarray
-    detection: object  # ssa_sim.ssa.detector.Detection
+    detection: object  # ssa_sim.perception.detector.Detection
     ascend: bool
     adc: tuple[int, int] | None
 

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from ssa_sim.ssa.avoidance import FrameOutcome
+from ssa_sim.policies.base import FrameOutcome
 from ssa_sim.state import NavCommand, VehicleState
 
 

@@ -66,7 +66,7 @@ class VehicleSpec:
     """One registered vehicle kind.
 
     factory(params, params_file, seed) builds it; params_model parses its parameter file; default_policy
-    is the avoidance policy (ssa_sim.ssa.policies) it flies when the experiment names none; field_check,
+    is the avoidance policy (ssa_sim.policies.registry) it flies when the experiment names none; field_check,
     if given, runs cross-field checks on the raw file data first (so an error names the field)."""
 
     kind: str

@@ -7,9 +7,9 @@ import pytest
 import yaml
 
 from ssa_sim.errors import ConfigError
+from ssa_sim.policies.config import SsaConfig
 from ssa_sim.sim.experiment import experiment_from_dict, experiment_to_dict, load_experiment
 from ssa_sim.sim.run import run_experiment
-from ssa_sim.ssa.config import SsaConfig
 
 ROOT = Path(__file__).resolve().parents[2]
 SHIPPED = sorted((ROOT / "experiments").glob("*.yaml"))

@@ -9,7 +9,7 @@ import textwrap
 import numpy as np
 import pytest
 
-from ssa_sim.ssa.avoidance import policy_class
+from ssa_sim.policies.registry import policy_class
 from ssa_sim.state import NavCommand
 from ssa_sim.vehicles.params import load_vehicle_params
 from ssa_sim.vehicles.registry import VEHICLES, VehicleSpec, make_vehicle, register_vehicle
@@ -39,7 +39,7 @@ def test_contract(kind):
     )
     assert 0.0 < v.theta_max_rad(0.05) <= math.pi / 2
     # its default avoidance policy is registered and can fly it
-    from ssa_sim.ssa.config import SsaConfig
+    from ssa_sim.policies.config import SsaConfig
 
     cls = policy_class(None, kind)
     assert cls.name == spec.default_policy and cls.fits(v, SsaConfig()) is None

@@ -5,8 +5,8 @@ import pytest
 
 from ssa_sim.errors import InputError
 from ssa_sim.frames import camera_pose_enu
+from ssa_sim.perception.bins import HorizonBinner, paper_bin_step_x_px
 from ssa_sim.render.camera import CameraModel
-from ssa_sim.ssa.bins import HorizonBinner, paper_bin_step_x_px
 
 CAM = CameraModel()
 H, W = CAM.height, CAM.width

@@ -8,10 +8,11 @@ from pathlib import Path
 import pytest
 
 from ssa_sim.errors import ConfigError
+from ssa_sim.policies.base import AvoidancePolicy, FrameOutcome
+from ssa_sim.policies.config import SsaConfig
+from ssa_sim.policies.registry import registered_policies
 from ssa_sim.sim.core import Simulation
 from ssa_sim.sim.experiment import experiment_from_dict
-from ssa_sim.ssa.avoidance import AvoidancePolicy, FrameOutcome, registered_policies
-from ssa_sim.ssa.config import SsaConfig
 from ssa_sim.vehicles.registry import VEHICLES, make_vehicle
 
 pytestmark = pytest.mark.slow

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from ssa_sim.frames import camera_pose_enu
+from ssa_sim.perception.horizon import clip_segment, project_horizon, up_in_camera
 from ssa_sim.render.camera import CameraModel
-from ssa_sim.ssa.horizon import clip_segment, project_horizon, up_in_camera
 
 CAM = CameraModel()
 

@@ -4,11 +4,12 @@ import math
 import numpy as np
 import pytest
 
+from ssa_sim.perception.bins import HorizonBinner
+from ssa_sim.perception.detector import SsaPerception
+from ssa_sim.policies.adc_link import AdcLink
+from ssa_sim.policies.config import SsaConfig
+from ssa_sim.policies.raise_waypoint import FixedWingConfig, FixedWingPolicy
 from ssa_sim.render.camera import CameraModel
-from ssa_sim.ssa.bins import HorizonBinner
-from ssa_sim.ssa.config import FixedWingConfig, SsaConfig
-from ssa_sim.ssa.detector import SsaPerception
-from ssa_sim.ssa.fixed_wing import AdcLink, FixedWingPolicy
 
 CAM = CameraModel()
 H, W = CAM.height, CAM.width
@@ -84,7 +85,7 @@ def test_s_all_channel_rule_optional():
 
 def test_theta_r_against_theta_max(caplog):
     pol = FixedWingPolicy(FixedWingConfig(), theta_max=lambda alpha: math.radians(20.0) - alpha)
-    with caplog.at_level(logging.INFO, logger="ssa_sim.ssa.fixed_wing"):
+    with caplog.at_level(logging.INFO, logger="ssa_sim.policies.raise_waypoint"):
         assert not pol.theta_r_exceeded(math.radians(15.0), 0.0)
         assert pol.theta_r_exceeded(math.radians(15.0), math.radians(8.0))
         assert pol.theta_r_exceeded(math.radians(16.0), math.radians(8.0))
@@ -314,7 +315,7 @@ def test_attitude_settle_after_a_bank():
 def test_flat_world_ground_above_the_level_line():
     """Nose down, the true horizon lies above the level line: the ground between them per bin is the
     level capacity less the capacity at that attitude; level or nose up there is none."""
-    from ssa_sim.ssa.fixed_wing import LevelHorizonGround
+    from ssa_sim.policies.adc_link import LevelHorizonGround
 
     cfg = SsaConfig(use_state=False, bin_mode="body", filter_tau_s=0.0)
     binner = HorizonBinner.from_config(CAM, cfg)
@@ -339,7 +340,7 @@ def test_attitude_compensation_drops_ground_and_keeps_an_obstacle(roll_deg, pitc
     """The no-state camera over open land, banked or nose down within the 5 deg window: the ground above
     its level line crosses the threshold, the compensated channel does not; a tower above the true
     horizon in the middle of the view still does."""
-    from ssa_sim.ssa.fixed_wing import LevelHorizonGround
+    from ssa_sim.policies.adc_link import LevelHorizonGround
 
     cfg = SsaConfig(use_state=False, bin_mode="body", filter_tau_s=0.0)
     cam_side = SsaPerception(CAM, cfg)
@@ -361,7 +362,7 @@ def test_a_copied_ground_model_shares_the_binner_and_not_the_filter():
     """preview() runs the compensation on a copy: the copy must not advance the policy's own filter."""
     import copy
 
-    from ssa_sim.ssa.fixed_wing import LevelHorizonGround
+    from ssa_sim.policies.adc_link import LevelHorizonGround
 
     cfg = SsaConfig(use_state=False, bin_mode="body")
     ground = LevelHorizonGround(HorizonBinner.from_config(CAM, cfg), cfg)

@@ -1,4 +1,5 @@
-"""The rotorcraft's ascend-only SSA policy (paper section 4.1 and the no-state variant of 4.2.1).
+"""`ssa.policy: ascend` — the rotorcraft's ascend-only SSA (paper section 4.1 and the no-state variant
+of 4.2.1): RotorcraftPolicy is the rule, AscendPolicy puts it behind the loop's policy interface.
 
 Rule: ascend while the filtered S_all > tau_all or any centre bin S_b > tau_b; while ascending, slow to
 0.2 m/s (not to 0: the GPS track is needed for heading control). With the defaults the climb lasts exactly
@@ -21,17 +22,19 @@ ended because the view became uncertain (thin obstacles such as the chimneys hav
 
 from __future__ import annotations
 
+import copy
 import logging
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from ssa_sim.ssa.config import SsaConfig
-from ssa_sim.ssa.detector import Detection
+from ssa_sim.perception.detector import Detection
+from ssa_sim.policies.base import AvoidancePolicy, FrameInput, FrameOutcome, PolicyContext
 from ssa_sim.state import NavCommand
 
 log = logging.getLogger(__name__)
+NAN = math.nan
 
 # Decision.reason values
 CLEAR = "clear"  # below both thresholds
@@ -65,7 +68,7 @@ class RotorcraftPolicy:
     that forces a height (the stars of Fig. 9) calls `release_hold()` when that waypoint becomes active.
     """
 
-    def __init__(self, cfg: SsaConfig):
+    def __init__(self, cfg):  # the `ssa:` block (SsaConfig)
         self.cfg = cfg
         self.reset()
 
@@ -156,3 +159,56 @@ class RuleHooks:
     def on_respawn(self, height_m: float) -> None:
         # keep the new height, or it would fly straight back down into the obstacle
         self.rule.hold_height_m = max(self.rule.hold_height_m or -math.inf, height_m)
+
+
+_NOT_ARMED = Decision(False, CLEAR)
+
+
+class AscendPolicy(RuleHooks, AvoidancePolicy):
+    name = "ascend"
+
+    def __init__(self, ctx: PolicyContext):
+        super().__init__(ctx)
+        self.rule = RotorcraftPolicy(ctx.cfg.ssa)
+        self._decision = _NOT_ARMED
+
+    @property
+    def climbing(self) -> bool:
+        return self._decision.ascend
+
+    @classmethod
+    def fits(cls, vehicle, ssa_cfg) -> str | None:
+        if vehicle.min_speed_mps > ssa_cfg.slow_speed_mps:
+            return (f"it cannot fly at ssa.slow_speed_mps {ssa_cfg.slow_speed_mps:g} m/s "
+                    f"(its minimum is {vehicle.min_speed_mps:g} m/s)")  # fmt: skip
+        return None
+
+    @property
+    def command_each_tick(self) -> bool:  # the climb follows the estimated height every tick
+        return self.climbing
+
+    def on_frame(self, frame: FrameInput) -> FrameOutcome:
+        det = frame.detection
+        theta_r = det.theta_r_centre_rad if det.theta_r_centre_rad is not None else NAN
+        if not frame.armed:
+            self._decision = _NOT_ARMED
+            return FrameOutcome(theta_r_rad=theta_r)
+        d = self.rule.decide(det, frame.est.roll_rad, frame.est.pitch_rad)
+        if frame.action is not None and bool(frame.action) != d.ascend:  # an agent overrides the rule
+            d = Decision(bool(frame.action), AGENT)
+        self._decision = d
+        return FrameOutcome(d.ascend, d.refused_uncertain, d.gated, None, theta_r)
+
+    def preview(self, frame: FrameInput) -> bool:
+        """Whether the rule would climb on this frame, leaving the policy as it is."""
+        return (
+            frame.armed
+            and copy.deepcopy(self.rule)
+            .decide(frame.detection, frame.est.roll_rad, frame.est.pitch_rad)
+            .ascend
+        )
+
+    def command(self, target_enu_m: np.ndarray, est, cruise_speed_mps: float) -> NavCommand:
+        return self.rule.nav_command(
+            self._decision, target_enu_m, float(est.position_enu_m[2]), cruise_speed_mps
+        )

@@ -1,4 +1,4 @@
-"""`ssa.policy: deviate` and `ascend_or_deviate` — the rotorcraft steers around what blocks its path
+"""`ssa.policy: deviate` — the rotorcraft steers around what blocks its path
 (paper section 4.1's future work, issue 13).
 
 Each bin is an interval of relative yaw (earth bins: in a plane parallel to the ground; body bins: image
@@ -12,7 +12,7 @@ the A -> B line once clear. If the centre bins are free and the goal's direction
 view), it flies to the goal at cruise speed; otherwise it flies, at deviate_speed_mps, the free direction
 in view closest to the goal's direction (ties: the least turn), keeping that heading at least hold_s while
 it stays free. No free direction in view: `deviate` hovers and yaws search_turn_deg towards the emptier
-side; `ascend_or_deviate` climbs (the ascend-only rule of ssa/policy.py on the blocking threshold, with
+side; `ascend_or_deviate` (policies/ascend_or_deviate.py) climbs (the ascend-only rule of policies/ascend.py on the blocking threshold, with
 its hold height), and also climbs whenever that rule fires and at least many_fraction of the bins are
 blocked ("ascend if there are
 obstacles in many different directions and deviate if there are only obstacles in the flight path").
@@ -33,10 +33,12 @@ import dataclasses
 import math
 
 import numpy as np
+from pydantic import Field
 
+from ssa_sim.config import StrictModel
 from ssa_sim.frames import forward_enu, wrap_pi
-from ssa_sim.ssa.avoidance import AvoidancePolicy, FrameInput, FrameOutcome, PolicyContext
-from ssa_sim.ssa.policy import CLEAR, Decision, RotorcraftPolicy, RuleHooks
+from ssa_sim.policies.ascend import CLEAR, Decision, RotorcraftPolicy, RuleHooks
+from ssa_sim.policies.base import AvoidancePolicy, FrameInput, FrameOutcome, PolicyContext
 from ssa_sim.state import NavCommand
 
 NAN = math.nan
@@ -47,6 +49,58 @@ GOAL = "goal"  # flying the leg
 DEVIATE = "deviate"  # flying a free heading beside the obstacle
 SEARCH = "search"  # nothing free in view: hover and yaw
 CLIMB = "climb"  # ascend_or_deviate: the ascend-only rule
+
+
+class DeviateConfig(StrictModel):
+    """Rotorcraft deviation (`ssa.policy: deviate` / `ascend_or_deviate`, this module; issue 13)."""
+
+    # A bin is blocked when its filtered count exceeds this (None: bin_threshold_factor x tau_b_px). Far
+    # away, the campus's skyline puts 15-30 px in every bin at 10-80 m of height (ascend-only climbs on it
+    # to ~80 m at A); only a near obstacle fills a bin beyond ~3 x tau_b (a 3.5 m chimney 30 m above the
+    # camera gives ~70 px at 100 m).
+    bin_threshold_px: float | None = Field(None, gt=0.0)
+    bin_threshold_factor: float = Field(3.0, gt=0.0)
+    # A direction is free when its bin and this many bins on either side are free (room for the body).
+    margin_bins: int = Field(1, ge=0)
+    # ascend_or_deviate climbs instead of deviating when at least this fraction of the bins is blocked
+    # ("obstacles in many directions") or no free direction is left in view; its climb rule (policies/ascend.py)
+    # runs on the blocking threshold (centre bins) and on S_all > many_fraction x B x that threshold.
+    many_fraction: float = Field(0.6, gt=0.0, le=1.0)
+    # Horizontal speed while flying a deviation heading (slower: more frames per metre to react).
+    deviate_speed_mps: float = Field(4.0, gt=0.0)
+    # The steering target is this far ahead along the chosen heading (deviating) or along the leg.
+    lookahead_m: float = Field(40.0, gt=0.0)
+    # A chosen deviation heading is kept at least this long while its direction stays free (no chatter as
+    # the view turns with the yaw).
+    hold_s: float = Field(1.5, ge=0.0)
+    # No free direction (pure deviate): hover and yaw this far towards the emptier side, then look again.
+    search_turn_deg: float = Field(45.0, gt=0.0, le=180.0)
+    # A deviation flies over ground the camera never saw from above, where a roof level with the camera
+    # is invisible (below its horizon): on entering one, the height floor becomes the commanded reference
+    # plus this, kept until a star forces the height down (docs/avoidance.md, "Height floor on deviations").
+    rise_m: float = Field(3.0, ge=0.0)
+    # Thin-structure cue: a periodic height dither of this amplitude (m) and period (s) in cruise, so that
+    # a top level with the camera rises above its horizon for part of each period; 0 = off.
+    dither_m: float = Field(0.0, ge=0.0)
+    dither_period_s: float = Field(4.0, gt=0.0)
+    # Crossing floor (docs/avoidance.md, "Crossing floor"): while the vehicle rises, a top ahead sinks
+    # towards the horizon and its bin count shrinks linearly with the height gained (vertical parallax),
+    # so a count that fell by dc over a rise dz bounds the top's height above the camera by dz c / dc.
+    # A top found within crossing_band_m of the camera gets the height floor raised to clear it by
+    # ssa.clearance_m, as a climb clears the obstacle it climbed. Counts are compared between frames of
+    # the last crossing_window_s whose heading agrees within half a centre bin and which lie at least
+    # crossing_rise_m lower; a fall smaller than crossing_min_drop_px (None: ssa.tau_b_px) is noise.
+    # Off by default: measured on the 10-seed table it did not lower the crash count (docs/avoidance.md,
+    # "Results after the crossing floor"); the floors it picks can sit in another top's band.
+    crossing: bool = False
+    crossing_rise_m: float = Field(1.0, gt=0.0)
+    crossing_window_s: float = Field(3.0, gt=0.0, le=30.0)
+    crossing_band_m: float = Field(4.0, gt=0.0)
+    crossing_min_drop_px: float | None = Field(None, gt=0.0)
+
+    @property
+    def search_turn_rad(self) -> float:
+        return math.radians(self.search_turn_deg)
 
 
 def bin_yaws_rad(camera, n_bins: int) -> np.ndarray:
@@ -376,19 +430,3 @@ class DeviatePolicy(RuleHooks, AvoidancePolicy):
             "climb_decisions": self.climb_decisions,
             "crossing_floors": self.crossing_floors,
         }
-
-
-class AscendOrDeviatePolicy(DeviatePolicy):
-    """The paper's arbitration: climb when obstacles fill many directions, deviate when only the path is
-    blocked."""
-
-    name = "ascend_or_deviate"
-    climbs = True
-
-    def _arbitrate(self, frame: FrameInput, d: Decision, mode: str) -> str:
-        if not d.ascend:
-            return mode if mode != SEARCH else GOAL  # below the ascend thresholds: nothing urgent ahead
-        if self.mode == CLIMB:
-            return CLIMB  # a climb runs until the rule ends it (no switch to a deviation half-way up)
-        many = self._blocked_fraction >= self.dcfg.many_fraction or self._no_free
-        return CLIMB if many or mode == SEARCH else mode

@@ -1,7 +1,7 @@
 """`ssa.policy: envelope` — the fixed wing climbs what it can climb, turns away from what it cannot, and
 slows down while an obstacle is ahead (paper sections 4.3.2 and 6, issue 13).
 
-It is raise_waypoint (ssa/raise_waypoint.py: the link, waypoint raising, the theta_r crash explanation)
+It is raise_waypoint (policies/raise_waypoint.py: the link, waypoint raising, the theta_r crash explanation)
 plus, per camera frame:
 - theta_lim = min(theta_max(alpha), asin(climb_max / V)): the vehicle's pitch limit and the steepest
   flight path the autopilot will fly, its climb-rate clip at the estimated airspeed V (at 12 m/s the
@@ -27,14 +27,46 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from pydantic import Field
 
+from ssa_sim.config import StrictModel
 from ssa_sim.frames import forward_enu, wrap_pi
-from ssa_sim.ssa.avoidance import FrameInput, FrameOutcome, PolicyContext
-from ssa_sim.ssa.fixed_wing import FixedWingPolicy
-from ssa_sim.ssa.raise_waypoint import RaiseWaypointPolicy
+from ssa_sim.policies.base import FrameInput, FrameOutcome, PolicyContext
+from ssa_sim.policies.raise_waypoint import FixedWingPolicy, RaiseWaypointPolicy
 from ssa_sim.state import NavCommand
 
 NAN = math.nan
+
+
+class EnvelopeConfig(StrictModel):
+    """The fixed wing's envelope policy (`ssa.policy: envelope`, this module; issue 13)."""
+
+    # Airspeed while an obstacle is ahead; None: the stall protection's v_min times slow_margin.
+    slow_airspeed_mps: float | None = Field(None, gt=0.0)
+    slow_margin: float = Field(1.15, ge=1.0)
+    # Keep the slow airspeed this long after the last detection.
+    slow_hold_s: float = Field(3.0, ge=0.0)
+    # Turn away when theta_r >= theta_lim - margin (theta_lim: theta_max(alpha) and the autopilot's climb
+    # angle asin(climb_max / V), whichever is lower).
+    margin_deg: float = Field(2.0, ge=0.0)
+    # A turn-away changes the heading by this much towards the emptier side of the image...
+    turn_deg: float = Field(60.0, gt=0.0, le=180.0)
+    # ...and holds it at least turn_min_s, and until nothing has triggered for clear_s.
+    turn_min_s: float = Field(6.0, ge=0.0)
+    clear_s: float = Field(3.0, ge=0.0)
+    # The steering point of a turn-away lies this far ahead along the new heading.
+    lookahead_m: float = Field(200.0, gt=0.0)
+    # A turn-away only from this many consecutive triggered frames with theta_r over the limit (a single
+    # frame of a gusty pitch is no reason to leave the path).
+    confirm_frames: int = Field(3, ge=1)
+
+    @property
+    def margin_rad(self) -> float:
+        return math.radians(self.margin_deg)
+
+    @property
+    def turn_rad(self) -> float:
+        return math.radians(self.turn_deg)
 
 
 class EnvelopePolicy(RaiseWaypointPolicy):

@@ -27,9 +27,9 @@ from typing import Literal
 import numpy as np
 
 from ssa_sim.errors import InputError
+from ssa_sim.perception.config import default_centre_bins
+from ssa_sim.perception.horizon import HorizonLine, clip_segment, project_horizon
 from ssa_sim.render.camera import CameraModel
-from ssa_sim.ssa.config import default_centre_bins
-from ssa_sim.ssa.horizon import HorizonLine, clip_segment, project_horizon
 
 BinMode = Literal["earth", "body"]
 

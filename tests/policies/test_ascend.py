@@ -4,11 +4,11 @@ import math
 import numpy as np
 import pytest
 
+from ssa_sim.perception.bins import HorizonBinner
+from ssa_sim.perception.detector import Detector
+from ssa_sim.policies.ascend import RotorcraftPolicy
+from ssa_sim.policies.config import SsaConfig
 from ssa_sim.render.camera import CameraModel
-from ssa_sim.ssa.bins import HorizonBinner
-from ssa_sim.ssa.config import SsaConfig
-from ssa_sim.ssa.detector import Detector
-from ssa_sim.ssa.policy import RotorcraftPolicy
 
 CAM = CameraModel()
 H, W = CAM.height, CAM.width
@@ -57,7 +57,7 @@ def test_no_state_attitude_gate():
 
 def test_uncertain_detections_are_refused_and_logged(caplog):
     pol = RotorcraftPolicy(CFG)
-    with caplog.at_level(logging.INFO, logger="ssa_sim.ssa.policy"):
+    with caplog.at_level(logging.INFO, logger="ssa_sim.policies.ascend"):
         d = pol.decide(detection(CFG, [70, 71], unc_value=0.45), 0.0, 0.0)
         pol.decide(detection(CFG, [70, 71], unc_value=0.45), 0.0, 0.0)  # logged once, at onset
     assert not d.ascend and d.refused_uncertain and d.reason == "uncertain"

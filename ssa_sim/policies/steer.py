@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from ssa_sim.frames import forward_enu
-from ssa_sim.ssa.avoidance import AvoidancePolicy, FrameInput, FrameOutcome, PolicyContext
+from ssa_sim.policies.base import AvoidancePolicy, FrameInput, FrameOutcome, PolicyContext
 from ssa_sim.state import NavCommand
 
 MAX_TURN_RAD = math.pi / 2  # full deflection: fly at right angles to the waypoint's bearing

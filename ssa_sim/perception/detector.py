@@ -13,10 +13,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ssa_sim.perception.bins import BinMeasurement, HorizonBinner
+from ssa_sim.perception.config import PerceptionConfig
+from ssa_sim.perception.horizon import HorizonLine
 from ssa_sim.render.camera import CameraModel
-from ssa_sim.ssa.bins import BinMeasurement, HorizonBinner
-from ssa_sim.ssa.config import SsaConfig
-from ssa_sim.ssa.horizon import HorizonLine
 
 
 @dataclass(frozen=True)
@@ -61,9 +61,9 @@ def _fraction(unc: float, mass: float) -> float:
 
 
 class Detector:
-    """Filters BinMeasurements and applies the thresholds of an SsaConfig."""
+    """Filters BinMeasurements and applies the thresholds of a PerceptionConfig (or the whole `ssa:` block)."""
 
-    def __init__(self, cfg: SsaConfig):
+    def __init__(self, cfg: PerceptionConfig):
         self.cfg = cfg
         self.centre_tuple = tuple(cfg.centre_bins_resolved)
         self.centre = np.array(self.centre_tuple, dtype=np.int64)
@@ -138,7 +138,7 @@ class SsaPerception:
     the estimated attitude, otherwise from (0, 0).
     """
 
-    def __init__(self, camera: CameraModel, cfg: SsaConfig):
+    def __init__(self, camera: CameraModel, cfg: PerceptionConfig):
         self.cfg = cfg
         self.binner = HorizonBinner.from_config(camera, cfg)
         self.detector = Detector(cfg)

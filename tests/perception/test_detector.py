@@ -5,10 +5,11 @@ import pytest
 
 from ssa_sim.config import parse_model
 from ssa_sim.errors import ConfigError
+from ssa_sim.perception.bins import HorizonBinner
+from ssa_sim.perception.config import default_centre_bins
+from ssa_sim.perception.detector import Detector, SsaPerception
+from ssa_sim.policies.config import SsaConfig
 from ssa_sim.render.camera import CameraModel
-from ssa_sim.ssa.bins import HorizonBinner
-from ssa_sim.ssa.config import SsaConfig, default_centre_bins
-from ssa_sim.ssa.detector import Detector, SsaPerception
 
 CAM = CameraModel()
 H, W = CAM.height, CAM.width

@@ -11,14 +11,14 @@ import numpy as np
 import pytest
 
 from ssa_sim.errors import ConfigError
+from ssa_sim.policies.adc_link import AdcLink
+from ssa_sim.policies.deviate import CLIMB, DEVIATE, GOAL, SEARCH, bin_yaws_rad, choose_bin, free_directions
+from ssa_sim.policies.raise_waypoint import FixedWingConfig
+from ssa_sim.policies.registry import check_policy_fit, vehicle_limits
 from ssa_sim.render.camera import CameraModel
 from ssa_sim.sim.core import Simulation
 from ssa_sim.sim.experiment import experiment_from_dict, load_experiment
 from ssa_sim.sim.results import build_summary
-from ssa_sim.ssa.avoidance import check_policy_fit, vehicle_limits
-from ssa_sim.ssa.config import FixedWingConfig
-from ssa_sim.ssa.deviate import CLIMB, DEVIATE, GOAL, SEARCH, bin_yaws_rad, choose_bin, free_directions
-from ssa_sim.ssa.fixed_wing import AdcLink
 from ssa_sim.vehicles.params import load_vehicle_params
 from ssa_sim.vehicles.registry import VEHICLES
 
@@ -224,7 +224,7 @@ def _rising(memory, z0, dz, n, counts_at, yaw=0.0, dt=1 / 30):
 
 
 def test_crossing_memory_bounds_a_top_sinking_through_the_horizon():
-    from ssa_sim.ssa.deviate import CrossingMemory
+    from ssa_sim.policies.deviate import CrossingMemory
 
     def mem():
         return CrossingMemory(10, 3.0, 1 / 30, rise_m=1.0, band_m=4.0, min_drop_px=15.0, yaw_tol_rad=0.1)
