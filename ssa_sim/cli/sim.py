@@ -97,7 +97,7 @@ def _bench(args) -> int:
             )
             continue
         timer = StageTimer()
-        res = Simulation(cfg, timer=timer).run()  # renderer and segmenter are cached after the first
+        res = Simulation(cfg, observers=[timer]).run()  # renderer and segmenter are cached after the first
         rtf = res.sim_time_s / res.wall_time_s
         rtfs.append(rtf)
         splits.append(timer.seconds)

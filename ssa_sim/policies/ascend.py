@@ -197,7 +197,7 @@ class AscendPolicy(RuleHooks, AvoidancePolicy):
         if frame.action is not None and bool(frame.action) != d.ascend:  # an agent overrides the rule
             d = Decision(bool(frame.action), AGENT)
         self._decision = d
-        return FrameOutcome(d.ascend, d.refused_uncertain, d.gated, None, theta_r)
+        return FrameOutcome(d.ascend, d.refused_uncertain, d.gated, theta_r)
 
     def preview(self, frame: FrameInput) -> bool:
         """Whether the rule would climb on this frame, leaving the policy as it is."""

@@ -343,7 +343,7 @@ class DeviatePolicy(RuleHooks, AvoidancePolicy):
         self._decision = d if mode == CLIMB else Decision(False, CLEAR)
         if mode == CLIMB and prev != CLIMB:
             self.climb_decisions += 1
-        return FrameOutcome(mode == CLIMB, d.refused_uncertain, d.gated, None, theta_r)
+        return FrameOutcome(mode == CLIMB, d.refused_uncertain, d.gated, theta_r)
 
     def _crossing_floor(self, frame: FrameInput, det) -> None:
         """Raise the height floor over a top the rise is taking below the horizon (CrossingMemory): the

@@ -37,7 +37,7 @@ from pydantic import Field, model_validator
 
 from ssa_sim.config import StrictModel
 from ssa_sim.policies.adc_link import AdcLink, LevelHorizonGround
-from ssa_sim.policies.base import AvoidancePolicy, FrameInput, FrameOutcome, PolicyContext
+from ssa_sim.policies.base import AvoidancePolicy, FrameInput, FrameOutcome, PolicyContext, SignalPlot
 
 log = logging.getLogger(__name__)
 NAN = math.nan
@@ -240,6 +240,13 @@ class FixedWingPolicy:
         return bool(exceeded)
 
 
+@dataclass
+class LinkOutcome(FrameOutcome):
+    """A frame's outcome with the two channels the autopilot received (max S_b, S_all), in counts."""
+
+    adc: tuple[int, int] | None = None
+
+
 @dataclass(frozen=True)
 class _FrameRecord:
     time_s: float
@@ -259,7 +266,8 @@ class RaiseWaypointPolicy(AvoidancePolicy):
         self.fw_cfg = cfg.ssa.fixed_wing
         self.link = AdcLink.for_binner(self.fw_cfg, ctx.perception.binner)
         self.rule = FixedWingPolicy(cfg.ssa, ctx.vehicle.theta_max_rad)
-        self.signal_threshold = self.fw_cfg.threshold_counts
+        self.signal_plot = SignalPlot("adc_s_b", self.fw_cfg.threshold_counts, "camera signal (max $S_b$)",
+                                      "ADC value (0..1024)")  # fmt: skip
         # the part of the mount tilt the SSA side does not know: theta_r must be relative to the real mount
         self._tilt_unknown_rad = cfg.camera.model().tilt_rad - cfg.camera.ssa_model().tilt_rad
         self._use_state = cfg.ssa.use_state
@@ -299,7 +307,7 @@ class RaiseWaypointPolicy(AvoidancePolicy):
             )
         )
         if not frame.armed:
-            return FrameOutcome(adc=adc, theta_r_rad=theta_r)
+            return LinkOutcome(theta_r_rad=theta_r, adc=adc)
         mission = self.ctx.mission
         new_z, raised = rule.update(
             adc[0], adc[1], est.roll_rad, est.pitch_rad, mission.height_ref_m, float(est.position_enu_m[2]), dt,
@@ -310,7 +318,16 @@ class RaiseWaypointPolicy(AvoidancePolicy):
             new_z = rule.raise_height(z_ref, float(est.position_enu_m[2])) if raised else z_ref
         if raised:
             mission.set_height_ref(new_z)
-        return FrameOutcome(climbing=raised, gated=not raised and triggered, adc=adc, theta_r_rad=theta_r)
+        return LinkOutcome(climbing=raised, gated=not raised and triggered, theta_r_rad=theta_r, adc=adc)
+
+    def telemetry(self, outcome: FrameOutcome, detection) -> tuple:
+        adc = getattr(outcome, "adc", None)  # None before the first frame
+        head = super().telemetry(outcome, detection)[:4]
+        return (*head, NAN, NAN) if adc is None else (*head, adc[0], adc[1])
+
+    def video_labels(self, outcome: FrameOutcome) -> tuple[str, str]:
+        adc = getattr(outcome, "adc", None)
+        return ("" if adc is None else f"  adc {adc[0]}"), super().video_labels(outcome)[1]
 
     def _signal(self, det, est, ground: LevelHorizonGround | None) -> tuple[int, int]:
         """The two channels as the rule reads them: received, less the expected ground (if compensating)."""

@@ -58,12 +58,8 @@ def policy_class(name: str | None, vehicle_kind: str, source: Any = None) -> typ
 
 
 def make_policy(name: str | None, ctx: PolicyContext, source: Any = None) -> AvoidancePolicy:
-    kind = ctx.cfg.vehicle.kind
-    cls = policy_class(name, kind, source)
-    why = cls.fits(ctx.vehicle, ctx.cfg.ssa)
-    if why is not None:
-        raise ConfigError(source, "ssa.policy", f"{cls.name!r} cannot fly the {kind}: {why}")
-    return cls(ctx)
+    """Build the policy `ssa.policy` names (its fit was checked at load, by check_policy_fit)."""
+    return policy_class(name, ctx.cfg.vehicle.kind, source)(ctx)
 
 
 @dataclass(frozen=True)
@@ -86,7 +82,7 @@ def vehicle_limits(kind: str, params: Any) -> VehicleLimits:
 
 def check_policy_fit(cfg: Any, params: Any, source: Any = None) -> type[AvoidancePolicy]:
     """At load: the policy `ssa.policy` names exists and fits the vehicle these params describe, else a
-    ConfigError naming the experiment file and `ssa.policy` (what make_policy checks again at build)."""
+    ConfigError naming the experiment file and `ssa.policy` (the one check: make_policy trusts it)."""
     kind = cfg.vehicle.kind
     cls = policy_class(cfg.ssa.policy, kind, source)
     why = cls.fits(vehicle_limits(kind, params), cfg.ssa)

@@ -7,11 +7,12 @@
     result = sim.result()
 
 One physics tick: mission update on the estimated position -> command (policy) -> observers' on_log at
-the trajectory rate -> vehicle.step -> collision (crash: the policy's detail, respawn or stop) -> sensors
--> estimator -> stop rules. A camera frame renders from the TRUE pose, segments, projects the horizon
+the trajectory rate -> vehicle.step -> collision (crash: the policy's detail, then the crash rule:
+respawn or stop) -> sensors -> estimator -> stop rules. A camera frame renders from the TRUE pose, segments, projects the horizon
 from the ESTIMATED attitude (with_state) or (0, 0) (no_state) and hands the detection to the policy.
 Time is `tick / physics_hz` on an integer counter. The loop names no vehicle and no policy kind: those
 come from the registries (ssa_sim.vehicles.registry, ssa_sim.policies.registry, ssa_sim.vision.registry).
+What the policy adds to the trajectory and the video it declares itself (ssa_sim.policies.base).
 """
 
 from __future__ import annotations
@@ -25,17 +26,23 @@ from typing import Any
 import numpy as np
 
 from ssa_sim.errors import ConfigError, DivergedError
+from ssa_sim.estimation import Estimator
 from ssa_sim.frames import rot_enu_from_body
+from ssa_sim.perception.detector import SsaPerception
 from ssa_sim.policies.base import FrameInput, PolicyContext
 from ssa_sim.policies.registry import make_policy
 from ssa_sim.rates import ticks_per
 from ssa_sim.render.camera_effects import CameraEffects
+from ssa_sim.sensors import SensorSuite
 from ssa_sim.sim import parts
+from ssa_sim.sim.crash import CrashRule, crash_rule
 from ssa_sim.sim.experiment import ExperimentConfig
-from ssa_sim.sim.observers import CameraFrame, Observer, StageTimer, TrajectoryRecorder
+from ssa_sim.sim.mission import Mission
+from ssa_sim.sim.observers import CameraFrame, Observer, TrajectoryRecorder
 from ssa_sim.sim.state import CapturedFrame, LoopState, PendingFrame, RunResult
 from ssa_sim.sim.stops import StopRule, default_stop_rules
 from ssa_sim.state import VehicleState
+from ssa_sim.world.wind import attach_wind
 
 log = logging.getLogger(__name__)
 
@@ -45,9 +52,7 @@ class Simulation:
 
     def __init__(self, cfg: ExperimentConfig, *, vehicle=None, renderer=None, segmenter=None,
                  observers: Sequence[Observer] = (), stop_rules: Sequence[StopRule] | None = None,
-                 timer: StageTimer | None = None):  # fmt: skip
-        from ssa_sim.perception import SsaPerception
-
+                 on_crash: CrashRule | None = None):  # fmt: skip
         self.cfg = cfg
         self.world = parts.cached_world(cfg.world_path())
         self._own_vehicle = vehicle is None
@@ -70,10 +75,8 @@ class Simulation:
         self.recorder_observer = TrajectoryRecorder()
         self.observers: list[Observer] = [self.recorder_observer, *observers]
         rules = default_stop_rules(cfg, self.n_ticks) if stop_rules is None else list(stop_rules)
-        self._rules = {
-            ph: [r for r in rules if r.phase == ph] for ph in ("before_command", "crash", "after_tick")
-        }
-        self.timer = timer
+        self._rules = {ph: [r for r in rules if r.phase == ph] for ph in ("before_command", "after_tick")}
+        self.crash_rule = crash_rule(cfg) if on_crash is None else on_crash
         self.loop: LoopState | None = None
         self.tick_end_s = 0.0
 
@@ -106,11 +109,6 @@ class Simulation:
 
     def reset(self, seed: int | None = None) -> LoopState:
         """Start the run afresh (a new seed re-seeds every noise source); renders the first frame."""
-        from ssa_sim.estimation import Estimator
-        from ssa_sim.sensors import SensorSuite
-        from ssa_sim.sim.mission import Mission
-        from ssa_sim.world.wind import attach_wind
-
         if seed is not None and int(seed) != self.cfg.seed:
             self.cfg = self.cfg.model_copy(update={"seed": int(seed)})
             if self._own_vehicle:
@@ -164,30 +162,20 @@ class Simulation:
     def result(self) -> RunResult:
         L, m = self.loop, self.mission
         return RunResult(self.recorder, self.time_s, L.wall_s, m.reached, m.n_waypoints, m.completed,
-                         L.stop_reason, L.frames, self.policy.summary(), self.policy.signal_threshold)  # fmt: skip
+                         L.stop_reason, L.frames, self.policy.summary(), self.policy.signal_plot)  # fmt: skip
 
     # ---- one camera frame --------------------------------------------------------------------------
     def _perceive(self) -> None:
-        L, tm = self.loop, self.timer
+        L = self.loop
         s, est = L.state, L.est
-        if tm:
-            tm.start()
         frame = self.renderer.render(s.position_enu_m, s.roll_rad, s.pitch_rad, s.yaw_rad)
-        if tm:
-            tm.lap("render")
         if self.effects.active:  # what the real camera makes of the rendered light
             v_body = rot_enu_from_body(s.roll_rad, s.pitch_rad, s.yaw_rad).T @ s.velocity_enu_mps
             rgb = self.effects.apply(frame.rgb, dt_s=self.camera_dt_s, body_rates_radps=s.body_rates_radps,
                                      velocity_body_mps=v_body, depth_m=frame.depth_m)  # fmt: skip
             frame = CapturedFrame(rgb, self.effects.warp_mask(frame.sky_mask), frame.depth_m)
-            if tm:
-                tm.lap("camera")
         sky, unc = self.segmenter.segment_frame(frame)
-        if tm:
-            tm.lap("segment")
         det = self.perception.process(sky, unc, est.roll_rad, est.pitch_rad, self.camera_dt_s)
-        if tm:
-            tm.lap("ssa")
         L.pending = PendingFrame(self.time_s, frame, sky, unc, det)
 
     def frame_input(self, action: Any = None) -> FrameInput:
@@ -199,37 +187,21 @@ class Simulation:
         )
 
     def _decide(self, action: Any) -> None:
-        L, tm = self.loop, self.timer
-        if tm:
-            tm.start()
-        pf, s, est, det = L.pending, L.state, L.est, L.pending.detection
-        t = pf.time_s
+        L = self.loop
+        pf = L.pending
         L.frames += 1
-        out = self.policy.on_frame(self.frame_input(action))
-        prev, p = L.outcome, s.position_enu_m
-        if out.climbing != prev.climbing:
-            self.emit(t, "climb_start" if out.climbing else "climb_stop", p, f"{s.height_m:.1f}")
-        if out.refused and not prev.refused:
-            self.emit(t, "uncertainty_refusal", p, f"fraction {det.uncertain_fraction:.2f}")
-        if out.gated and not prev.gated:
-            self.emit(t, "attitude_refusal", p,
-                      f"roll {math.degrees(est.roll_rad):.1f} pitch {math.degrees(est.pitch_rad):.1f} deg")  # fmt: skip
-        L.detection, L.outcome, L.cmd = det, out, None
-        if tm:
-            tm.lap("ssa")
-        frame = CameraFrame(t, pf.frame.rgb, pf.sky, det, out.climbing, out.adc)
+        out = self.policy.decide(self.frame_input(action))  # the policy records its own events
+        L.detection, L.outcome, L.cmd = pf.detection, out, None
+        label, banner = self.policy.video_labels(out)
+        frame = CameraFrame(pf.time_s, pf.frame.rgb, pf.sky, pf.detection, out.climbing, label, banner)
         for o in self.observers:
             o.on_frame(self, frame)
-        if tm:
-            tm.lap("logging")
 
     # ---- one physics tick --------------------------------------------------------------------------
     def _tick(self) -> None:
-        L, cfg, mission, tm = self.loop, self.cfg, self.mission, self.timer
+        L, cfg, mission = self.loop, self.cfg, self.mission
         dt, tick = self.dt_s, self.loop.tick
         t = tick * dt
-        if tm:
-            tm.start()
         for ev in mission.update(L.est.position_enu_m, t):
             self.emit(t, ev.kind, L.state.position_enu_m, f"{ev.index} {ev.label}".strip())
             if ev.kind == "waypoint":
@@ -239,42 +211,41 @@ class Simulation:
             return
         if L.cmd is None or self.policy.command_each_tick:
             L.cmd = self.policy.command(mission.target_enu(), L.est, cfg.cruise_speed_mps)
-        if tm:
-            tm.lap("ssa")
         if tick % self.log_every == 0:
             for o in self.observers:
                 o.on_log(self)
-            if tm:
-                tm.lap("logging")
         prev = L.state.position_enu_m.copy()
         L.state = state = self.vehicle.step(L.cmd, L.est, dt)
         self.tick_end_s = t + dt
         hit = self.world.collide_segment(prev, state.position_enu_m, self.radius_m)
         if hit is not None:
-            where = np.asarray(hit.point, dtype=float)
-            detail = str(hit.obstacle) + self.policy.crash_detail(t + dt, hit.obstacle)
-            self.emit(t + dt, "crash", where, detail)
-            log.info("crash into %s at (%.0f, %.0f, %.1f) m, t = %.1f s", hit.obstacle, *where, t + dt)
-            if self._stop("crash", advance=True):
+            state = self._crash(hit, state, t + dt)
+            if state is None:
                 return
-            L.state = state = self._respawn(state, t + dt)
-            self.sensors.relocate(state)  # the GPS's latency buffer must not report the pre-crash place
-            self.estimator.reset(state, keep_calibration=True)  # same airframe: keep learnt biases
-            L.cmd = None
         L.est = self.estimator.step(self.sensors.step(tick + 1, state))
         if not math.isfinite(state.height_m):
             raise DivergedError(f"non-finite vehicle state at t = {t:.2f} s")
         L.tick = tick + 1
-        if tm:
-            tm.lap("physics")
         self._stop("after_tick")
 
-    def _stop(self, phase: str, advance: bool = False) -> bool:
+    def _crash(self, hit, state: VehicleState, t: float) -> VehicleState | None:
+        """Record the crash (with the policy's detail), then the crash rule: the state to go on from, or
+        None when it ended the run."""
+        where = np.asarray(hit.point, dtype=float)
+        self.emit(t, "crash", where, str(hit.obstacle) + self.policy.crash_detail(t, hit.obstacle))
+        log.info("crash into %s at (%.0f, %.0f, %.1f) m, t = %.1f s", hit.obstacle, *where, t)
+        new = self.crash_rule.handle(self, state, t)
+        if new is None:
+            self.loop.tick += 1
+            self._finish("crash")
+            return None
+        self.loop.state, self.loop.cmd = new, None
+        return new
+
+    def _stop(self, phase: str) -> bool:
         for rule in self._rules[phase]:
             reason = rule.check(self)
             if reason is not None:
-                if advance:
-                    self.loop.tick += 1
                 self._finish(reason)
                 return True
         return False
@@ -286,17 +257,3 @@ class Simulation:
             L.wall_s = time.perf_counter() - L.wall_start_s
         for o in self.observers:
             o.on_end(self)
-
-    def _respawn(self, state: VehicleState, t: float) -> VehicleState:
-        """Put the vehicle `respawn_margin_m` above the highest obstacle within `respawn_clear_radius_m`
-        (at least its body radius), and make the height stick."""
-        x, y = float(state.position_enu_m[0]), float(state.position_enu_m[1])
-        clear_r = max(self.radius_m, self.cfg.crash.respawn_clear_radius_m)
-        top = float(self.world.top_height_m(x, y, clear_r))
-        z = max(top, 0.0) + self.cfg.crash.respawn_margin_m + self.radius_m
-        self.vehicle.teleport(np.array([x, y, z]))
-        new = self.vehicle.state
-        self.emit(t, "respawn", new.position_enu_m, f"{z:.1f}")
-        self.policy.on_respawn(z)
-        self.mission.raise_height_to(z)
-        return new

@@ -16,12 +16,13 @@ from pathlib import Path
 from typing import Any, Literal
 
 import yaml
-from pydantic import Field, field_validator
+from pydantic import Field, PrivateAttr, field_validator
 
 from ssa_sim.config import PROJECT_ROOT, StrictModel, parse_model
 from ssa_sim.errors import ConfigError
 from ssa_sim.estimation.config import EstimatorConfig
 from ssa_sim.policies.config import SsaConfig
+from ssa_sim.policies.registry import check_policy_fit, policy_class
 from ssa_sim.rates import ticks_per
 from ssa_sim.render.camera import CameraModel
 from ssa_sim.render.camera_effects import CameraEffectsConfig
@@ -31,6 +32,7 @@ from ssa_sim.sim.bases import is_file, read_with_bases
 from ssa_sim.sim.mission import MissionConfig, resolve_mission_data
 from ssa_sim.sim.overrides import SHORTHANDS, apply_overrides
 from ssa_sim.sim.presets import apply_defaults
+from ssa_sim.vehicles.registry import VEHICLES, load_vehicle_params
 from ssa_sim.vision.registry import SegmenterConfig, check_segmenter
 from ssa_sim.world.wind import WindConfig
 
@@ -92,16 +94,30 @@ class StartConfig(StrictModel):
 
 
 class VehicleConfig(StrictModel):
-    """Which vehicle (a kind of ssa_sim.vehicles.registry.VEHICLES) and its parameter overrides."""
+    """Which vehicle (a kind of ssa_sim.vehicles.registry.VEHICLES) and its parameter overrides.
+
+    `parsed_params()` is the kind's parameter file with the overrides, parsed once (at load)."""
 
     kind: str
     params: dict[str, Any] | None = None
+    _parsed: Any = PrivateAttr(None)
+
+    def parsed_params(self, source: str | Path | None = None):
+        """The vehicle's parameters (its shipped file + `params`), parsed on the first call and kept; a
+        bad override is a ConfigError naming `vehicle.params.<field>` in `source`."""
+        if self._parsed is None:
+            try:
+                self._parsed = load_vehicle_params(
+                    VEHICLES[self.kind].default_file, overrides=self.params or None, kind=self.kind
+                )
+            except ConfigError as exc:
+                field = f"vehicle.params.{exc.field}" if exc.field else "vehicle.params"
+                raise ConfigError(source or "experiment", field, exc.message) from None
+        return self._parsed
 
     @field_validator("kind")
     @classmethod
     def _registered(cls, v: str) -> str:
-        from ssa_sim.vehicles.registry import VEHICLES
-
         if v not in VEHICLES:
             raise ValueError(f"unknown vehicle {v!r} (known: {', '.join(sorted(VEHICLES))})")
         return v
@@ -126,7 +142,7 @@ class OutputConfig(StrictModel):
     trajectory_hz: float = Field(10.0, gt=0.0, le=1000.0)
     plots: bool = True
     video_every: int = Field(1, ge=1, le=10000)  # with --video, write every n-th camera frame
-    # Fixed wing: Figure 15's plot (ADC signal vs threshold, waypoint height) under this file name.
+    # The policy's signal plot (Figure 15: its signal vs the threshold, waypoint height), if it has one.
     signal_plot: str = "signal.png"
 
 
@@ -217,34 +233,27 @@ def experiment_from_dict(data: dict, source: str | Path, overrides: Sequence[str
         raise ConfigError(source, "world", f"unusable path ({exc.__class__.__name__}: {exc})") from None
     if not is_file(world, source, "world"):
         raise ConfigError(source, "world", f"world file not found: {cfg.world}")
-    _check_parts(cfg, source)
-    return cfg
+    return _check_parts(cfg, source)
 
 
-def _check_parts(cfg: ExperimentConfig, source: str | Path) -> None:
-    """Values parsed by other packages, checked at load so that a bad one names the experiment's field and
-    a sweep fails before any run starts (not on the workers)."""
-    from ssa_sim.policies.registry import check_policy_fit, policy_class
-    from ssa_sim.vehicles.params import load_vehicle_params
-    from ssa_sim.vehicles.registry import VEHICLES
-
+def _check_parts(cfg: ExperimentConfig, source: str | Path) -> ExperimentConfig:
+    """Values parsed by other packages, checked (once) at load so that a bad one names the experiment's
+    field and a sweep fails before any run starts (not on the workers). Returns the config with the
+    policy's settings parsed (`ssa.settings`); the vehicle's parsed params stay with cfg.vehicle."""
     check_segmenter(cfg.segmenter, source)
-    policy_class(cfg.ssa.policy, cfg.vehicle.kind, source)  # an unknown name before the params' errors
-    kind = cfg.vehicle.kind
-    try:
-        params = load_vehicle_params(
-            VEHICLES[kind].default_file, overrides=cfg.vehicle.params or None, kind=kind
-        )
-    except ConfigError as exc:
-        field = f"vehicle.params.{exc.field}" if exc.field else "vehicle.params"
-        raise ConfigError(source, field, exc.message) from None
+    cls = policy_class(cfg.ssa.policy, cfg.vehicle.kind, source)  # an unknown name before the params'
+    params = cfg.vehicle.parsed_params(source)
     check_policy_fit(cfg, params, source)
+    settings = cls.parse_settings(cfg.ssa.settings, source)
+    if settings is not None:
+        cfg = cfg.model_copy(update={"ssa": cfg.ssa.model_copy(update={"settings": settings})})
     physics_hz = cfg.rates.physics_hz or float(params.physics_hz)
     for field, rate in (
         ("rates.camera_hz", cfg.rates.camera_hz),
         ("output.trajectory_hz", cfg.output.trajectory_hz),
     ):
         ticks_per(rate, physics_hz, field, str(source))
+    return cfg
 
 
 def _sync_condition(data: dict, source: str | Path) -> None:
@@ -278,8 +287,12 @@ def _sync_sky(data: dict, source: str | Path) -> None:
 
 
 def experiment_to_dict(cfg: ExperimentConfig) -> dict:
-    """The resolved configuration as plain YAML/JSON-safe data (tuples become lists)."""
-    return json.loads(cfg.model_dump_json())
+    """The resolved configuration as plain YAML/JSON-safe data (tuples become lists); `ssa.settings` only
+    when a policy has some (so that the hash of a run without them is what it was before the key)."""
+    data = json.loads(cfg.model_dump_json())
+    if data.get("ssa", {}).get("settings") is None:
+        data.get("ssa", {}).pop("settings", None)
+    return data
 
 
 def config_hash(cfg: ExperimentConfig) -> str:

@@ -3,12 +3,12 @@
 A mission is a list of horizontal waypoints. A waypoint with `height_m` set is a "star": when the
 vehicle reaches it, the height reference is forced back to that height (10 m in the paper's missions,
 250 m in the control runs). Between stars the height reference is whatever the SSA policy made it
-(climbs only raise it). With `settle: true` (helicopter) the vehicle stays at a star until its height
+(climbs only raise it). With `settle: true` (a hovering vehicle) the vehicle stays at a star until its height
 is within `settle_tolerance_m` of the forced height (or `settle_timeout_s` has passed: the SSA may hold it
 higher) before leaving for the next waypoint, as in
 section 4.2.1 ("after reaching this waypoint, the MAV is ordered to move to a height of 10 m again.
-Subsequently, it leaves for another waypoint"); a fixed wing cannot hover, so it sets the height and
-flies on (`settle: false`).
+Subsequently, it leaves for another waypoint"); a vehicle that cannot hover sets the height and flies
+on (`settle: false`).
 
 A waypoint's `leg_height_m` is the height ordered for the leg towards it, applied when it becomes the
 target (the park experiment of section 5.1: "ordered to descend to 0 m" towards the trees).

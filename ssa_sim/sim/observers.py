@@ -9,7 +9,7 @@ wrappers). The loop calls, on every observer it was given:
     close()                  after the run, also a failed one
 
 TrajectoryRecorder (trajectory.csv and events.csv), ProgressBar (tqdm) and VideoObserver (onboard.mp4)
-are the shipped ones; StageTimer is attached by `bench loop` for the per-stage split.
+are the shipped ones; StageTimer, attached by `bench loop`, wraps the loop's parts for the per-stage split.
 """
 
 from __future__ import annotations
@@ -21,21 +21,23 @@ from dataclasses import dataclass
 import numpy as np
 
 from ssa_sim.atomic import raise_if_interrupted
-from ssa_sim.sim.recorder import Recorder
+from ssa_sim.sim.recorder import Recorder, trajectory_columns
 
 NAN = math.nan
 
 
 @dataclass
 class CameraFrame:
-    """One camera frame and what was decided on it."""
+    """One camera frame and what was decided on it: avoiding (the policy's outcome), and the policy's
+    labels for the onboard video (status text, banner; "" = none)."""
 
     time_s: float
     rgb: np.ndarray
     sky_mask: np.ndarray
     detection: object  # ssa_sim.perception.detector.Detection
-    ascend: bool
-    adc: tuple[int, int] | None
+    avoiding: bool
+    label: str = ""
+    banner: str = ""
 
 
 class Observer:
@@ -54,13 +56,14 @@ class Observer:
 
 
 class TrajectoryRecorder(Observer):
-    """Rows of recorder.TRAJECTORY_COLUMNS at the log rate, every event, and a last row where the run ended."""
+    """Rows of the core's columns and the policy's telemetry at the log rate, every event, and a last row
+    where the run ended."""
 
     def __init__(self):
         self.recorder = Recorder()
 
     def on_reset(self, sim) -> None:
-        self.recorder = Recorder()
+        self.recorder = Recorder(trajectory_columns([c.name for c in sim.policy.telemetry_columns]))
 
     def on_log(self, sim) -> None:
         self.recorder.add_row(self.row(sim, sim.time_s))
@@ -85,13 +88,7 @@ class TrajectoryRecorder(Observer):
                         NAN if cmd.climb_rate_mps is None else float(cmd.climb_rate_mps))  # fmt: skip
         else:
             cmd_vals = (NAN,) * 5
-        if det is not None:
-            det_vals = (det.s_all, det.s_b_max, det.uncertainty_sum, out.theta_r_rad)
-            detected = det.above_threshold
-        else:
-            det_vals = (NAN,) * 4
-            detected = False
-        adc = out.adc
+        det_vals = (NAN,) * 3 if det is None else (det.s_all, det.s_b_max, det.uncertainty_sum)
         x, y = float(p[0]), float(p[1])
         return (
             round(t, 9), x, y, float(p[2]), float(v[0]), float(v[1]), float(v[2]),
@@ -101,8 +98,7 @@ class TrajectoryRecorder(Observer):
             sim.policy.height_ref_m(cmd),
             sim.mission.target_index,
             *det_vals,
-            int(out.climbing), int(detected), int(out.refused or out.gated),
-            NAN if adc is None else adc[0], NAN if adc is None else adc[1],
+            *sim.policy.telemetry(out, det),
             float(sim.world.top_height_m(x, y, 0.0)),
         )  # fmt: skip
 
@@ -152,19 +148,60 @@ class VideoObserver(Observer):
         self.sink(frame)
 
 
-class StageTimer:
-    """Wall time per stage of the loop (render, segment, ssa, physics, logging), for `bench loop`."""
+class StageTimer(Observer):
+    """Wall time per stage of the loop, for `bench loop`: on each reset it wraps the run's parts
+    (renderer, camera effects, segmenter, perception, policy, vehicle, sensors, estimator, observers) so
+    that their calls add to a stage; the loop itself knows nothing of it."""
 
     STAGES = ("render", "camera", "segment", "ssa", "physics", "logging")
+    PARTS = {
+        "renderer": {"render": "render"},
+        "effects": {"apply": "camera", "warp_mask": "camera"},
+        "segmenter": {"segment_frame": "segment"},
+        "perception": {"process": "ssa"},
+        "policy": {"decide": "ssa", "command": "ssa"},
+        "vehicle": {"step": "physics"},
+        "world": {"collide_segment": "physics"},
+        "sensors": {"step": "physics"},
+        "estimator": {"step": "physics"},
+    }
+    OBSERVER_CALLS = {"on_frame": "logging", "on_log": "logging"}
 
     def __init__(self):
         self.seconds = dict.fromkeys(self.STAGES, 0.0)
-        self._t = 0.0
 
-    def start(self) -> None:
-        self._t = time.perf_counter()
+    def on_reset(self, sim) -> None:
+        for attr, calls in self.PARTS.items():
+            part = getattr(sim, attr)
+            if not isinstance(part, _Timed):
+                setattr(sim, attr, _Timed(part, self.seconds, calls))
+        sim.observers = [o if o is self or isinstance(o, _Timed) else _Timed(o, self.seconds, self.OBSERVER_CALLS)
+                         for o in sim.observers]  # fmt: skip
 
-    def lap(self, stage: str) -> None:
-        now = time.perf_counter()
-        self.seconds[stage] += now - self._t
-        self._t = now
+
+class _Timed:
+    """A part whose named methods add their wall time to seconds[stage]; everything else passes through."""
+
+    def __init__(self, target, seconds: dict[str, float], calls: dict[str, str]):
+        object.__setattr__(self, "_target", target)
+        object.__setattr__(self, "_seconds", seconds)
+        object.__setattr__(self, "_calls", calls)
+
+    def __getattr__(self, name: str):
+        attr = getattr(self._target, name)
+        stage = self._calls.get(name)
+        if stage is None:
+            return attr
+        seconds = self._seconds
+
+        def timed(*args, **kwargs):
+            t0 = time.perf_counter()
+            try:
+                return attr(*args, **kwargs)
+            finally:
+                seconds[stage] += time.perf_counter() - t0
+
+        return timed
+
+    def __setattr__(self, name: str, value) -> None:
+        setattr(self._target, name, value)

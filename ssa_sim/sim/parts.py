@@ -26,7 +26,7 @@ def cached_world(path):
 def build_vehicle(cfg):
     from ssa_sim.vehicles import make_vehicle
 
-    return make_vehicle(cfg.vehicle.kind, params=cfg.vehicle.params, seed=cfg.seed)
+    return make_vehicle(cfg.vehicle.kind, params=cfg.vehicle.parsed_params(), seed=cfg.seed)  # parsed once
 
 
 def build_renderer(cfg, world):

@@ -130,17 +130,19 @@ def plot_signal(
     path: str | Path,
     traj: dict[str, np.ndarray],
     threshold: float,
-    signal_column: str = "adc_s_b",
+    signal_column: str,
     title: str = "",
+    label: str = "camera signal",
+    axis_label: str = "signal",
 ) -> None:
-    """Figure 15: left the camera signal (ADC counts of max S_b) against the threshold, right the
+    """Figure 15: left a policy's camera signal (its telemetry column) against the threshold, right the
     waypoint height over time (with the aircraft's height for reference)."""
     t = traj["time_s"]
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))
-    a1.plot(t, traj[signal_column], color="tab:blue", lw=1.0, label="camera signal (max $S_b$)")
+    a1.plot(t, traj[signal_column], color="tab:blue", lw=1.0, label=label)
     a1.axhline(threshold, color="black", lw=1.5, label="threshold")
     a1.set_xlabel("time (s)")
-    a1.set_ylabel("ADC value (0..1024)")
+    a1.set_ylabel(axis_label)
     a1.legend(loc="upper left", fontsize=8)
     a1.grid(alpha=0.3)
     a2.plot(t, traj["height_ref_m"], color="tab:orange", lw=1.5, label="waypoint height")

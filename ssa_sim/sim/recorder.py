@@ -1,4 +1,5 @@
-"""What a run records: the trajectory (fixed columns, sampled at the log rate) and the events.
+"""What a run records: the trajectory (the core's columns and the policy's, sampled at the log rate)
+and the events.
 
 Kept as plain Python lists during the run (cheap appends at 10 Hz) and turned into numpy arrays
 for the summary and the plots. CSV text is formatted with a fixed format so that identical runs give
@@ -9,12 +10,14 @@ from __future__ import annotations
 
 import io
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
-# Trajectory columns, in order. Units in the names; NaN where a value does not apply.
-TRAJECTORY_COLUMNS: tuple[str, ...] = (
+# The core's trajectory columns, before and after the policy's own (its telemetry_columns). Units in the
+# names; NaN where a value does not apply.
+CORE_HEAD: tuple[str, ...] = (
     "time_s",
     "x_m", "y_m", "z_m",
     "vx_mps", "vy_mps", "vz_mps",
@@ -24,11 +27,15 @@ TRAJECTORY_COLUMNS: tuple[str, ...] = (
     "cmd_x_m", "cmd_y_m", "cmd_z_m",
     "cmd_speed_mps", "cmd_climb_rate_mps",
     "height_ref_m", "waypoint_index",
-    "s_all", "s_b_max", "uncertainty", "theta_r_rad",
-    "climbing", "obstacle_detected", "refused",
-    "adc_s_b", "adc_s_all",
-    "obstacle_top_m",
+    "s_all", "s_b_max", "uncertainty",
 )  # fmt: skip
+CORE_TAIL: tuple[str, ...] = ("obstacle_top_m",)
+
+
+def trajectory_columns(policy_columns: Sequence[str] = ()) -> tuple[str, ...]:
+    """The columns of trajectory.csv with a policy's own in the middle."""
+    return (*CORE_HEAD, *policy_columns, *CORE_TAIL)
+
 
 EVENT_COLUMNS: tuple[str, ...] = ("time_s", "kind", "x_m", "y_m", "z_m", "detail")
 
@@ -47,6 +54,7 @@ def _fmt(v: float) -> str:
 
 @dataclass
 class Recorder:
+    columns: tuple[str, ...] = field(default_factory=trajectory_columns)
     rows: list[tuple] = field(default_factory=list)
     events: list[tuple] = field(default_factory=list)
 
@@ -66,13 +74,13 @@ class Recorder:
     def trajectory(self) -> dict[str, np.ndarray]:
         """Column name -> (N,) float array."""
         if not self.rows:
-            return {c: np.zeros(0) for c in TRAJECTORY_COLUMNS}
+            return {c: np.zeros(0) for c in self.columns}
         arr = np.array(self.rows, dtype=float)
-        return {c: arr[:, i] for i, c in enumerate(TRAJECTORY_COLUMNS)}
+        return {c: arr[:, i] for i, c in enumerate(self.columns)}
 
     def trajectory_csv(self) -> str:
         out = io.StringIO()
-        out.write(",".join(TRAJECTORY_COLUMNS) + "\n")
+        out.write(",".join(self.columns) + "\n")
         for row in self.rows:
             out.write(",".join(_fmt(v) for v in row) + "\n")
         return out.getvalue()

@@ -1,7 +1,7 @@
 """Results of one run: the summary and the files of the run folder.
 
 Folder layout (see docs/architecture.md): config.yaml (resolved), trajectory.csv, events.csv,
-summary.json, track.png, height.png (+ signal.png for fixed wings, onboard.mp4 with --video).
+summary.json, track.png, height.png (+ signal.png when the policy plots a signal, onboard.mp4 with --video).
 The caller writes into the temporary folder of ssa_sim.atomic.atomic_dir, so a reader never sees a
 half-written run.
 """
@@ -31,14 +31,14 @@ def _f(v: float) -> float | None:
 
 def build_summary(cfg: ExperimentConfig, res) -> dict:
     """The summary of a run (what summary.json holds) from its RunResult (ssa_sim.sim.core). Heights are
-    true heights over the whole run; the policy adds its own keys (e.g. the fixed wing's crash explanation)."""
+    true heights over the whole run; the policy adds its own keys (e.g. its crash explanation)."""
     rec: Recorder = res.recorder
     sim_time_s, wall_time_s = res.sim_time_s, res.wall_time_s
     traj = rec.trajectory()
     z = traj["z_m"]
     crashes = rec.events_of("crash")
-    climbing = traj["climbing"]
     t = traj["time_s"]
+    climbing = traj.get("climbing", np.zeros(len(t)))  # a policy column: a plug-in may not have it
     dt_log = float(np.median(np.diff(t))) if len(t) > 1 else 0.0
     return {
         "name": cfg.name,
@@ -106,11 +106,12 @@ def write_run_files(
     summary: dict,
     *,
     footprints: Sequence[tuple] = (),
-    signal_threshold: float | None = None,
+    signal_plot=None,
 ) -> None:
     """Write config.yaml, trajectory.csv, events.csv, summary.json and the plots into `folder`.
 
-    footprints: World.footprints() entries, (name, (K,2) polygon, top_m)."""
+    footprints: World.footprints() entries, (name, (K,2) polygon, top_m). signal_plot: the policy's
+    SignalPlot (a telemetry column against its threshold), or None."""
     folder = Path(folder)
     (folder / "config.yaml").write_text(dump_experiment_yaml(cfg), encoding="utf-8")
     (folder / "trajectory.csv").write_text(rec.trajectory_csv(), encoding="utf-8")
@@ -131,10 +132,8 @@ def write_run_files(
     polys = [(np.asarray(fp[-2], dtype=float), float(fp[-1])) for fp in footprints]
     plot_track(folder / "track.png", traj, polys, crash_xy, wp_xy, stars, title=title)
     plot_height(folder / "height.png", traj, crash_t, title=title)
-    if signal_threshold is not None and np.any(np.isfinite(traj["adc_s_b"])):
-        plot_signal(
-            folder / cfg.output.signal_plot,
-            traj,
-            signal_threshold,
-            title=f"{cfg.name}: camera signal and waypoint height",
-        )
+    sp = signal_plot
+    if sp is not None and sp.column in traj and np.any(np.isfinite(traj[sp.column])):
+        plot_signal(folder / cfg.output.signal_plot, traj, sp.threshold, sp.column,
+                    title=f"{cfg.name}: camera signal and waypoint height", label=sp.label,
+                    axis_label=sp.axis_label)  # fmt: skip

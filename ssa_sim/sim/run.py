@@ -45,7 +45,7 @@ def run_experiment(
                 sink.close()
         summary = build_summary(cfg, res)
         write_run_files(tmp, cfg, res.recorder, summary, footprints=sim.world.footprints(),
-                        signal_threshold=res.signal_threshold)  # fmt: skip
+                        signal_plot=res.signal_plot)  # fmt: skip
         raise_if_interrupted()  # a signal swallowed after the last frame must not commit the result
     log.info("%s: %s", cfg.name, json.dumps({k: summary[k] for k in ("crashes", "height_mean_m", "rtf")}))
     return summary

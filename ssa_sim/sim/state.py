@@ -60,4 +60,4 @@ class RunResult:
     stop_reason: str
     camera_frames: int
     policy_summary: dict
-    signal_threshold: float | None
+    signal_plot: Any  # the policy's SignalPlot, or None

@@ -1,8 +1,7 @@
 """Stop rules: small objects the loop asks at fixed points of a physics tick whether the run ends.
 
-phase "before_command": after the mission update (MissionComplete); "crash": on a collision
-(StopOnCrash; without it the vehicle is respawned); "after_tick": after the estimator (HeightLimit,
-TimeLimit). `check(sim)` returns the stop reason or None and may record the event that says why.
+phase "before_command": after the mission update (MissionComplete); "after_tick": after the estimator
+(HeightLimit, TimeLimit). What a crash does is the crash rule's (ssa_sim.sim.crash). `check(sim)` returns the stop reason or None and may record the event that says why.
 """
 
 from __future__ import annotations
@@ -20,13 +19,6 @@ class MissionComplete(StopRule):
 
     def check(self, sim) -> str | None:
         return "completed" if sim.mission.completed else None
-
-
-class StopOnCrash(StopRule):
-    phase = "crash"
-
-    def check(self, sim) -> str | None:  # noqa: ARG002
-        return "crash"
 
 
 class HeightLimit(StopRule):
@@ -59,7 +51,5 @@ def default_stop_rules(cfg, n_ticks: int) -> list[StopRule]:
     rules: list[StopRule] = []
     if cfg.stop.on_complete:
         rules.append(MissionComplete())
-    if cfg.crash.stop_on_crash:
-        rules.append(StopOnCrash())
     rules += [HeightLimit(cfg.stop.max_height_m), TimeLimit(n_ticks)]
     return rules

@@ -69,12 +69,11 @@ class OnboardVideo:
         bars = self._bars(det, h * s, w * s)
         out = np.concatenate([cam, seg, bars], axis=1)
         label = f"t {tick.time_s:6.1f} s  S_all {det.s_all:6.0f}  max S_b {det.s_b_max:5.0f}"
-        if tick.adc is not None:
-            label += f"  adc {tick.adc[0]}"
+        label += tick.label  # the policy's status text
         cv2.putText(out, label, (4, 14), cv2.FONT_HERSHEY_SIMPLEX, 0.4, (0, 0, 255), 1, cv2.LINE_AA)
-        if tick.ascend:
+        if tick.banner:
             cv2.putText(
-                out, "ASCEND", (4, h * s - 8), cv2.FONT_HERSHEY_SIMPLEX, 0.6, (0, 0, 255), 2, cv2.LINE_AA
+                out, tick.banner, (4, h * s - 8), cv2.FONT_HERSHEY_SIMPLEX, 0.6, (0, 0, 255), 2, cv2.LINE_AA
             )
         return out
 

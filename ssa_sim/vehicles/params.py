@@ -1,6 +1,7 @@
 """Vehicle parameter files (pydantic, strict): aircraft/easystar/params.yaml and aircraft/helicopter.yaml.
 
-Every vehicle file names its kind in `vehicle:`; `load_vehicle_params` dispatches on it. Overrides (a
+Every vehicle file names its kind in `vehicle:`; `load_vehicle_params` (ssa_sim.vehicles.registry)
+dispatches on it. Overrides (a
 dict, e.g. an experiment's `vehicle.params`) are deep-merged onto the file before validation, so a bad
 override is reported with the field it names. SI units and radians throughout (degrees in comments).
 """
@@ -9,11 +10,11 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Any, Literal
+from typing import Literal
 
 from pydantic import Field, model_validator
 
-from ssa_sim.config import StrictModel, deep_merge, load_yaml, parse_model
+from ssa_sim.config import StrictModel, parse_model
 from ssa_sim.errors import ConfigError
 
 # Repository root / aircraft: where the shipped parameter files live.
@@ -174,34 +175,6 @@ class HelicopterParams(StrictModel):
 
 
 VehicleParams = FixedWingParams | HelicopterParams
-
-
-def load_vehicle_params(
-    path: str | Path, overrides: dict[str, Any] | None = None, kind: str | None = None
-) -> VehicleParams:
-    """Parse a vehicle parameter file (kind from its `vehicle:` key, or `kind`), with optional overrides."""
-    path = Path(path)
-    data = load_yaml(path)
-    if data is None:
-        data = {}
-    if not isinstance(data, dict):
-        raise ConfigError(path, None, f"expected a mapping, got {type(data).__name__}")
-    source: str | Path = path
-    if overrides:
-        if not isinstance(overrides, dict):
-            raise ConfigError(path, "vehicle.params", "overrides must be a mapping")
-        data = deep_merge(data, overrides)
-        source = f"{path} (with overrides)"
-    file_kind = data.get("vehicle", kind)
-    if kind is not None and file_kind != kind:
-        raise ConfigError(source, "vehicle", f"file describes {file_kind!r}, expected {kind!r}")
-    from ssa_sim.vehicles.registry import vehicle_spec  # the registry imports the models above
-
-    spec = vehicle_spec(file_kind, source, "vehicle")
-    if spec.field_check is not None:
-        spec.field_check(data, source)
-    params = parse_model(spec.params_model, data, source)
-    return params  # type: ignore[return-value]
 
 
 def aircraft_xml_path(params: FixedWingParams, params_file: Path) -> Path:

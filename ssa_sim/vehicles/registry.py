@@ -23,16 +23,22 @@ body_rates_radps (the estimator's output, or a VehicleState).
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol
 
 import numpy as np
 
-from ssa_sim.config import StrictModel
+from ssa_sim.config import StrictModel, deep_merge, load_yaml, parse_model
 from ssa_sim.errors import ConfigError
 from ssa_sim.state import NavCommand, VehicleState
-from ssa_sim.vehicles.params import AIRCRAFT_DIR, FixedWingParams, HelicopterParams, check_fixed_wing_fields
+from ssa_sim.vehicles.params import (
+    AIRCRAFT_DIR,
+    FixedWingParams,
+    HelicopterParams,
+    VehicleParams,
+    check_fixed_wing_fields,
+)
 
 
 class Vehicle(Protocol):
@@ -67,7 +73,9 @@ class VehicleSpec:
 
     factory(params, params_file, seed) builds it; params_model parses its parameter file; default_policy
     is the avoidance policy (ssa_sim.policies.registry) it flies when the experiment names none; field_check,
-    if given, runs cross-field checks on the raw file data first (so an error names the field)."""
+    if given, runs cross-field checks on the raw file data first (so an error names the field);
+    flown_defaults are the experiment keys the `flown` preset fills in for this kind (ssa_sim.sim.presets;
+    docs/defaults.md gives the run behind each value)."""
 
     kind: str
     factory: Callable[[Any, Path, int], Vehicle]
@@ -75,6 +83,7 @@ class VehicleSpec:
     default_file: Path
     default_policy: str
     field_check: Callable[[dict, Any], None] | None = None
+    flown_defaults: dict[str, Any] = field(default_factory=dict)
 
 
 def _fixed_wing(params: FixedWingParams, params_file: Path, seed: int) -> Vehicle:
@@ -98,12 +107,40 @@ def register_vehicle(spec: VehicleSpec) -> VehicleSpec:
     return spec
 
 
+_HELICOPTER_FLOWN = {
+    "duration_s": 3600.0,
+    # clearance 4 m, not the paper-table files' 2 m: those fly a bias-free GPS, the default GPS
+    # wanders ~2 m (1 sigma) in height, and a top just cleared is then clipped (docs/defaults.md).
+    "ssa": {"filter_tau_s": 1.0, "filter_rise_tau_s": 0.2, "tau_b_px": 15.0, "clearance_m": 4.0},
+    "camera": {"offset_body_m": [0.15, 0.0, 0.45]},
+}
+_FIXED_WING_FLOWN = {
+    "duration_s": 3600.0,
+    "cruise_speed_mps": 12.0,
+    "vehicle": {"params": {"autopilot": {"altitude": {"descent_max_mps": 0.5}}}},
+    "mission": {"settle": False, "reach_radius_m": 30.0},
+    "ssa": {
+        "fixed_wing": {
+            "raise_mode": "to_aircraft_height",
+            "raise_min_lead_m": 10.0,
+            "raise_lead_max_m": 20.0,
+            "attitude_settle_s": 1.0,
+        }
+    },
+}
 register_vehicle(
-    VehicleSpec("helicopter", _helicopter, HelicopterParams, AIRCRAFT_DIR / "helicopter.yaml", "ascend")
+    VehicleSpec(
+        "helicopter",
+        _helicopter,
+        HelicopterParams,
+        AIRCRAFT_DIR / "helicopter.yaml",
+        "ascend",
+        flown_defaults=_HELICOPTER_FLOWN,
+    )
 )
 register_vehicle(
     VehicleSpec("fixed_wing", _fixed_wing, FixedWingParams, AIRCRAFT_DIR / "easystar" / "params.yaml",
-                "raise_waypoint", check_fixed_wing_fields)
+                "raise_waypoint", check_fixed_wing_fields, _FIXED_WING_FLOWN)
 )  # fmt: skip
 
 
@@ -115,6 +152,32 @@ def vehicle_spec(kind: object, source: Any = None, field: str | None = "vehicle.
     return spec
 
 
+def load_vehicle_params(
+    path: str | Path, overrides: dict[str, Any] | None = None, kind: str | None = None
+) -> VehicleParams:
+    """Parse a vehicle parameter file (kind from its `vehicle:` key, or `kind`), with optional overrides."""
+    path = Path(path)
+    data = load_yaml(path)
+    if data is None:
+        data = {}
+    if not isinstance(data, dict):
+        raise ConfigError(path, None, f"expected a mapping, got {type(data).__name__}")
+    source: str | Path = path
+    if overrides:
+        if not isinstance(overrides, dict):
+            raise ConfigError(path, "vehicle.params", "overrides must be a mapping")
+        data = deep_merge(data, overrides)
+        source = f"{path} (with overrides)"
+    file_kind = data.get("vehicle", kind)
+    if kind is not None and file_kind != kind:
+        raise ConfigError(source, "vehicle", f"file describes {file_kind!r}, expected {kind!r}")
+    spec = vehicle_spec(file_kind, source, "vehicle")
+    if spec.field_check is not None:
+        spec.field_check(data, source)
+    params = parse_model(spec.params_model, data, source)
+    return params  # type: ignore[return-value]
+
+
 def make_vehicle(
     kind: str, params: str | Path | dict[str, Any] | StrictModel | None = None, seed: int = 0
 ) -> Vehicle:
@@ -124,8 +187,6 @@ def make_vehicle(
     the shipped file, or a parsed params model. Unknown kinds and bad files raise ConfigError naming the
     file and field.
     """
-    from ssa_sim.vehicles.params import load_vehicle_params
-
     spec = vehicle_spec(kind)
     if params is None or isinstance(params, dict):
         p_file = spec.default_file
@@ -142,7 +203,5 @@ def make_vehicle(
 
 def vehicle_from_file(path: str | Path, seed: int = 0) -> Vehicle:
     """Build the vehicle a parameter file describes (its `vehicle:` key)."""
-    from ssa_sim.vehicles.params import load_vehicle_params
-
     parsed = load_vehicle_params(path)
     return VEHICLES[parsed.vehicle].factory(parsed, Path(path), int(seed))

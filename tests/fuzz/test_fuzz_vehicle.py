@@ -11,7 +11,7 @@ from fuzz_helpers import ROOT, check_boundary, dump_yaml, examples, mutated, raw
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ssa_sim.vehicles.params import load_vehicle_params
+from ssa_sim.vehicles.registry import load_vehicle_params
 
 FILES = {
     "helicopter": ROOT / "aircraft" / "helicopter.yaml",

@@ -43,7 +43,9 @@ def test_contract(policy, kind):
         sim.step()
         out = sim.loop.outcome
         assert isinstance(out, FrameOutcome) and isinstance(out.climbing, bool)
-        assert out.adc is None or all(isinstance(c, int) for c in out.adc)
+        assert getattr(out, "adc", None) is None or all(isinstance(c, int) for c in out.adc)
+        row = sim.policy.telemetry(out, sim.loop.detection)
+        assert len(row) == len(sim.policy.telemetry_columns)
     res = sim.result()
     assert res.stop_reason == "time_limit" and res.camera_frames == 6 * 30
     assert all(isinstance(k, str) for k in res.policy_summary)

@@ -9,8 +9,11 @@ import yaml
 
 from ssa_sim.sim.core import RunResult
 from ssa_sim.sim.experiment import experiment_from_dict, load_experiment
-from ssa_sim.sim.recorder import TRAJECTORY_COLUMNS, Recorder
+from ssa_sim.policies.base import SSA_TELEMETRY, SignalPlot
+from ssa_sim.sim.recorder import Recorder, trajectory_columns
 from ssa_sim.sim.results import build_summary, summaries_equal_ignoring_timing, write_run_files
+
+TRAJECTORY_COLUMNS = trajectory_columns([c.name for c in SSA_TELEMETRY])
 
 
 @pytest.fixture
@@ -27,7 +30,7 @@ def cfg(tmp_path):
 
 
 def fake_recorder(n=50):
-    rec = Recorder()
+    rec = Recorder(TRAJECTORY_COLUMNS)
     for i in range(n):
         t = i * 0.1
         z = 10.0 + (5.0 if 20 <= i < 30 else 0.0)
@@ -63,7 +66,7 @@ def summary_of(cfg, rec, wall=1.0):
         stop_reason="time_limit",
         camera_frames=150,
         policy_summary={},
-        signal_threshold=None,
+        signal_plot=None,
     )
     return build_summary(cfg, res)
 
@@ -102,7 +105,7 @@ def test_run_files(cfg, tmp_path):
         rec,
         s,
         footprints=[("b", np.array([[20, -5], [30, -5], [30, 5], [20, 5]]), 8.0)],
-        signal_threshold=32,
+        signal_plot=SignalPlot("adc_s_b", 32, "camera signal", "counts"),
     )
     names = sorted(p.name for p in out.iterdir())
     assert names == [
