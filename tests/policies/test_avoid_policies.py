@@ -19,8 +19,7 @@ from ssa_sim.render.camera import CameraModel
 from ssa_sim.sim.core import Simulation
 from ssa_sim.sim.experiment import experiment_from_dict, load_experiment
 from ssa_sim.sim.results import build_summary
-from ssa_sim.vehicles.registry import load_vehicle_params
-from ssa_sim.vehicles.registry import VEHICLES
+from ssa_sim.vehicles.registry import VEHICLES, load_vehicle_params
 
 ROOT = Path(__file__).resolve().parents[2]
 OPEN_FIELD = ROOT / "worlds" / "open_field.yaml"

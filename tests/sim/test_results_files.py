@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 import yaml
 
+from ssa_sim.policies.base import SSA_TELEMETRY, SignalPlot
 from ssa_sim.sim.core import RunResult
 from ssa_sim.sim.experiment import experiment_from_dict, load_experiment
-from ssa_sim.policies.base import SSA_TELEMETRY, SignalPlot
 from ssa_sim.sim.recorder import Recorder, trajectory_columns
 from ssa_sim.sim.results import build_summary, summaries_equal_ignoring_timing, write_run_files
 
