@@ -21,6 +21,8 @@ import gymnasium as gym
 import numpy as np
 
 from ssa_sim.errors import ConfigError
+from ssa_sim.sim.core import Simulation
+from ssa_sim.sim.experiment import load_experiment, resolve_path
 from ssa_sim.sim.observers import Observer
 
 OBSERVATIONS = ("image", "sky", "bins", "s_all", "state")
@@ -48,9 +50,6 @@ class SkyAvoidEnv(gym.Env):
                  observation: Sequence[str] | None = None, action: str = "decision", policy: str | None = None,
                  overrides: Sequence[str] = (), terminate_on_crash: bool = False, crash_penalty: float = 100.0,
                  render_mode: str | None = None):  # fmt: skip
-        from ssa_sim.sim.core import Simulation
-        from ssa_sim.sim.experiment import load_experiment, resolve_path
-
         keys = tuple(OBSERVATIONS if observation is None else observation)
         bad = [k for k in keys if k not in OBSERVATIONS]
         if bad or not keys:

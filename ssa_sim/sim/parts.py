@@ -8,13 +8,16 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from ssa_sim.render.renderer import get_renderer
+from ssa_sim.vehicles import make_vehicle
+from ssa_sim.vision.registry import make_segmenter
+from ssa_sim.world import load_world
+
 _WORLDS: dict[tuple[str, int], object] = {}
 
 
 def cached_world(path):
     """load_world(path), cached per process on (resolved path, modification time)."""
-    from ssa_sim.world import load_world
-
     p = Path(path).resolve()
     key = (str(p), p.stat().st_mtime_ns)
     w = _WORLDS.get(key)
@@ -24,18 +27,12 @@ def cached_world(path):
 
 
 def build_vehicle(cfg):
-    from ssa_sim.vehicles import make_vehicle
-
     return make_vehicle(cfg.vehicle.kind, params=cfg.vehicle.parsed_params(), seed=cfg.seed)  # parsed once
 
 
 def build_renderer(cfg, world):
-    from ssa_sim.render.renderer import get_renderer
-
     return get_renderer(world, cfg.camera.model(), cfg.sky, cfg.sky_seed)
 
 
 def build_segmenter(cfg):
-    from ssa_sim.vision.registry import make_segmenter
-
     return make_segmenter(cfg.segmenter)
