@@ -11,8 +11,13 @@ import pytest
 
 from ssa_sim.policies.registry import policy_class
 from ssa_sim.state import NavCommand
-from ssa_sim.vehicles.registry import load_vehicle_params
-from ssa_sim.vehicles.registry import VEHICLES, VehicleSpec, make_vehicle, register_vehicle
+from ssa_sim.vehicles.registry import (
+    VEHICLES,
+    VehicleSpec,
+    load_vehicle_params,
+    make_vehicle,
+    register_vehicle,
+)
 
 KINDS = sorted(VEHICLES)
 

@@ -12,8 +12,7 @@ import yaml
 from ssa_sim.cli import main
 from ssa_sim.errors import ConfigError
 from ssa_sim.vehicles import make_vehicle, vehicle_from_file
-from ssa_sim.vehicles.registry import AIRCRAFT_DIR, load_vehicle_params
-from ssa_sim.vehicles.registry import VEHICLES
+from ssa_sim.vehicles.registry import AIRCRAFT_DIR, VEHICLES, load_vehicle_params
 
 DEFAULT_FILES = {kind: spec.default_file for kind, spec in VEHICLES.items()}
 
