@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from ssa_sim.ssa.avoidance import FrameOutcome
+from ssa_sim.policies.base import FrameOutcome
 from ssa_sim.state import NavCommand, VehicleState
 
 
@@ -60,4 +60,4 @@ class RunResult:
     stop_reason: str
     camera_frames: int
     policy_summary: dict
-    signal_threshold: float | None
+    signal_plot: Any  # the policy's SignalPlot, or None

@@ -8,10 +8,11 @@ from pathlib import Path
 import pytest
 
 from ssa_sim.errors import ConfigError
+from ssa_sim.policies.base import AvoidancePolicy, FrameOutcome
+from ssa_sim.policies.config import SsaConfig
+from ssa_sim.policies.registry import registered_policies
 from ssa_sim.sim.core import Simulation
 from ssa_sim.sim.experiment import experiment_from_dict
-from ssa_sim.ssa.avoidance import AvoidancePolicy, FrameOutcome, registered_policies
-from ssa_sim.ssa.config import SsaConfig
 from ssa_sim.vehicles.registry import VEHICLES, make_vehicle
 
 pytestmark = pytest.mark.slow
@@ -42,7 +43,9 @@ def test_contract(policy, kind):
         sim.step()
         out = sim.loop.outcome
         assert isinstance(out, FrameOutcome) and isinstance(out.climbing, bool)
-        assert out.adc is None or all(isinstance(c, int) for c in out.adc)
+        assert getattr(out, "adc", None) is None or all(isinstance(c, int) for c in out.adc)
+        row = sim.policy.telemetry(out, sim.loop.detection)
+        assert len(row) == len(sim.policy.telemetry_columns)
     res = sim.result()
     assert res.stop_reason == "time_limit" and res.camera_frames == 6 * 30
     assert all(isinstance(k, str) for k in res.policy_summary)
