@@ -34,7 +34,7 @@ import numpy as np
 from ssa_sim.render.camera_effects_config import PRESETS, CameraEffectsConfig, resolve
 from ssa_sim.rng import child_rng
 
-__all__ = ["CameraEffects", "CameraEffectsConfig"]  # the config too: sim/experiment imports it from here
+__all__ = ["CameraEffects"]
 
 _GAMMA = 2.2  # the renderer's frames are treated as gamma-2.2 encoded
 _LUMA = np.array([0.299, 0.587, 0.114])

@@ -19,16 +19,7 @@ import math
 import cv2
 import numpy as np
 
-from ssa_sim.errors import InputError  # noqa: F401  (callers catch it as sky.InputError)
-from ssa_sim.render.sky_presets import (  # noqa: F401  (the presets, still importable from here)
-    PRESETS,
-    RANDOM_POOL,
-    RANDOM_WEIGHTS,
-    SkyPreset,
-    get_preset,
-    resolve_sky,
-    with_overrides,
-)
+from ssa_sim.render.sky_presets import SkyPreset
 from ssa_sim.rng import child_rng
 
 N_ELEV = 256  # LUT rows: dz = sin(elevation) from -1 to 1

@@ -25,7 +25,7 @@ from ssa_sim.policies.config import SsaConfig
 from ssa_sim.policies.registry import check_policy_fit, policy_class
 from ssa_sim.rates import ticks_per
 from ssa_sim.render.camera import CameraModel
-from ssa_sim.render.camera_effects import CameraEffectsConfig
+from ssa_sim.render.camera_effects_config import CameraEffectsConfig
 from ssa_sim.sensors import SensorsConfig
 from ssa_sim.sensors.infrared import SkyPreset
 from ssa_sim.sim.bases import is_file, read_with_bases
@@ -221,7 +221,7 @@ def experiment_from_dict(data: dict, source: str | Path, overrides: Sequence[str
     data["mission"] = resolve_mission_data(data["mission"], source)
     _sync_condition(data, source)
     if data.get("sky") == "random":  # domain randomisation: one concrete sky per run seed
-        from ssa_sim.render.sky import resolve_sky
+        from ssa_sim.render.sky_presets import resolve_sky
 
         seed = data.get("seed", 0)
         data["sky"] = resolve_sky("random", seed if isinstance(seed, int) and seed >= 0 else 0)

@@ -53,7 +53,7 @@ def blame_overrides(exc: ConfigError, overrides: Sequence[str]) -> ConfigError:
     return exc
 
 
-# Top-level keys that may be written as a plain string: `mission: simple`, `vehicle: helicopter`.
+# Top-level keys that may be written as a plain string: `mission: simple`, `vehicle: KIND`.
 SHORTHANDS = {"mission": "preset", "vehicle": "kind", "segmenter": "name"}
 
 
