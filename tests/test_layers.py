@@ -78,3 +78,13 @@ def test_import_contract_is_kept():
     out = subprocess.run([str(lint), "--no-cache"], capture_output=True, text=True, cwd=ROOT, timeout=120)
     assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-2000:]
     assert "Contracts: 1 kept, 0 broken." in out.stdout
+
+
+def test_every_top_level_module_is_on_a_floor():
+    import tomllib
+
+    contract = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["importlinter"]["contracts"][0]
+    on_floors = {m.strip() for layer in contract["layers"] for m in layer.replace("|", ":").split(":")}
+    top = {f"ssa_sim.{p.stem}" for p in (ROOT / "ssa_sim").iterdir()
+           if (p.suffix == ".py" and p.stem != "__init__") or (p / "__init__.py").is_file()}  # fmt: skip
+    assert top == on_floors
