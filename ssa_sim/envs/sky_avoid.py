@@ -7,7 +7,7 @@
 
 Actions: "decision" (SkyAvoid-v0) Discrete(2), 0 = go on, 1 = avoid (the vehicle's policy climbs or
 raises its waypoint, whatever its rule says); "heading_climb" (SkyAvoidSteer-v0) Box([-1, 1]^2), the
-heading offset and climb rate of ssa/steer.py. Observations: a Dict of the keys asked for (OBSERVATIONS).
+heading offset and climb rate of policies/steer.py. Observations: a Dict of the keys asked for (OBSERVATIONS).
 Reward: metres of progress towards the active waypoint / 10, minus `crash_penalty` per crash.
 terminated: mission completed, height limit, or a crash with terminate_on_crash; truncated: time limit.
 """
