@@ -18,7 +18,7 @@ from typing import Any, Literal
 import yaml
 from pydantic import Field, PrivateAttr, field_validator
 
-from ssa_sim.config import PROJECT_ROOT, StrictModel, parse_model
+from ssa_sim.config import DATA_ROOT, StrictModel, parse_model
 from ssa_sim.errors import ConfigError
 from ssa_sim.estimation.config import EstimatorConfig
 from ssa_sim.policies.config import SsaConfig
@@ -30,9 +30,9 @@ from ssa_sim.sensors import SensorsConfig
 from ssa_sim.sensors.infrared import SkyPreset
 from ssa_sim.sim.bases import is_file, read_with_bases
 from ssa_sim.sim.mission import MissionConfig, resolve_mission_data
-from ssa_sim.sim.overrides import SHORTHANDS, apply_overrides
+from ssa_sim.sim.overrides import SHORTHANDS, apply_overrides, blame_overrides
 from ssa_sim.sim.presets import apply_defaults
-from ssa_sim.vehicles.registry import VEHICLES, load_vehicle_params
+from ssa_sim.vehicles.registry import VEHICLES, load_vehicle_params, vehicle_spec
 from ssa_sim.vision.registry import SegmenterConfig, check_segmenter
 from ssa_sim.world.wind import WindConfig
 
@@ -195,11 +195,12 @@ class ExperimentConfig(StrictModel):
 
 
 def resolve_path(p: str) -> Path:
-    """An absolute path, or relative to the working folder, else to the project root."""
+    """An absolute path, or relative to the working folder, else to the shipped data (DATA_ROOT: the
+    checkout, or the copy a built wheel carries)."""
     path = Path(p)
     if path.is_absolute() or path.exists():
         return path
-    return PROJECT_ROOT / path
+    return DATA_ROOT / path
 
 
 # ---- loading ---------------------------------------------------------------------------------------
@@ -211,7 +212,16 @@ def load_experiment(path: str | Path, overrides: Sequence[str] = ()) -> Experime
 
 
 def experiment_from_dict(data: dict, source: str | Path, overrides: Sequence[str] = ()) -> ExperimentConfig:
+    """The validated experiment of `data` with `overrides` applied; a bad value that an override set is
+    reported against that `--set`, not against the file."""
     data = apply_overrides(data, overrides, ExperimentConfig)
+    try:
+        return _resolve(data, source)
+    except ConfigError as exc:
+        raise blame_overrides(exc, overrides) from None
+
+
+def _resolve(data: dict, source: str | Path) -> ExperimentConfig:
     if "mission" not in data:
         raise ConfigError(source, "mission", "required key is missing")
     for key, inner in SHORTHANDS.items():
@@ -242,6 +252,9 @@ def _check_parts(cfg: ExperimentConfig, source: str | Path) -> ExperimentConfig:
     policy's settings parsed (`ssa.settings`); the vehicle's parsed params stay with cfg.vehicle."""
     check_segmenter(cfg.segmenter, source)
     cls = policy_class(cfg.ssa.policy, cfg.vehicle.kind, source)  # an unknown name before the params'
+    if cfg.ssa.policy is None:  # the resolved config names the policy that flies
+        name = vehicle_spec(cfg.vehicle.kind, source).default_policy
+        cfg = cfg.model_copy(update={"ssa": cfg.ssa.model_copy(update={"policy": name})})
     params = cfg.vehicle.parsed_params(source)
     check_policy_fit(cfg, params, source)
     settings = cls.parse_settings(cfg.ssa.settings, source)

@@ -27,10 +27,10 @@ from typing import Annotated
 import numpy as np
 from pydantic import Field, model_validator
 
-from ssa_sim.config import StrictModel, load_yaml, parse_model
+from ssa_sim.config import DATA_ROOT, StrictModel, load_yaml, parse_model
 from ssa_sim.errors import ConfigError
 
-MISSIONS_DIR = Path(__file__).resolve().parents[2] / "experiments" / "missions"
+MISSIONS_DIR = DATA_ROOT / "experiments" / "missions"
 
 
 # Physical ranges (docs/exit_status.md): a waypoint within 100 km of the origin, heights from the

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ssa_sim.provenance import provenance
 from ssa_sim.sim.experiment import ExperimentConfig, config_hash, dump_experiment_yaml
 from ssa_sim.sim.recorder import Recorder
 
@@ -44,13 +45,14 @@ def build_summary(cfg: ExperimentConfig, res) -> dict:
         "name": cfg.name,
         "seed": cfg.seed,
         "config_hash": config_hash(cfg),
+        **provenance(),
         "vehicle": cfg.vehicle.kind,
         "condition": cfg.condition,
         "mission": cfg.mission.preset or "inline",
         "world": cfg.world,
         "sky": cfg.sky,
         "segmenter": cfg.segmenter.name,
-        "policy": cfg.ssa.policy or "default",
+        "policy": cfg.ssa.policy,
         "avoidance": cfg.avoidance,
         "crashes": len(crashes),
         "crash_obstacles": [e[5] for e in crashes],

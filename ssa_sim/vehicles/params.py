@@ -14,11 +14,11 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
-from ssa_sim.config import StrictModel, parse_model
+from ssa_sim.config import DATA_ROOT, StrictModel, parse_model
 from ssa_sim.errors import ConfigError
 
 # Repository root / aircraft: where the shipped parameter files live.
-AIRCRAFT_DIR = Path(__file__).resolve().parents[2] / "aircraft"
+AIRCRAFT_DIR = DATA_ROOT / "aircraft"
 
 Pos = Field(gt=0.0)
 NonNeg = Field(ge=0.0)
