@@ -13,6 +13,7 @@ gives its values under `ssa.settings:`, validated at load (a bad value names the
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -86,6 +87,10 @@ SSA_TELEMETRY: tuple[Column, ...] = (
 )
 
 
+#: the events every policy's `decide` records: the transitions of its outcome
+SSA_EVENTS: tuple[str, ...] = ("climb_start", "climb_stop", "uncertainty_refusal", "attitude_refusal")
+
+
 @dataclass(frozen=True)
 class SignalPlot:
     """A plot of one telemetry column against a threshold over time (the fixed wing's Figure 15)."""
@@ -108,12 +113,26 @@ class AvoidancePolicy:
     settings_model: ClassVar[type[StrictModel] | None] = None
     #: what the policy adds to each trajectory row (see `telemetry`)
     telemetry_columns: ClassVar[tuple[Column, ...]] = SSA_TELEMETRY
+    #: the event kinds the policy may record (events.csv has a documented schema: docs/outputs.md)
+    event_kinds: ClassVar[tuple[str, ...]] = SSA_EVENTS
     _last: FrameOutcome = FrameOutcome()
 
     def __init__(self, ctx: PolicyContext):
-        self.ctx = ctx
+        self.ctx = dataclasses.replace(ctx, emit=self._declared_only(ctx.emit))
         self.settings = self.parse_settings(getattr(ctx.cfg.ssa, "settings", None))
         self._last = FrameOutcome()
+
+    def _declared_only(self, emit: Callable) -> Callable:
+        kinds = frozenset(self.event_kinds)
+
+        def checked(time_s: float, kind: str, position, detail: str = "") -> None:
+            if kind not in kinds:
+                raise ValueError(
+                    f"policy {self.name!r} records undeclared event {kind!r}: add it to event_kinds"
+                )
+            emit(time_s, kind, position, detail)
+
+        return checked
 
     @classmethod
     def parse_settings(cls, raw: Any, source: Any = None) -> StrictModel | None:

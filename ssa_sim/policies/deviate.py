@@ -38,7 +38,7 @@ from pydantic import Field
 from ssa_sim.config import StrictModel
 from ssa_sim.frames import forward_enu, wrap_pi
 from ssa_sim.policies.ascend import CLEAR, Decision, RotorcraftPolicy, RuleHooks
-from ssa_sim.policies.base import AvoidancePolicy, FrameInput, FrameOutcome, PolicyContext
+from ssa_sim.policies.base import SSA_EVENTS, AvoidancePolicy, FrameInput, FrameOutcome, PolicyContext
 from ssa_sim.state import NavCommand
 
 NAN = math.nan
@@ -186,6 +186,7 @@ class DeviatePolicy(RuleHooks, AvoidancePolicy):
     """Steer around obstacles at the mission's height (never climbs)."""
 
     name = "deviate"
+    event_kinds = (*SSA_EVENTS, "deviate_start", "deviate_search", "deviate_stop", "crossing_floor")
     climbs = False
 
     def __init__(self, ctx: PolicyContext):

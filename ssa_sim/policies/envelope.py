@@ -71,6 +71,7 @@ class EnvelopeConfig(StrictModel):
 
 class EnvelopePolicy(RaiseWaypointPolicy):
     name = "envelope"
+    event_kinds = (*RaiseWaypointPolicy.event_kinds, "turn_away", "turn_away_end")
 
     def __init__(self, ctx: PolicyContext):
         super().__init__(ctx)

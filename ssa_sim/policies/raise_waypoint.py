@@ -37,7 +37,14 @@ from pydantic import Field, model_validator
 
 from ssa_sim.config import StrictModel
 from ssa_sim.policies.adc_link import AdcLink, LevelHorizonGround
-from ssa_sim.policies.base import AvoidancePolicy, FrameInput, FrameOutcome, PolicyContext, SignalPlot
+from ssa_sim.policies.base import (
+    SSA_EVENTS,
+    AvoidancePolicy,
+    FrameInput,
+    FrameOutcome,
+    PolicyContext,
+    SignalPlot,
+)
 
 log = logging.getLogger(__name__)
 NAN = math.nan
@@ -259,6 +266,7 @@ class _FrameRecord:
 
 class RaiseWaypointPolicy(AvoidancePolicy):
     name = "raise_waypoint"
+    event_kinds = (*SSA_EVENTS, "crash_explained", "crash_explained_geometric", "theta_r_exceeds_max")
 
     def __init__(self, ctx: PolicyContext):
         super().__init__(ctx)

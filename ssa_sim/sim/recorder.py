@@ -38,6 +38,11 @@ def trajectory_columns(policy_columns: Sequence[str] = ()) -> tuple[str, ...]:
 
 
 EVENT_COLUMNS: tuple[str, ...] = ("time_s", "kind", "x_m", "y_m", "z_m", "detail")
+# The events the loop itself records (the mission's, the crash rule's, the stop rules'); a policy
+# declares its own (AvoidancePolicy.event_kinds).
+CORE_EVENTS: tuple[str, ...] = (
+    "waypoint", "settled", "completed", "crash", "respawn", "height_limit", "time_limit",
+)  # fmt: skip
 
 
 def _fmt(v: float) -> str:
