@@ -18,12 +18,8 @@ settings.register_profile("nightly", derandomize=False, **_COMMON)
 settings.load_profile(PROFILE)
 
 
-def pytest_terminal_summary(terminalreporter):
-    if not COUNTS:
-        return
-    total = sum(c["ok"] + c["rejected"] for c in COUNTS.values())
-    terminalreporter.write_sep("-", f"fuzz: {total} generated inputs")
-    for name, c in sorted(COUNTS.items()):
-        terminalreporter.write_line(
-            f"  {name:28s} {c['ok'] + c['rejected']:6d}  (loaded {c['ok']}, rejected {c['rejected']})"
-        )
+def pytest_sessionfinish(session):
+    # Under xdist: hand this worker's counts to the controller (tests/conftest.py prints the sum).
+    out = getattr(session.config, "workeroutput", None)
+    if out is not None:
+        out["fuzz_counts"] = COUNTS
