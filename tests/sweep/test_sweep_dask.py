@@ -5,8 +5,9 @@ from __future__ import annotations
 import json
 import os
 import signal
+import threading
 import time
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import Future
 from pathlib import Path
 
 from sweep_helpers import TOY, cli
@@ -22,6 +23,21 @@ def _attempts(log_dir: Path) -> list[tuple[str, int]]:
     if not p.exists():
         return []
     return [(h, int(pid)) for h, pid in (line.split() for line in p.read_text().splitlines() if line.strip())]
+
+
+def _in_thread(fn, *args, **kwargs) -> Future:
+    """fn(*args, **kwargs) in a daemon thread: a sweep that hangs fails its test at `result(timeout)`
+    instead of hanging the session (a pool's thread would be joined at exit)."""
+    fut: Future = Future()
+
+    def target():
+        try:
+            fut.set_result(fn(*args, **kwargs))
+        except BaseException as exc:
+            fut.set_exception(exc)
+
+    threading.Thread(target=target, daemon=True).start()
+    return fut
 
 
 def test_workers_are_single_threaded_processes_with_egl_set_before_any_import(client):
@@ -94,16 +110,15 @@ def test_killing_a_worker_mid_sweep_still_completes_every_run(toy_files, tmp_pat
     """)
     plan = load_plan(path, TOY_BACKEND)
     client.wait_for_workers(2)
-    with ThreadPoolExecutor(1) as pool:
-        fut = pool.submit(run_plan, plan, tmp_path / "out", client, TOY_BACKEND, progress=False)
-        deadline = time.monotonic() + 30
-        while len(_attempts(log_dir)) < 2:  # both workers are inside a run
-            assert time.monotonic() < deadline, "runs did not start"
-            time.sleep(0.05)
-        pids = client.run(os.getpid)  # worker address -> pid
-        victim = sorted(pids.values())[0]
-        os.kill(victim, signal.SIGKILL)
-        res = fut.result(timeout=60)
+    fut = _in_thread(run_plan, plan, tmp_path / "out", client, TOY_BACKEND, progress=False)
+    deadline = time.monotonic() + 30
+    while len(_attempts(log_dir)) < 2:  # both workers are inside a run
+        assert time.monotonic() < deadline, "runs did not start"
+        time.sleep(0.05)
+    pids = client.run(os.getpid)  # worker address -> pid
+    victim = sorted(pids.values())[0]
+    os.kill(victim, signal.SIGKILL)
+    res = fut.result(timeout=60)
     assert res.counts == {"ok": 8, "skipped": 0, "failed": 0}
     for r in plan.runs:
         assert (run_dir(tmp_path / "out", r) / "summary.json").exists()
@@ -178,7 +193,10 @@ def test_a_run_that_keeps_killing_its_worker_is_recorded_failed_not_hung(toy_fil
     cluster, client = start_local(2, allowed_failures=1)  # give up after the second death
     try:
         client.register_plugin(WorkerSetup(None))
-        res = run_plan(plan, tmp_path / "out", client, TOY_BACKEND, progress=False)
+        # Seen once hung for good (load 13 on 2 cores: two poison runs pending on idle workers).
+        res = _in_thread(run_plan, plan, tmp_path / "out", client, TOY_BACKEND, progress=False).result(
+            timeout=120
+        )
     finally:
         client.close()
         cluster.close()
