@@ -17,8 +17,9 @@ install: $(STAMP)
 run: $(STAMP)
 	$(PY) -m ssa_sim run experiments/simple_path.yaml
 
+# One pytest-xdist worker per core; worksteal evens out the long simulations (a plain `pytest` stays serial).
 test: $(STAMP)
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q -n auto --dist worksteal
 
 lint: $(STAMP)
 	$(PY) -m ruff check ssa_sim tests examples
