@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import copy
 import difflib
+import hashlib
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -32,6 +33,10 @@ class StrictModel(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
+_PARSED: dict[str, Any] = {}  # sha1 of a file's bytes -> its parsed YAML
+_PARSED_MAX = 512
+
+
 def load_yaml(path: str | Path) -> Any:
     """Read a YAML file; a missing file or a YAML syntax error raises ConfigError."""
     path = Path(path)
@@ -43,9 +48,12 @@ def load_yaml(path: str | Path) -> Any:
         ) from None
     if not found:
         raise ConfigError(path, None, "file not found")
+    raw = path.read_bytes()
+    key = hashlib.sha1(raw).hexdigest()
+    if key in _PARSED:  # a sweep expands hundreds of runs from the same few files
+        return copy.deepcopy(_PARSED[key])
     try:
-        with path.open("r", encoding="utf-8") as f:
-            return yaml.safe_load(f)
+        data = yaml.safe_load(raw.decode("utf-8"))
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}, column {mark.column + 1}" if mark is not None else None
@@ -53,6 +61,10 @@ def load_yaml(path: str | Path) -> Any:
         raise ConfigError(path, where, f"invalid YAML: {problem}") from None
     except UnicodeDecodeError:
         raise ConfigError(path, None, "not a UTF-8 text file") from None
+    if len(_PARSED) >= _PARSED_MAX:
+        _PARSED.clear()
+    _PARSED[key] = data
+    return copy.deepcopy(data)
 
 
 def field_path(loc: tuple[Any, ...]) -> str:

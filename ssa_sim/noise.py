@@ -10,7 +10,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.signal import lfilter
 
 from ssa_sim.rates import delay_ticks, ticks_per
 
@@ -80,6 +79,8 @@ class GaussMarkovBlock:
         self._first = True
 
     def next_block(self) -> np.ndarray:
+        from scipy.signal import lfilter  # here, not at the top: importing it costs ~1 s per CLI start
+
         n = self._gauss.block() * self._s
         if self._first:
             # b[0] = stationary draw; b[k] = a b[k-1] + s n[k]

@@ -160,24 +160,27 @@ def _chain(ids, ref):
     return Segmenter(tree_from_dict(data), name="chain")
 
 
+def _flight_segmenter(which: str):
+    if which == "chain":
+        return _chain(FLIGHT, FRAMES[1] if len(FRAMES) > 4 else FRAMES[-1])
+    name, _, m = which.partition("@")
+    return load_segmenter(name, m=float(m)) if m else load_segmenter(name)
+
+
+# One case per tree and C build, so that xdist spreads the compiles.
 @pytest.mark.skipif(not HAS_CC, reason="no C compiler")
 @pytest.mark.parametrize("native", [False, True])
-def test_flight_trees_bit_exact_in_c(native, tmp_path):
+@pytest.mark.parametrize("which", ["flight_tree", "flight_bf_tree", "flight_bf_tree@0.5", "chain"])
+def test_flight_trees_bit_exact_in_c(which, native, tmp_path):
     from ssa_sim.vision.cgen.csegmenter import CSegmenter
 
-    segs = [
-        load_segmenter("flight_tree"),
-        load_segmenter("flight_bf_tree"),
-        load_segmenter("flight_bf_tree", m=0.5),
-        _chain(FLIGHT, FRAMES[1] if len(FRAMES) > 4 else FRAMES[-1]),
-    ]
-    for seg in segs:
-        c = CSegmenter.build(seg.tree, seg.name, m=seg.m, out_dir=tmp_path, native=native)
-        for img in FRAMES:
-            a, ua = seg.segment(img)
-            b, ub = c.segment(img)
-            assert np.array_equal(a, b), (seg.name, img.shape)
-            assert np.array_equal(ua.view(np.uint32), ub.view(np.uint32)), (seg.name, img.shape)
+    seg = _flight_segmenter(which)
+    c = CSegmenter.build(seg.tree, seg.name, m=seg.m, out_dir=tmp_path, native=native)
+    for img in FRAMES:
+        a, ua = seg.segment(img)
+        b, ub = c.segment(img)
+        assert np.array_equal(a, b), (seg.name, img.shape)
+        assert np.array_equal(ua.view(np.uint32), ub.view(np.uint32)), (seg.name, img.shape)
 
 
 @pytest.mark.skipif(not HAS_CC, reason="no C compiler")
