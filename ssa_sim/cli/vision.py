@@ -21,7 +21,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--trees", default=None, help="folder with <tree>.json models (default: the shipped ones)")
     p.add_argument("--out", required=True, help="output folder (metrics.json, curves, PNG plots)")
     p.add_argument("--size", type=int, default=120, help="LMimresizecrop size (0: score images as stored)")
-    p.add_argument("--no-curves", action="store_true", help="operating points only (faster)")
+    p.add_argument(
+        "--no-curves", action="store_true", help="operating points only (faster): no curves.json, no PR plots"
+    )
     p.set_defaults(func=_eval_seg)
 
     p = sub.add_parser("train-tree", help="train the J48-style sky trees from labelled photographs")

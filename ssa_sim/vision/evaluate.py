@@ -7,7 +7,8 @@ precision-recall curves; the same on images with more than 25 % sky; plus the sk
 
 Outputs (`write_report`): metrics.json ({method: {precision, recall, iou, tp, fp, fn, tn}} at the shipped
 operating point), metrics_sky25.json (the same on images with > 25 % sky), curves.json, per_image.csv,
-pr_all.png (Figure 3), sky_hist.png (Figure 4), pr_sky25.png (Figure 5).
+pr_all.png (Figure 3), sky_hist.png (Figure 4), pr_sky25.png (Figure 5). Without curves (`curves=False`,
+`eval-seg --no-curves`) curves.json and the two PR plots are not written.
 """
 
 from __future__ import annotations
@@ -66,7 +67,8 @@ def scores(c: Sequence[int]) -> dict:
 
 @dataclass
 class EvalResult:
-    """Per-image counts. `point[m]` (n_images, 4); `curve[m]` = (params, (n_images, n_params, 4))."""
+    """Per-image counts. `point[m]` (n_images, 4); `curve[m]` = (params, (n_images, n_params, 4)); `curve`
+    is empty when the curves were not computed."""
 
     names: list[str] = field(default_factory=list)
     sky_fraction: list[float] = field(default_factory=list)
@@ -132,11 +134,10 @@ def evaluate(
     res = EvalResult()
     for m in methods:
         res.point[m] = []
-        res.curve[m] = []
-        if m in TREE_METHODS:
-            res.curve_params[m] = np.asarray(m_values, np.float64)
-        else:
-            res.curve_params[m] = np.asarray(BASELINE_PARAM_RANGES[m] if curves else [], np.float64)
+        if curves:
+            res.curve[m] = []
+            grid = m_values if m in TREE_METHODS else BASELINE_PARAM_RANGES[m]
+            res.curve_params[m] = np.asarray(grid, np.float64)
 
     for name, rgb, mask in tqdm(samples, total=total, desc="eval-seg", unit="img", disable=not progress):
         valid = mask != 128
@@ -156,20 +157,19 @@ def evaluate(
                     else np.zeros((h * w, 0), np.float32)
                 )
                 res.point[m].append(confusion(seg.classify_features(feats).reshape(h, w), mask))
-                res.curve[m].append(
-                    np.array(
-                        [confusion(s.classify_features(feats).reshape(h, w), mask) for s in shifted[m]],
-                        np.int64,
-                    ).reshape(-1, 4)
-                )
+                if curves:
+                    res.curve[m].append(
+                        np.array(
+                            [confusion(s.classify_features(feats).reshape(h, w), mask) for s in shifted[m]],
+                            np.int64,
+                        ).reshape(-1, 4)
+                    )
             else:
                 fn = BASELINES[m]
                 res.point[m].append(confusion(fn(rgb, BASELINE_DEFAULTS.get(m)), mask))
-                res.curve[m].append(
-                    np.array([confusion(fn(rgb, p), mask) for p in res.curve_params[m]], np.int64).reshape(
-                        -1, 4
-                    )
-                )
+                if curves:
+                    pts = [confusion(fn(rgb, p), mask) for p in res.curve_params[m]]
+                    res.curve[m].append(np.array(pts, np.int64).reshape(-1, 4))
     return res
 
 
@@ -216,7 +216,8 @@ def plot_pr(curves: dict, metrics: dict, path: Path, title: str) -> None:
     ax.set_ylim(0, 1.01)
     ax.grid(alpha=0.3)
     ax.set_title(title, fontsize=10)
-    ax.legend(fontsize=8, loc="lower left")
+    if ax.get_legend_handles_labels()[0]:  # no curve drawn: an empty legend would only warn
+        ax.legend(fontsize=8, loc="lower left")
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
@@ -252,8 +253,9 @@ def write_report(res: EvalResult, out: str | Path, title: str = "") -> dict:
     with atomic_dir(out) as tmp:
         (tmp / "metrics.json").write_text(json.dumps(metrics, indent=1) + "\n")
         (tmp / "metrics_sky25.json").write_text(json.dumps(metrics25, indent=1) + "\n")
-        summary = {"n_images": n, "n_images_sky25": n25, "all": curves_all, "sky25": curves25}
-        (tmp / "curves.json").write_text(json.dumps(summary, indent=1) + "\n")
+        if res.curve:
+            summary = {"n_images": n, "n_images_sky25": n25, "all": curves_all, "sky25": curves25}
+            (tmp / "curves.json").write_text(json.dumps(summary, indent=1) + "\n")
         lines = [
             "name,sky_fraction," + ",".join(f"{m}_{k}" for m in res.point for k in ("tp", "fp", "fn", "tn"))
         ]
@@ -262,10 +264,11 @@ def write_report(res: EvalResult, out: str | Path, title: str = "") -> dict:
             lines.append(f"{name},{res.sky_fraction[i]:.4f}," + ",".join(vals))
         (tmp / "per_image.csv").write_text("\n".join(lines) + "\n")
         if n:
-            plot_pr(curves_all, metrics, tmp / "pr_all.png", f"{title} all {n} images".strip())
             plot_sky_hist(
                 res.sky_fraction, tmp / "sky_hist.png", f"{title} sky proportion ({n} images)".strip()
             )
+        if n and res.curve:
+            plot_pr(curves_all, metrics, tmp / "pr_all.png", f"{title} all {n} images".strip())
             if n25:
                 plot_pr(
                     curves25, metrics25, tmp / "pr_sky25.png", f"{title} {n25} images with > 25 % sky".strip()

@@ -1,6 +1,7 @@
 """eval-seg on a tiny temporary mask folder: metrics by hand, ignore pixels, outputs, errors."""
 
 import json
+import warnings
 
 import cv2
 import numpy as np
@@ -122,3 +123,21 @@ def test_eval_seg_bad_folder_and_method(tmp_path, folder, capsys):
     assert main(["eval-seg", "--data", str(tmp_path / "none"), "--out", str(out)]) == 2
     assert main(["eval-seg", "--data", str(d), "--methods", "magic", "--out", str(out)]) == 2
     assert "magic" in capsys.readouterr().err
+
+
+def test_no_curves_writes_no_curve_outputs_and_no_warning(folder):
+    # issue 30: --no-curves wrote pr_all.png with an empty legend (matplotlib's "No artists with labels")
+    # and a curves.json of empty lists; now the curve outputs are left out and nothing warns.
+    d, trees, out = folder
+    argv = ["eval-seg", "--data", str(d), "--methods", "bf_tree", "hsv_hand", "--trees", str(trees)]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        rc = main([*argv, "--out", str(out), "--size", "0", "--no-curves"])
+    assert rc == 0
+    assert sorted(p.name for p in out.iterdir()) == [
+        "metrics.json",
+        "metrics_sky25.json",
+        "per_image.csv",
+        "sky_hist.png",
+    ]
+    assert json.loads((out / "metrics.json").read_text())["bf_tree"]["tp"] == 48
