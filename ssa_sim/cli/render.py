@@ -9,6 +9,13 @@ import time
 from pathlib import Path
 
 from ssa_sim.render.flight_path import DEFAULT_WORLD, flight_path
+from ssa_sim.render.sky_presets import PRESETS
+
+
+def _sky_help(lead: str = "sky preset", random: bool = False) -> str:
+    """`lead`: the preset names (read from PRESETS when the parser is built, so the list never goes stale)."""
+    extra = ", or random (one draw per frame from the seed)" if random else ""
+    return f"{lead}: {', '.join(PRESETS)}{extra}"
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -23,7 +30,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--out", required=True, help="output PNG of the camera image")
     p.add_argument("--mask", help="also write the ground-truth sky mask (PNG, 255 = sky)")
-    p.add_argument("--sky", default="clear", help="sky preset: clear, scattered, overcast, low_sun")
+    p.add_argument("--sky", default="clear", help=_sky_help())
     p.add_argument("--seed", type=int, default=0, help="seed of the sky (clouds)")
     p.add_argument("--scale", type=int, default=1, help="upscale the written image by this factor (nearest)")
     p.set_defaults(func=_view)
@@ -34,7 +41,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     f.add_argument("--out", default="results/flythrough", help="output folder (written atomically)")
     f.add_argument("--seconds", type=float, default=8.0, help="length of the video at 30 frames/s")
-    f.add_argument("--sky", default="scattered", help="sky preset")
+    f.add_argument("--sky", default="scattered", help=_sky_help())
     f.add_argument("--seed", type=int, default=0)
     f.set_defaults(func=_flythrough)
 
@@ -45,7 +52,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     r.add_argument("--frames", type=int, required=True, help="number of frames (1..100000)")
     r.add_argument("--out", required=True, help="output mask folder (written atomically)")
     r.add_argument("--camera", default="ideal", help="camera-effects preset: ideal, uav_cmos, analog_link")
-    r.add_argument("--sky", default="random", help="sky preset, or random (one draw per frame from the seed)")
+    r.add_argument("--sky", default="random", help=_sky_help(random=True))
     r.add_argument("--seed", type=int, default=0)
     r.set_defaults(func=_render_set)
 
@@ -61,7 +68,9 @@ def register_bench(bench_sub: argparse._SubParsersAction) -> None:
     b.add_argument("--world", default=str(DEFAULT_WORLD), help="world YAML file (default: the campus)")
     b.add_argument("--frames", type=int, default=600, help="frames per repeat")
     b.add_argument("--repeats", type=int, default=5, help="repeats; the median is reported")
-    b.add_argument("--sky", default="scattered", help="sky preset (scattered: clouds, the most work)")
+    b.add_argument(
+        "--sky", default="scattered", help=_sky_help("sky preset (scattered: clouds, the most work)")
+    )
     b.set_defaults(func=_bench)
 
     c = bench_sub.add_parser("collide", help="world collision queries: microseconds per swept-sphere query")
@@ -76,7 +85,7 @@ def register_bench(bench_sub: argparse._SubParsersAction) -> None:
     e.add_argument("--camera", default="uav_cmos", help="camera-effects preset")
     e.add_argument("--frames", type=int, default=300, help="frames per repeat (rendered once, before timing)")
     e.add_argument("--repeats", type=int, default=5, help="repeats; the median is reported")
-    e.add_argument("--sky", default="scattered", help="sky preset of the rendered frames")
+    e.add_argument("--sky", default="scattered", help=_sky_help("sky preset of the rendered frames"))
     e.set_defaults(func=_bench_camera)
 
 
