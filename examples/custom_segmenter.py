@@ -3,7 +3,11 @@
     python examples/custom_segmenter.py [--duration S]
 
 It classifies a pixel as sky when its blue channel is brighter than the frame's Otsu threshold on blue
-(OpenCV does the thresholding), then flies the simple path with it and prints the summary line.
+(OpenCV finds the threshold) plus `bias` grey levels. That is its own setting: the entry declares a
+settings_model, the experiment gives the value under `segmenter.settings:` (here
+`--set segmenter.settings.bias=5`), it is checked at load (a bad value names the file and
+`segmenter.settings.bias`) and the factory receives it as `settings=`. Flies the simple path with it and
+prints the summary line.
 """
 
 from __future__ import annotations
@@ -17,7 +21,9 @@ os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
 
 import cv2  # noqa: E402
 import numpy as np  # noqa: E402
+from pydantic import Field  # noqa: E402
 
+from ssa_sim.config import StrictModel  # noqa: E402
 from ssa_sim.sim.experiment import load_experiment  # noqa: E402
 from ssa_sim.sim.run import run_experiment  # noqa: E402
 from ssa_sim.vision.registry import register_segmenter  # noqa: E402
@@ -25,22 +31,32 @@ from ssa_sim.vision.registry import register_segmenter  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 
 
+class OtsuBlueSettings(StrictModel):
+    """`segmenter.settings:` of otsu_blue_example."""
+
+    bias: float = Field(0.0, ge=-255.0, le=255.0)  # grey levels added to the Otsu threshold (> 0: less sky)
+
+
 class OtsuBlue:
     name = "otsu_blue_example"
 
+    def __init__(self, settings: OtsuBlueSettings):
+        self.bias = settings.bias
+
     def segment_frame(self, frame):
         blue = np.ascontiguousarray(frame.rgb[:, :, 2])
-        _, mask = cv2.threshold(blue, 0, 255, cv2.THRESH_BINARY + cv2.THRESH_OTSU)
-        return mask > 0, None  # no leaf uncertainty: the uncertainty limit never refuses
+        threshold, _ = cv2.threshold(blue, 0, 255, cv2.THRESH_BINARY + cv2.THRESH_OTSU)
+        return blue > threshold + self.bias, None  # no leaf uncertainty: the uncertainty limit never refuses
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--duration", type=float, default=60.0)
     args = ap.parse_args()
-    register_segmenter(OtsuBlue.name, lambda cfg: OtsuBlue())
+    register_segmenter(OtsuBlue.name, lambda cfg, settings: OtsuBlue(settings), OtsuBlueSettings)
     cfg = load_experiment(ROOT / "experiments" / "simple_path.yaml",
-                          [f"segmenter={OtsuBlue.name}", f"duration_s={args.duration}"])  # fmt: skip
+                          [f"segmenter.name={OtsuBlue.name}", "segmenter.settings.bias=5",
+                           f"duration_s={args.duration}"])  # fmt: skip
     with tempfile.TemporaryDirectory() as d:
         s = run_experiment(cfg, Path(d) / "run", progress=False)
     print(

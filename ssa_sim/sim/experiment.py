@@ -287,11 +287,13 @@ def _sync_sky(data: dict, source: str | Path) -> None:
 
 
 def experiment_to_dict(cfg: ExperimentConfig) -> dict:
-    """The resolved configuration as plain YAML/JSON-safe data (tuples become lists); `ssa.settings` only
-    when a policy has some (so that the hash of a run without them is what it was before the key)."""
+    """The resolved configuration as plain YAML/JSON-safe data (tuples become lists); `ssa.settings` and
+    `segmenter.settings` only when set (so that the hash of a run without them is what it was before)."""
     data = json.loads(cfg.model_dump_json())
     if data.get("ssa", {}).get("settings") is None:
         data.get("ssa", {}).pop("settings", None)
+    if not data.get("segmenter", {}).get("settings"):
+        data.get("segmenter", {}).pop("settings", None)
     return data
 
 
