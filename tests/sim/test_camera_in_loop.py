@@ -47,7 +47,8 @@ def test_shorthand_and_bad_values():
     assert cfg.camera.effects.preset == "analog_link"
     with pytest.raises(ConfigError) as e:
         load_experiment(SIMPLE, ["camera.effects.jpeg_quality=101"])
-    assert e.value.field == "camera.effects.jpeg_quality" and str(SIMPLE) in e.value.one_line()
+    assert e.value.field == "camera.effects.jpeg_quality"
+    assert e.value.source == "--set camera.effects.jpeg_quality=101"  # the --set is named, not the file
 
 
 def test_random_sky_is_concrete_and_follows_the_seed():

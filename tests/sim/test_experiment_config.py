@@ -181,8 +181,9 @@ def test_bad_segmenter_and_vehicle_params_fail_at_load_naming_the_field():
     exp = Path(__file__).resolve().parents[2] / "experiments" / "simple_path.yaml"
     with pytest.raises(ConfigError) as e:
         load_experiment(exp, ["segmenter=no_such_tree"])
-    assert e.value.field == "segmenter" and str(exp) in e.value.one_line()
+    # set on the command line, so the --set is named, not the file (issue 30, item 11)
+    assert e.value.field == "segmenter" and e.value.source == "--set segmenter=no_such_tree"
     with pytest.raises(ConfigError) as e:
         load_experiment(exp, ["vehicle.params={limits: {no_such_limit: 3}}"])
-    assert e.value.field.startswith("vehicle.params.") and str(exp) in e.value.one_line()
+    assert e.value.field.startswith("vehicle.params.") and e.value.source.startswith("--set vehicle.params=")
     load_experiment(exp, ["segmenter=ground_truth"])  # the renderer's own mask stays allowed
