@@ -46,7 +46,8 @@ def test_flown_is_the_default_and_paper_is_the_model():
     assert flown.defaults == "flown" and paper.defaults == "paper"
     assert flown.ssa.tau_b_px == 15.0 and flown.ssa.clearance_m == 4.0 and flown.ssa.filter_rise_tau_s == 0.2
     assert flown.camera.offset_body_m == (0.15, 0.0, 0.45)
-    assert paper.ssa == SsaConfig() and paper.camera.offset_body_m == (0.15, 0.0, 0.0)
+    # the paper's model, with the policy resolved to the vehicle's default
+    assert paper.ssa == SsaConfig(policy="ascend") and paper.camera.offset_body_m == (0.15, 0.0, 0.0)
 
 
 def test_the_files_own_keys_and_set_win_over_the_preset():
