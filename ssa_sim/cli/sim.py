@@ -20,6 +20,27 @@ def _add_experiment_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--duration", type=float, default=None, metavar="S", help="simulated seconds (duration_s)")
 
 
+FIGURE_FORMATS = ("pdf", "svg")  # besides the PNG, always written
+
+
+def add_figures_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--figures", default=None, metavar="pdf|svg",
+                   help="also write the figures in this format (or both, 'pdf,svg'), beside the PNGs")  # fmt: skip
+
+
+def figure_formats(text: str | None) -> tuple[str, ...]:
+    """("png", ...) from a --figures value such as "pdf" or "pdf,svg"; a bad one raises InputError."""
+    fmts = [f.strip().lower() for f in (text or "").split(",") if f.strip()]
+    bad = [f for f in fmts if f not in ("png", *FIGURE_FORMATS)]
+    if bad or (text is not None and not fmts):
+        from ssa_sim.errors import InputError
+
+        raise InputError(
+            "--figures", None, f"unknown format {', '.join(bad) or repr(text)}: choose pdf or svg"
+        )
+    return tuple(dict.fromkeys(("png", *fmts)))
+
+
 def register(sub) -> None:
     p = sub.add_parser("run", help="run one experiment; writes results/<name>/ (or --out)")
     _add_experiment_args(p)
@@ -27,6 +48,7 @@ def register(sub) -> None:
     p.add_argument(
         "--video", action="store_true", help="also write onboard.mp4 (camera | segmentation | bins)"
     )
+    add_figures_arg(p)
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=_run)
 
@@ -56,7 +78,10 @@ def _run(args) -> int:
     from ssa_sim.sim.experiment import load_experiment
     from ssa_sim.sim.run import run_experiment
 
-    cfg = load_experiment(args.experiment, _overrides(args))
+    ov = _overrides(args)
+    if args.figures is not None:  # after --set: the flag wins over output.figures
+        ov.append(f"output.figures=[{', '.join(figure_formats(args.figures))}]")
+    cfg = load_experiment(args.experiment, ov)
     out = args.out if args.out is not None else Path("results") / cfg.name
     summary = run_experiment(cfg, out, video=args.video, progress=not args.no_progress)
     print(

@@ -8,6 +8,7 @@ import logging
 import os
 from pathlib import Path
 
+from ssa_sim.cli.sim import add_figures_arg, figure_formats
 from ssa_sim.config import DATA_ROOT
 from ssa_sim.sweep.backend import DEFAULT_BACKEND
 
@@ -41,6 +42,7 @@ def register(sub) -> None:
                         "the others keep their finished runs in the table")  # fmt: skip
     p.add_argument("--dry-run", action="store_true", help="list the runs and exit")
     p.add_argument("--no-plots", action="store_true", help="tables only")
+    add_figures_arg(p)
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--backend", default=DEFAULT_BACKEND, help=argparse.SUPPRESS)  # tests: the toy backend
     p.set_defaults(func=_sweep)
@@ -156,6 +158,7 @@ def _sweep(args) -> int:
         check_address(args.scheduler)  # a typo fails before the (slower) expansion
     if args.workers is not None and args.workers < 1:
         raise InputError("--workers", None, f"need at least one worker (got {args.workers})")
+    figures = figure_formats(args.figures)
     _quiet_dask(args.verbose)
     backend = resolve_backend(args.backend)
     spec = _with_cli_overrides(load_sweep(args.sweep_file), args)
@@ -198,7 +201,7 @@ def _sweep(args) -> int:
             cluster.close(timeout=2 if interrupted else None)
             if interrupted:  # the killed workers' half-written run folders; finished runs stay
                 remove_stale_temporaries(out)
-    aggregate(out, plots=not args.no_plots)
+    aggregate(out, plots=not args.no_plots, figures=figures)
     c = result.counts
     rest = f", {c['not_selected']} not selected" if "not_selected" in c else ""
     print(f"runs: {c['ok']} ok, {c['skipped']} skipped (complete), {c['failed']} failed{rest}; "

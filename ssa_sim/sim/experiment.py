@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 import yaml
-from pydantic import Field, PrivateAttr, field_validator
+from pydantic import Field, PrivateAttr, field_validator, model_serializer
 
 from ssa_sim.config import PROJECT_ROOT, StrictModel, parse_model
 from ssa_sim.errors import ConfigError
@@ -144,6 +144,23 @@ class OutputConfig(StrictModel):
     video_every: int = Field(1, ge=1, le=10000)  # with --video, write every n-th camera frame
     # The policy's signal plot (Figure 15: its signal vs the threshold, waypoint height), if it has one.
     signal_plot: str = "signal.png"
+    # Formats of the figures: the PNG always, pdf / svg beside it (`run --figures pdf`).
+    figures: tuple[Literal["png", "pdf", "svg"], ...] = ("png",)
+
+    @field_validator("figures")
+    @classmethod
+    def _png_always(cls, v: tuple[str, ...]) -> tuple[str, ...]:
+        return tuple(dict.fromkeys(("png", *v)))
+
+    @model_serializer(mode="wrap")
+    def _without_default_figures(self, handler):
+        # Left out at its default, so that the config hash (and resume) of a run is what it was before.
+        data = handler(self)
+        if tuple(data.get("figures", ())) == ("png",):
+            data.pop("figures")
+        elif "figures" in data:
+            data["figures"] = list(data["figures"])  # YAML-safe in python mode too
+        return data
 
 
 class ExperimentConfig(StrictModel):

@@ -2,7 +2,8 @@
 against its threshold with the waypoint height (Figure 15).
 
 Every function takes plain arrays (the trajectory columns of ssa_sim.sim.recorder) and writes one PNG
-atomically. Matplotlib runs headless (Agg).
+(plus the other `formats`, pdf / svg, beside it) atomically, with the same bytes for the same run.
+Matplotlib runs headless (Agg).
 """
 
 from __future__ import annotations
@@ -19,11 +20,65 @@ from matplotlib.collections import LineCollection, PolyCollection  # noqa: E402
 
 from ssa_sim.atomic import atomic_file  # noqa: E402
 
+DPI = 200  # print quality: 110 dpi PNGs blur in a paper or on a high-density screen
+# No dates or versions in the files, so that the same run writes the same bytes.
+_METADATA = {
+    "png": {"Software": None},
+    "pdf": {"Creator": None, "Producer": None, "CreationDate": None},
+    "svg": {"Creator": None, "Date": None},
+}
 
-def _save(fig, path: Path) -> None:
-    with atomic_file(path, suffix=".png") as tmp:
-        fig.savefig(tmp, dpi=110, format="png", metadata={"Software": None})
+
+def save_figure(fig, path: str | Path, formats: Sequence[str] = ("png",)) -> list[Path]:
+    """Write `fig` as PNG to `path` and, for each other format in `formats` (pdf, svg), beside it with that
+    suffix; each file atomically. Closes the figure; returns the files written."""
+    path, written = Path(path), []
+    # svg.hashsalt: fixed clip-path ids (random by default)
+    with plt.rc_context({"svg.hashsalt": "ssa_sim"}):
+        for fmt in dict.fromkeys(("png", *formats)):
+            target = path if fmt == "png" else path.with_suffix(f".{fmt}")
+            with atomic_file(target, suffix=f".{fmt}") as tmp:
+                # tight: no blank band around an aspect-locked top view
+                fig.savefig(
+                    tmp, dpi=DPI, format=fmt, metadata=_METADATA[fmt], bbox_inches="tight", pad_inches=0.1
+                )
+            written.append(target)
     plt.close(fig)
+    return written
+
+
+def track_window(
+    x: np.ndarray, y: np.ndarray, waypoints: np.ndarray | None, near_m: float = 60.0
+) -> tuple[float, float, float, float] | None:
+    """(x0, x1, y0, y1) of the top view: the flown track with a margin (15 % of its span, 15 to 40 m), and
+    the waypoints within `near_m` of it (a far one would shrink a short track to a few pixels). None: no
+    track."""
+    ok = np.isfinite(x) & np.isfinite(y)
+    px, py = np.asarray(x, dtype=float)[ok], np.asarray(y, dtype=float)[ok]
+    if not len(px):
+        if waypoints is None or not len(waypoints):
+            return None
+        px, py = np.asarray(waypoints, dtype=float)[:1, 0], np.asarray(waypoints, dtype=float)[:1, 1]
+    if waypoints is not None and len(waypoints):
+        wp = np.asarray(waypoints, dtype=float)[:, :2]
+        track = np.stack([px, py], axis=1)[:: max(1, len(px) // 2000)]  # thinned: distances only
+        d = np.min(np.linalg.norm(wp[:, None, :] - track[None, :, :], axis=2), axis=1)
+        near = wp[d <= near_m]
+        px, py = np.concatenate([px, near[:, 0]]), np.concatenate([py, near[:, 1]])
+    span = max(float(px.max() - px.min()), float(py.max() - py.min()))
+    pad_m = min(40.0, max(15.0, 0.15 * span))
+    x0, x1 = float(px.min()) - pad_m, float(px.max()) + pad_m
+    y0, y1 = float(py.min()) - pad_m, float(py.max()) + pad_m
+    # Keep the window at least 0.45 as high as wide (and vice versa) so that a straight path still shows
+    # the obstacles around it, as in the paper's figures.
+    w, h = x1 - x0, y1 - y0
+    if h < 0.45 * w:
+        yc, h = 0.5 * (y0 + y1), 0.45 * w
+        y0, y1 = yc - h / 2, yc + h / 2
+    elif w < 0.45 * h:
+        xc, w = 0.5 * (x0 + x1), 0.45 * h
+        x0, x1 = xc - w / 2, xc + w / 2
+    return x0, x1, y0, y1
 
 
 def plot_track(
@@ -34,6 +89,7 @@ def plot_track(
     waypoints: np.ndarray | None = None,
     stars: np.ndarray | None = None,
     title: str = "",
+    formats: Sequence[str] = ("png",),
 ) -> None:
     """Top view: obstacle footprints (grey, shaded by their height), track coloured by height,
     waypoints as white crosses (stars where the height is forced), crashes as red crosses.
@@ -70,30 +126,18 @@ def plot_track(
         ax.scatter(c[:, 0], c[:, 1], marker="x", c="red", s=120, linewidths=2.5, zorder=5,
                    label=f"crash ({len(c)})")  # fmt: skip
     ax.set_aspect("equal")
-    ax.autoscale_view()
-    allx = np.concatenate([x, waypoints[:, 0]]) if waypoints is not None and len(waypoints) else x
-    ally = np.concatenate([y, waypoints[:, 1]]) if waypoints is not None and len(waypoints) else y
-    if len(allx):
-        # Pad, and keep the window at least 0.45 as high as wide (and vice versa) so that a straight
-        # path still shows the obstacles around it, as in the paper's figures.
-        pad = 40.0
-        x0, x1 = float(allx.min()) - pad, float(allx.max()) + pad
-        y0, y1 = float(ally.min()) - pad, float(ally.max()) + pad
-        w, h = x1 - x0, y1 - y0
-        if h < 0.45 * w:
-            yc, h = 0.5 * (y0 + y1), 0.45 * w
-            y0, y1 = yc - h / 2, yc + h / 2
-        elif w < 0.45 * h:
-            xc, w = 0.5 * (x0 + x1), 0.45 * h
-            x0, x1 = xc - w / 2, xc + w / 2
-        ax.set_xlim(x0, x1)
-        ax.set_ylim(y0, y1)
+    win = track_window(x, y, waypoints)
+    if win is not None:
+        ax.set_xlim(win[0], win[1])
+        ax.set_ylim(win[2], win[3])
+    else:
+        ax.autoscale_view()
     ax.set_xlabel("east (m)")
     ax.set_ylabel("north (m)")
     ax.set_title(title)
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=3, fontsize=8)
     fig.tight_layout()
-    _save(fig, Path(path))
+    save_figure(fig, path, formats)
 
 
 def plot_height(
@@ -101,6 +145,7 @@ def plot_height(
     traj: dict[str, np.ndarray],
     crash_times: np.ndarray | None = None,
     title: str = "",
+    formats: Sequence[str] = ("png",),
 ) -> None:
     """Height (true and estimated) and the height reference over time; obstacle tops under the
     track as a grey area; crashes as red crosses."""
@@ -123,7 +168,7 @@ def plot_height(
     ax.grid(alpha=0.3)
     ax.legend(loc="upper left", fontsize=8)
     fig.tight_layout()
-    _save(fig, Path(path))
+    save_figure(fig, path, formats)
 
 
 def plot_signal(
@@ -132,6 +177,7 @@ def plot_signal(
     threshold: float,
     signal_column: str,
     title: str = "",
+    formats: Sequence[str] = ("png",),
     label: str = "camera signal",
     axis_label: str = "signal",
 ) -> None:
@@ -157,4 +203,4 @@ def plot_signal(
     a2.grid(alpha=0.3)
     fig.suptitle(title)
     fig.tight_layout()
-    _save(fig, Path(path))
+    save_figure(fig, path, formats)

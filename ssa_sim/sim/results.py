@@ -130,10 +130,11 @@ def write_run_files(
     stars = np.array([w.height_m is not None for w in wps])
     title = f"{cfg.name} ({cfg.vehicle.kind}, {cfg.condition}, seed {cfg.seed}): {summary['crashes']} crashes"
     polys = [(np.asarray(fp[-2], dtype=float), float(fp[-1])) for fp in footprints]
-    plot_track(folder / "track.png", traj, polys, crash_xy, wp_xy, stars, title=title)
-    plot_height(folder / "height.png", traj, crash_t, title=title)
+    fmts = cfg.output.figures
+    plot_track(folder / "track.png", traj, polys, crash_xy, wp_xy, stars, title=title, formats=fmts)
+    plot_height(folder / "height.png", traj, crash_t, title=title, formats=fmts)
     sp = signal_plot
     if sp is not None and sp.column in traj and np.any(np.isfinite(traj[sp.column])):
         plot_signal(folder / cfg.output.signal_plot, traj, sp.threshold, sp.column,
                     title=f"{cfg.name}: camera signal and waypoint height", label=sp.label,
-                    axis_label=sp.axis_label)  # fmt: skip
+                    axis_label=sp.axis_label, formats=fmts)  # fmt: skip

@@ -150,8 +150,9 @@ def table_md(name: str, cells: list[CellStats]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def aggregate(out_dir: str | Path, *, plots: bool = True) -> list[CellStats]:
-    """Write table.csv, table.md (and the plots) of the sweep folder; returns the cells."""
+def aggregate(out_dir: str | Path, *, plots: bool = True, figures=("png",)) -> list[CellStats]:
+    """Write table.csv, table.md (and the plots, in the `figures` formats) of the sweep folder; returns
+    the cells."""
     out_dir = Path(out_dir)
     man = read_manifest(out_dir)
     axes, cells = collect(out_dir)
@@ -160,6 +161,6 @@ def aggregate(out_dir: str | Path, *, plots: bool = True) -> list[CellStats]:
     if plots:
         from ssa_sim.sweep.plots import plot_heights, plot_tracks_by_condition
 
-        plot_tracks_by_condition(out_dir / "plots", axes, cells)
-        plot_heights(out_dir / "plots" / "heights.png", cells)
+        plot_tracks_by_condition(out_dir / "plots", axes, cells, figures)
+        plot_heights(out_dir / "plots" / "heights.png", cells, figures)
     return cells

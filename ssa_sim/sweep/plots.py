@@ -2,7 +2,8 @@
 
 Reads each complete run's trajectory.csv (columns of ssa_sim.sim.recorder: time_s, x_m, y_m, z_m,
 optionally obstacle_top_m), events.csv (crash rows) and config.yaml (world and waypoints). Headless
-matplotlib (Agg); every PNG is written atomically.
+matplotlib (Agg); every figure is written atomically as PNG (and the other `formats`, pdf / svg, beside it)
+by ssa_sim.sim.plots.save_figure.
 """
 
 from __future__ import annotations
@@ -19,18 +20,12 @@ import numpy as np  # noqa: E402
 import yaml  # noqa: E402
 from matplotlib.collections import PolyCollection  # noqa: E402
 
-from ssa_sim.atomic import atomic_file  # noqa: E402
+from ssa_sim.sim.plots import save_figure  # noqa: E402
 from ssa_sim.sweep.plan import safe_name  # noqa: E402
 
 log = logging.getLogger(__name__)
 
 PATH_AXIS = "path"  # the axis whose levels become side-by-side panels (simple | complex | control)
-
-
-def _save(fig, path: Path) -> None:
-    with atomic_file(path, suffix=".png") as tmp:
-        fig.savefig(tmp, dpi=100, format="png", metadata={"Software": None})
-    plt.close(fig)
 
 
 def read_trajectory(
@@ -84,7 +79,7 @@ def _scene(folder: Path) -> tuple[list[tuple[np.ndarray, float]], np.ndarray]:
     return footprints, wps
 
 
-def plot_tracks_by_condition(plot_dir: Path, axes: list[str], cells) -> list[Path]:
+def plot_tracks_by_condition(plot_dir: Path, axes: list[str], cells, formats=("png",)) -> list[Path]:
     """One PNG per condition (the cell's levels minus `path`): a top view and the height over time per
     path level, every seed's track overlaid, crashes as red crosses. Returns the files written."""
     groups: dict[tuple, list] = {}
@@ -136,12 +131,11 @@ def plot_tracks_by_condition(plot_dir: Path, axes: list[str], cells) -> list[Pat
         fig.suptitle(f"Tracks, {label}")
         fig.tight_layout()
         path = Path(plot_dir) / f"tracks_{safe_name(label)}.png"
-        _save(fig, path)
-        written.append(path)
+        written += save_figure(fig, path, formats)
     return written
 
 
-def plot_heights(path: Path, cells) -> Path | None:
+def plot_heights(path: Path, cells, formats=("png",)) -> Path | None:
     """Box plots of the true height (all logged samples of all seeds pooled) per cell, and per cell the
     distribution of the per-run mean height over seeds as dots."""
     data, labels, means = [], [], []
@@ -161,9 +155,10 @@ def plot_heights(path: Path, cells) -> Path | None:
         ax.scatter(np.full(len(m), i) + 0.25, m, s=12, c="tab:red", zorder=3,
                    label="per-seed mean" if i == 1 else None)  # fmt: skip
     ax.set_ylabel("height (m)")
-    ax.set_title("Height distribution per cell (boxes: pooled samples, whiskers 1-99 %)")
+    # Two lines: on one, a narrow figure (few cells) clipped the title at both sides.
+    ax.set_title("Height distribution per cell\nboxes: pooled samples, whiskers 1-99 %", fontsize=10)
     ax.grid(axis="y", alpha=0.3)
     ax.legend(loc="upper left", fontsize=8)
     fig.tight_layout()
-    _save(fig, Path(path))
+    save_figure(fig, path, formats)
     return Path(path)
