@@ -1,5 +1,6 @@
 """The onboard video (like the paper's Figure 6): camera image | segmentation with the horizon line and
-bin borders | bin sums against the threshold, side by side, written with cv2.VideoWriter (mp4v).
+bin borders | bin sums against the labelled tau_b threshold over a bin axis, side by side, written as
+H.264 (yuv420p, the mp4 that browsers play) by the ffmpeg that imageio-ffmpeg ships.
 
 Panels are the camera size scaled up by `scale` (nearest neighbour, so pixels stay visible).
 """
@@ -9,9 +10,19 @@ from __future__ import annotations
 from pathlib import Path
 
 import cv2
+import imageio_ffmpeg
 import numpy as np
 
 from ssa_sim.sim.observers import CameraFrame as CameraTick
+
+AXIS_PX = 30  # height of the bin axis strip under the bars: indices, then the caption
+
+
+def _text(img: np.ndarray, text: str, centre_bottom: tuple[int, int], size: float, colour) -> None:
+    """`text` centred on x, its baseline at y."""
+    (tw, _), _ = cv2.getTextSize(text, cv2.FONT_HERSHEY_SIMPLEX, size, 1)
+    x, y = centre_bottom
+    cv2.putText(img, text, (x - tw // 2, y), cv2.FONT_HERSHEY_SIMPLEX, size, colour, 1, cv2.LINE_AA)
 
 
 def _bgr(rgb: np.ndarray) -> np.ndarray:
@@ -27,7 +38,8 @@ class OnboardVideo:
         self.tau_b_px = float(tau_b_px)
         self.every = max(1, int(every))
         self.scale = int(scale)
-        self._writer: cv2.VideoWriter | None = None
+        self._writer = None  # imageio_ffmpeg.write_frames generator, primed on the first frame
+        self._size: tuple[int, int] | None = None  # (width, height), even
         self._n = 0
         self.frames_written = 0
 
@@ -38,15 +50,22 @@ class OnboardVideo:
         img = self.compose(tick)
         if self._writer is None:
             h, w = img.shape[:2]
-            self._writer = cv2.VideoWriter(str(self.path), cv2.VideoWriter_fourcc(*"mp4v"), self.fps, (w, h))
-            if not self._writer.isOpened():
-                raise RuntimeError(f"cv2.VideoWriter could not open {self.path}")
-        self._writer.write(img)
+            self._size = (w + w % 2, h + h % 2)  # yuv420p halves the chroma: even sides only
+            self._writer = imageio_ffmpeg.write_frames(
+                str(self.path), self._size, pix_fmt_in="bgr24", pix_fmt_out="yuv420p", fps=self.fps,
+                codec="libx264", macro_block_size=1, ffmpeg_log_level="error",
+                output_params=["-preset", "fast", "-crf", "20", "-movflags", "+faststart"],
+            )  # fmt: skip
+            self._writer.send(None)
+        w, h = self._size
+        if img.shape[:2] != (h, w):
+            img = cv2.copyMakeBorder(img, 0, h - img.shape[0], 0, w - img.shape[1], cv2.BORDER_REPLICATE)
+        self._writer.send(np.ascontiguousarray(img))
         self.frames_written += 1
 
     def close(self) -> None:
         if self._writer is not None:
-            self._writer.release()
+            self._writer.close()  # ffmpeg finishes the file (moov atom) here
             self._writer = None
 
     def compose(self, tick: CameraTick) -> np.ndarray:
@@ -102,16 +121,29 @@ class OnboardVideo:
                 pass
 
     def _bars(self, det, h: int, w: int) -> np.ndarray:
-        """Filtered bin sums as bars; the tau_b threshold as a red line."""
+        """Filtered bin sums (px) as bars over a bin-index axis; the tau_b threshold as a labelled red line."""
         img = np.full((h, w, 3), 235, np.uint8)
         bins = np.asarray(det.bins, dtype=float)
         n = len(bins)
         top = max(float(bins.max()) if n else 1.0, 2.0 * self.tau_b_px, 1.0)
+        base = h - AXIS_PX  # the bars stand on the axis; its labels go below
+        scale = (base - 22) / top  # 22 px at the top: the status line
         bw = w / max(n, 1)
+        font, grey, black = cv2.FONT_HERSHEY_SIMPLEX, (60, 60, 60), (0, 0, 0)
+        every = max(1, int(np.ceil(22 / bw)))  # index labels at least 22 px apart
         for i, b in enumerate(bins):
-            bh = int(round(b / top * (h - 20)))
             x0, x1 = int(i * bw) + 2, int((i + 1) * bw) - 2
-            cv2.rectangle(img, (x0, h - bh), (x1, h - 1), (60, 60, 60), -1)
-        yt = h - int(round(self.tau_b_px / top * (h - 20)))
+            cv2.rectangle(img, (x0, base - int(round(b * scale))), (x1, base), grey, -1)
+            if i % every == 0:
+                xc = int((i + 0.5) * bw)
+                cv2.line(img, (xc, base), (xc, base + 3), black, 1)
+                _text(img, str(i), (xc, base + 13), 0.35, black)
+        cv2.line(img, (0, base), (w - 1, base), black, 1)
+        _text(img, "bin index", (w // 2, h - 3), 0.35, black)
+        yt = base - int(round(self.tau_b_px * scale))
         cv2.line(img, (0, yt), (w - 1, yt), (0, 0, 255), 1)
+        (tw, th), _ = cv2.getTextSize(label := f"tau_b {self.tau_b_px:g} px", font, 0.4, 1)
+        # on a patch of background, so that a tall bar does not hide the value
+        cv2.rectangle(img, (w - tw - 8, yt - th - 7), (w - 1, yt - 1), (235, 235, 235), -1)
+        cv2.putText(img, label, (w - tw - 4, yt - 4), font, 0.4, (0, 0, 255), 1, cv2.LINE_AA)
         return img
