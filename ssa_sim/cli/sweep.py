@@ -8,7 +8,6 @@ import logging
 import os
 from pathlib import Path
 
-from ssa_sim.cli.sim import add_figures_arg, figure_formats
 from ssa_sim.config import DATA_ROOT
 from ssa_sim.sweep.backend import DEFAULT_BACKEND
 
@@ -42,7 +41,8 @@ def register(sub) -> None:
                         "the others keep their finished runs in the table")  # fmt: skip
     p.add_argument("--dry-run", action="store_true", help="list the runs and exit")
     p.add_argument("--no-plots", action="store_true", help="tables only")
-    add_figures_arg(p)
+    p.add_argument("--figures", default=None, metavar="pdf|svg",
+                   help="also write the plots in this format (or both, 'pdf,svg'), beside the PNGs")  # fmt: skip
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--backend", default=DEFAULT_BACKEND, help=argparse.SUPPRESS)  # tests: the toy backend
     p.set_defaults(func=_sweep)
@@ -146,6 +146,7 @@ def _selected_cells(plan, patterns: str | None) -> set[str] | None:
 
 
 def _sweep(args) -> int:
+    from ssa_sim.cli.sim import figure_formats
     from ssa_sim.errors import InputError
     from ssa_sim.sweep.aggregate import aggregate
     from ssa_sim.sweep.backend import resolve_backend

@@ -30,14 +30,16 @@ FOOT = [(np.array([[20, -5], [30, -5], [30, 5], [20, 5]], float), 8.0)]
 def write_all(folder, formats=ALL):
     tr = traj()
     wps = np.array([[0.0, 0.0], [100.0, 0.0]])
-    plots.plot_track(folder / "track.png", tr, FOOT, np.array([[50.0, 0.0]]), wps, np.array([True, False]),
-                     title="t", formats=formats)  # fmt: skip
-    plots.plot_height(folder / "height.png", tr, np.array([3.0]), title="t", formats=formats)
-    plots.plot_signal(folder / "signal.png", tr, 10.0, "sig", title="t", formats=formats)
+    kw = {"title": "t"} if formats is None else {"title": "t", "formats": formats}
+    plots.plot_track(
+        folder / "track.png", tr, FOOT, np.array([[50.0, 0.0]]), wps, np.array([True, False]), **kw
+    )
+    plots.plot_height(folder / "height.png", tr, np.array([3.0]), **kw)
+    plots.plot_signal(folder / "signal.png", tr, 10.0, "sig", **kw)
 
 
 def test_png_at_200_dpi_or_more(tmp_path):
-    write_all(tmp_path, formats=("png",))
+    write_all(tmp_path, formats=None)  # the default: PNG only
     for name in ("track.png", "height.png", "signal.png"):
         with Image.open(tmp_path / name) as im:
             assert min(im.info["dpi"]) >= 199.5, (name, im.info.get("dpi"))

@@ -11,7 +11,7 @@ from ssa_sim.perception.detector import Detector
 from ssa_sim.policies.config import SsaConfig
 from ssa_sim.render.camera import CameraModel
 from ssa_sim.sim.observers import CameraFrame
-from ssa_sim.sim.video import AXIS_PX, OnboardVideo
+from ssa_sim.sim.video import OnboardVideo
 
 CAM = CameraModel()
 H, W = CAM.height, CAM.width
@@ -70,13 +70,13 @@ def test_bins_panel_has_a_bin_axis_and_a_labelled_threshold():
     # The value written is the threshold's: drawing the label for another value changes the pixels.
     other = OnboardVideo("unused.mp4", 30.0, TAU_B + 3.0)._bars(det, h, w)
     assert not np.array_equal(img[yt - 16 : yt - 1], other[yt - 16 : yt - 1])
-    # The bin axis: a black baseline and the bin indices under it, below every bar.
-    strip = img[h - AXIS_PX + 2 :]
-    dark = (strip.max(axis=2) < 90).sum(axis=0)
+    # The bin axis: a black baseline near the bottom and the bin indices under it, below every bar.
+    axis = np.flatnonzero((img.max(axis=2) < 40).all(axis=1))
+    assert len(axis) == 1 and axis[0] > h - 45, axis
+    dark = (img[axis[0] + 4 :].max(axis=2) < 90).sum(axis=0)
     bw = w / len(det.bins)
     for i in range(len(det.bins)):
         assert dark[int(i * bw) + 2 : int((i + 1) * bw) - 2].sum() > 5, f"no label under bin {i}"
-    assert (img[h - AXIS_PX].max(axis=1) < 40).all()  # the axis line
 
 
 def test_composed_frame_keeps_its_size():
