@@ -51,10 +51,11 @@ class OnboardVideo:
         if self._writer is None:
             h, w = img.shape[:2]
             self._size = (w + w % 2, h + h % 2)  # yuv420p halves the chroma: even sides only
+            # veryfast: 1.7x faster than fast for a 10 % larger file; ultrafast triples the size
             self._writer = imageio_ffmpeg.write_frames(
                 str(self.path), self._size, pix_fmt_in="bgr24", pix_fmt_out="yuv420p", fps=self.fps,
                 codec="libx264", macro_block_size=1, ffmpeg_log_level="error",
-                output_params=["-preset", "fast", "-crf", "20", "-movflags", "+faststart"],
+                output_params=["-preset", "veryfast", "-crf", "20", "-movflags", "+faststart"],
             )  # fmt: skip
             self._writer.send(None)
         w, h = self._size
