@@ -41,6 +41,8 @@ def register(sub) -> None:
                         "the others keep their finished runs in the table")  # fmt: skip
     p.add_argument("--dry-run", action="store_true", help="list the runs and exit")
     p.add_argument("--no-plots", action="store_true", help="tables only")
+    p.add_argument("--figures", default=None, metavar="pdf|svg",
+                   help="also write the plots in this format (or both, 'pdf,svg'), beside the PNGs")  # fmt: skip
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--backend", default=DEFAULT_BACKEND, help=argparse.SUPPRESS)  # tests: the toy backend
     p.set_defaults(func=_sweep)
@@ -144,6 +146,7 @@ def _selected_cells(plan, patterns: str | None) -> set[str] | None:
 
 
 def _sweep(args) -> int:
+    from ssa_sim.cli.sim import figure_formats
     from ssa_sim.errors import InputError
     from ssa_sim.sweep.aggregate import aggregate
     from ssa_sim.sweep.backend import resolve_backend
@@ -156,6 +159,7 @@ def _sweep(args) -> int:
         check_address(args.scheduler)  # a typo fails before the (slower) expansion
     if args.workers is not None and args.workers < 1:
         raise InputError("--workers", None, f"need at least one worker (got {args.workers})")
+    figures = figure_formats(args.figures)
     _quiet_dask(args.verbose)
     backend = resolve_backend(args.backend)
     spec = _with_cli_overrides(load_sweep(args.sweep_file), args)
@@ -198,7 +202,7 @@ def _sweep(args) -> int:
             cluster.close(timeout=2 if interrupted else None)
             if interrupted:  # the killed workers' half-written run folders; finished runs stay
                 remove_stale_temporaries(out)
-    aggregate(out, plots=not args.no_plots)
+    aggregate(out, plots=not args.no_plots, figures=figures)
     c = result.counts
     rest = f", {c['not_selected']} not selected" if "not_selected" in c else ""
     print(f"runs: {c['ok']} ok, {c['skipped']} skipped (complete), {c['failed']} failed{rest}; "
