@@ -184,7 +184,10 @@ def test_fit_check_at_load_names_file_and_field(exp, policy, ok):
         load_experiment(path, [f"ssa.policy={policy}"])
     line = e.value.one_line()
     # the policy came from the command line, so the error names that --set (issue 30, item 11)
-    assert line.startswith(f"--set ssa.policy={policy}: ssa.policy: '{policy}' cannot fly the") and "\n" not in line
+    assert (
+        line.startswith(f"--set ssa.policy={policy}: ssa.policy: '{policy}' cannot fly the")
+        and "\n" not in line
+    )
 
 
 def test_vehicle_limits_match_the_built_vehicles():
