@@ -10,6 +10,11 @@ raises its waypoint, whatever its rule says); "heading_climb" (SkyAvoidSteer-v0)
 heading offset and climb rate of policies/steer.py. Observations: a Dict of the keys asked for (OBSERVATIONS).
 Reward: metres of progress towards the active waypoint / 10, minus `crash_penalty` per crash.
 terminated: mission completed, height limit, or a crash with terminate_on_crash; truncated: time limit.
+info["is_success"]: every waypoint reached without a crash in this episode (what SB3 counts as success).
+reset() without a seed draws the run's noise seed from the env's generator (fresh entropy, as Gymnasium
+does), so sub-envs of a vector env differ; reset(seed=s) is reproducible. The GL context is made on the
+first reset, not in __init__: a vector env's parent, which only reads the spaces, never holds one, so
+forked workers can render (see docs/gym.md).
 """
 
 from __future__ import annotations
@@ -77,8 +82,11 @@ class SkyAvoidEnv(gym.Env):
             raise ConfigError("SkyAvoid", "experiment", f"experiment file not found: {experiment}")
         self.cfg = load_experiment(path, ov)
         self._crashes = _CrashCounter()
+        # the policy's fit was checked at load; no frame is rendered before reset() (see the docstring)
         self.sim = Simulation(self.cfg, observers=[self._crashes])
-        self.sim.reset()  # builds the policy now: a policy that does not fit the vehicle fails here
+        fps = self.sim.physics_hz / self.sim.camera_every  # one step per camera frame
+        self.metadata = {**self.metadata, "render_fps": int(fps) if float(fps).is_integer() else fps}
+        self._last_pending = None
         self.keys, self.action_kind, self.crash_penalty, self.render_mode = (
             keys,
             action,
@@ -99,18 +107,12 @@ class SkyAvoidEnv(gym.Env):
             self.action_space = gym.spaces.Discrete(2)
         else:
             self.action_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
-        self._first_reset = True
 
     # ---- the Gymnasium API ---------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
-        if seed is not None:
-            run_seed = int(seed)
-        elif self._first_reset:
-            run_seed = self.cfg.seed
-        else:  # a new episode: a new noise seed drawn from the env's generator
-            run_seed = int(self.np_random.integers(2**31 - 1))
-        self._first_reset = False
+        # no seed: one drawn from np_random (fresh entropy until seeded), not the experiment's fixed seed
+        run_seed = int(seed) if seed is not None else int(self.np_random.integers(2**31 - 1))
         self.sim.reset(seed=run_seed)
         return self._obs(), self._info()
 
@@ -134,7 +136,7 @@ class SkyAvoidEnv(gym.Env):
         return self._obs(), float(reward), terminated, truncated, self._info()
 
     def render(self):
-        if self.render_mode == "rgb_array":
+        if self.render_mode == "rgb_array" and self.sim.loop is not None:
             pf = self.sim.loop.pending
             return None if pf is None else pf.frame.rgb.copy()
         return None
@@ -177,5 +179,7 @@ class SkyAvoidEnv(gym.Env):
 
     def _info(self) -> dict:
         L = self.sim.loop
-        return {"time_s": self.sim.time_s, "crashes": self._crashes.crashes, "height_m": float(L.state.height_m),
-                "waypoint_index": int(self.sim.mission.target_index), "stop_reason": L.stop_reason}  # fmt: skip
+        m, crashes = self.sim.mission, self._crashes.crashes
+        return {"time_s": self.sim.time_s, "crashes": crashes, "height_m": float(L.state.height_m),
+                "waypoint_index": int(m.target_index), "stop_reason": L.stop_reason,
+                "is_success": bool(m.completed and crashes == 0)}  # fmt: skip

@@ -29,7 +29,7 @@ import numpy as np
 # The platform must be chosen before the first OpenGL import. The user may ask for OSMesa.
 os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
 
-from ssa_sim.errors import InputError  # noqa: E402
+from ssa_sim.errors import InputError, SimulationError  # noqa: E402
 from ssa_sim.frames import camera_pose_enu, gl_pose_from_cv  # noqa: E402
 from ssa_sim.render.camera import CameraModel  # noqa: E402
 from ssa_sim.render.geometry import build_geometry  # noqa: E402
@@ -81,8 +81,26 @@ def _import_pyrender():
     return pyrender
 
 
+_FORKED_FROM = None  # the pid of the parent whose live GL context this forked process inherited
+
+
+def _note_fork() -> None:
+    global _FORKED_FROM
+    if _OFFSCREEN is not None and _FORKED_FROM is None:
+        _FORKED_FROM = os.getppid()
+
+
+os.register_at_fork(after_in_child=_note_fork)
+
+
 def _offscreen(width: int, height: int):
     global _OFFSCREEN
+    if _FORKED_FROM is not None:  # EGL hangs, without a word, on the inherited context or a new one
+        raise SimulationError(
+            f"this process was forked from process {_FORKED_FROM}, which had already rendered: OpenGL cannot "
+            "render here. Start workers with the 'spawn' context (AsyncVectorEnv(..., context='spawn'), "
+            "gymnasium.make_vec(..., vector_kwargs={'context': 'spawn'})) or render only in the workers"
+        )
     pyrender = _import_pyrender()
 
     if _OFFSCREEN is None:
