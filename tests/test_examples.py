@@ -15,6 +15,7 @@ pytestmark = pytest.mark.slow
     [
         ("custom_segmenter.py", "segmenter otsu_blue_example: 0 crashes"),
         ("custom_policy.py", "policy cautious_ascend: 0 crashes"),
+        # not train_sb3.py: it needs the rl extra (stable-baselines3, torch), not installed for the tests
     ],
 )
 def test_example_runs(script, expect, tmp_path):

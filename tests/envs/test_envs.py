@@ -79,6 +79,31 @@ def test_async_vector_env():
         envs.close()
 
 
+def test_reset_without_seed_fresh_noise_with_seed_reproducible():
+    """SB3's DummyVecEnv resets with seed=None: its sub-envs must not fly the same noise."""
+
+    def states(seed):
+        env = gym.make("ssa_sim/SkyAvoid-v0", overrides=SHORT, observation=["state"])
+        env.reset(seed=seed)
+        for _ in range(10):
+            obs, *_ = env.step(0)
+        return env.unwrapped.sim.cfg.seed, obs["state"]
+
+    (sa, a), (sb, b) = states(None), states(None)
+    assert sa != sb and not np.array_equal(a, b)
+    (sa, a), (sb, b) = states(5), states(5)
+    assert sa == sb == 5
+    np.testing.assert_array_equal(a, b)
+
+
+def test_render_fps_is_the_camera_rate():
+    env = gym.make("ssa_sim/SkyAvoid-v0", overrides=[*SHORT, "rates.camera_hz=15"], render_mode="rgb_array")
+    assert env.metadata["render_fps"] == 15 and env.unwrapped.metadata["render_fps"] == 15
+    assert gym.make("ssa_sim/SkyAvoid-v0", overrides=SHORT).unwrapped.metadata["render_fps"] == 30
+    _, info = env.reset(seed=0)
+    assert info["is_success"] is False  # no waypoint reached yet
+
+
 def test_observation_subset_and_crash_termination():
     env = gym.make("ssa_sim/SkyAvoid-v0", observation=["bins", "state"], terminate_on_crash=True,
                    overrides=["duration_s=60", "avoidance=false"])  # fmt: skip
