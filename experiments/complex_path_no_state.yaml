@@ -23,6 +23,10 @@ ssa:
   # while its top is still tau_b / width px above the horizon: with the default 30 px the helicopter
   # clipped a chimney top (1 crash, simple path, seed 0); with 15 px it cleared everything.
   tau_b_px: 15
+  # No horizon band (the `flown` preset has one, docs/defaults.md): the paper counts every pixel above
+  # the projected horizon.
+  horizon_band_deg: 0
+  horizon_band_sigmas: 0
   # No state: a climb is only commanded while the autopilot's |pitch|, |roll| are "close enough to 0"
   # (section 4.2.1). The paper gives no value. This helicopter cruises at 10 m/s about 7 deg nose down
   # (drag), so the window must include that or the camera is never listened to in cruise (and real

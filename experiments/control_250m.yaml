@@ -27,6 +27,10 @@ ssa:
   # while its top is still tau_b / width px above the horizon: with the default 30 px the helicopter
   # clipped a chimney top (1 crash, simple path, seed 0); with 15 px it cleared everything.
   tau_b_px: 15
+  # No horizon band (the `flown` preset has one, docs/defaults.md): the paper counts every pixel above
+  # the projected horizon.
+  horizon_band_deg: 0
+  horizon_band_sigmas: 0
   # Clearance (section 4.1: the MAV should "ascend slightly more than necessary to put the obstacle at the
   # height of the camera"): the climb ends when the top sinks below the horizon, i.e. at camera height; the
   # filter lag alone left the 0.45 m body touching tops it had just climbed to (10 crashes in the 10 with-state

@@ -79,6 +79,7 @@ class HorizonBinner:
     camera: the onboard camera (intrinsics and tilt). n_bins: B. mode: "earth" or "body".
     centre_bins: the bins around the flight direction (for theta_r_centre_rad); default: the two (even B)
         or three (odd B) middle bins.
+    horizon_band_rad: only pixels rising more than this above the horizon count (0: the paper).
 
     Per frame: one pass gives n . K^-1 [u v 1] for every pixel (its sign is above/below the horizon, its
     value times a precomputed 1/|K^-1 [u v 1]| the sine of the elevation); only the obstacle pixels above
@@ -92,6 +93,7 @@ class HorizonBinner:
         n_bins: int = 10,
         mode: BinMode = "earth",
         centre_bins: tuple[int, ...] | None = None,
+        horizon_band_rad: float = 0.0,
     ):
         if n_bins < 1:
             raise ValueError("n_bins must be >= 1")
@@ -116,6 +118,8 @@ class HorizonBinner:
         # float32 halves the memory traffic of the per-frame pass; 1e-7 relative is far below a pixel.
         self._inv_norm = (1.0 / np.sqrt(xn * xn + yn * yn + 1.0)).astype(np.float32)
         self._p = np.stack([xn, yn, np.ones_like(xn)]).astype(np.float32)  # (3, H*W)
+        self._check_band(horizon_band_rad)
+        self.horizon_band_rad = float(horizon_band_rad)  # the band when measure() is given none
         # Body bins: pixel u spans [u - 0.5, u + 0.5]; the image [-0.5, W - 0.5] is cut in B equal bands.
         body_bin = np.minimum(((u + 0.5) / self.bin_width_px).astype(np.int64), self.n_bins - 1)
         self._body_slot = body_bin + 1
@@ -126,8 +130,21 @@ class HorizonBinner:
 
     @classmethod
     def from_config(cls, camera: CameraModel, cfg) -> HorizonBinner:
-        """From an `SsaConfig` (n_bins, bin_mode, centre_bins)."""
-        return cls(camera, cfg.n_bins, cfg.bin_mode, cfg.centre_bins_resolved)
+        """From a `PerceptionConfig` (n_bins, bin_mode, centre_bins, horizon_band_deg)."""
+        return cls(camera, cfg.n_bins, cfg.bin_mode, cfg.centre_bins_resolved, cfg.horizon_band_rad)
+
+    @staticmethod
+    def _check_band(band_rad: float) -> None:
+        if not 0.0 <= band_rad < 0.5 * math.pi:
+            raise ValueError(f"horizon band must be in [0, pi/2) rad, got {band_rad}")
+
+    def _above(self, d: np.ndarray, at_infinity: bool, band_rad: float) -> np.ndarray:
+        """Pixels above the horizon band: elevation e > band, i.e. d = n . r > sin(band) |r| (at infinity d
+        is sin(e) itself). A zero band is the paper's d > 0, kept as that very comparison."""
+        if band_rad == 0.0:
+            return d > 0.0
+        sin_b = np.float32(math.sin(band_rad))
+        return d > (sin_b if at_infinity else sin_b / self._inv_norm)
 
     def horizon(self, roll_rad: float, pitch_rad: float) -> HorizonLine:
         return project_horizon(self.camera, roll_rad, pitch_rad)
@@ -178,13 +195,18 @@ class HorizonBinner:
         uncertainty: np.ndarray | None = None,
         roll_rad: float = 0.0,
         pitch_rad: float = 0.0,
+        band_rad: float | None = None,
     ) -> BinMeasurement:
         """Bin one segmented frame.
 
         sky_mask: (H, W) bool, True = sky. uncertainty: (H, W) leaf uncertainty (float) or None (zeros).
         roll_rad, pitch_rad: the attitude used for the horizon (estimated, or 0, 0 without state).
+        band_rad: pixels rising less than this above the horizon count neither as obstacle nor as above
+            it (None: the binner's horizon_band_rad).
         """
         self._check(sky_mask, uncertainty)
+        band = self.horizon_band_rad if band_rad is None else float(band_rad)
+        self._check_band(band)
         hz = self.horizon(roll_rad, pitch_rad)
         nb = self.n_bins
         if hz.at_infinity:  # looking straight up (all above) or down (nothing above)
@@ -194,7 +216,7 @@ class HorizonBinner:
             d, f = self._coefficients(hz) @ self._p  # one pass over the image for both
         else:
             d, f = self._coefficients(hz)[0] @ self._p, None
-        above = d > 0.0
+        above = self._above(d, hz.at_infinity, band)
         obstacle_above = np.greater(above, sky_mask.ravel())  # above & ~sky in one pass (bools: 1 > 0)
         idx = np.flatnonzero(obstacle_above)
         if f is None:

@@ -7,6 +7,7 @@ have no values in the paper; the defaults are starting points to be tuned in the
 
 from __future__ import annotations
 
+import math
 from typing import Literal
 
 from pydantic import Field, model_validator
@@ -41,6 +42,13 @@ class PerceptionConfig(StrictModel):
     tau_all_px: float = Field(300.0, gt=0.0)  # threshold on the (filtered) S_all
     tau_b_px: float = Field(30.0, gt=0.0)  # threshold on each (filtered) centre bin S_b
     centre_bins: tuple[int, ...] | None = None  # None: default_centre_bins(n_bins)
+    # Horizon band: a pixel counts as above the horizon only if its ray rises more than horizon_band_deg
+    # + horizon_band_sigmas x the estimate's roll/pitch 1-sigma above the projected horizon (with state;
+    # without, the fixed part only). The segmenter takes the row at the horizon for non-sky and the
+    # attitude estimate is off by its sigma, so over open ground a band at the horizon is false obstacle
+    # (docs/defaults.md). 0, 0 = the paper (every pixel above the line counts).
+    horizon_band_deg: float = Field(0.0, ge=0.0, le=10.0)
+    horizon_band_sigmas: float = Field(0.0, ge=0.0, le=10.0)
 
     @model_validator(mode="after")
     def _check_centre_bins(self) -> PerceptionConfig:
@@ -58,3 +66,7 @@ class PerceptionConfig(StrictModel):
     @property
     def centre_bins_resolved(self) -> tuple[int, ...]:
         return self.centre_bins if self.centre_bins is not None else default_centre_bins(self.n_bins)
+
+    @property
+    def horizon_band_rad(self) -> float:
+        return math.radians(self.horizon_band_deg)

@@ -56,6 +56,9 @@ class Detection:
     measurement: BinMeasurement
 
 
+_BAND_MAX_RAD = math.radians(20.0)  # a diverged estimate must not blank the whole view
+
+
 def _fraction(unc: float, mass: float) -> float:
     return min(1.0, max(0.0, unc / mass)) if mass > 1e-9 else 0.0
 
@@ -134,8 +137,9 @@ class Detector:
 class SsaPerception:
     """Binner + detector with the state/no-state choice of the config: the whole camera-side pipeline.
 
-    process(sky_mask, uncertainty, est_roll, est_pitch, dt_s): with cfg.use_state the horizon comes from
-    the estimated attitude, otherwise from (0, 0).
+    process(sky_mask, uncertainty, est_roll, est_pitch, dt_s, attitude_std_rad): with cfg.use_state the
+    horizon comes from the estimated attitude, otherwise from (0, 0); the horizon band widens with the
+    estimate's roll/pitch 1-sigma (attitude_std_rad) by cfg.horizon_band_sigmas.
     """
 
     def __init__(self, camera: CameraModel, cfg: PerceptionConfig):
@@ -153,6 +157,12 @@ class SsaPerception:
         est_roll_rad: float,
         est_pitch_rad: float,
         dt_s: float,
+        attitude_std_rad: float = 0.0,
     ) -> Detection:
-        roll, pitch = (est_roll_rad, est_pitch_rad) if self.cfg.use_state else (0.0, 0.0)
-        return self.detector.update(self.binner.measure(sky_mask, uncertainty, roll, pitch), dt_s)
+        cfg = self.cfg
+        roll, pitch = (est_roll_rad, est_pitch_rad) if cfg.use_state else (0.0, 0.0)
+        band = cfg.horizon_band_rad
+        if cfg.use_state and cfg.horizon_band_sigmas > 0.0:  # as wide as the attitude uncertainty
+            band += cfg.horizon_band_sigmas * attitude_std_rad
+        meas = self.binner.measure(sky_mask, uncertainty, roll, pitch, min(band, _BAND_MAX_RAD))
+        return self.detector.update(meas, dt_s)

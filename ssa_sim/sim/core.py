@@ -175,7 +175,8 @@ class Simulation:
                                      velocity_body_mps=v_body, depth_m=frame.depth_m)  # fmt: skip
             frame = CapturedFrame(rgb, self.effects.warp_mask(frame.sky_mask), frame.depth_m)
         sky, unc = self.segmenter.segment_frame(frame)
-        det = self.perception.process(sky, unc, est.roll_rad, est.pitch_rad, self.camera_dt_s)
+        att_std = float(max(est.attitude_std_rad[0], est.attitude_std_rad[1]))  # horizon band's width
+        det = self.perception.process(sky, unc, est.roll_rad, est.pitch_rad, self.camera_dt_s, att_std)
         L.pending = PendingFrame(self.time_s, frame, sky, unc, det)
 
     def frame_input(self, action: Any = None) -> FrameInput:

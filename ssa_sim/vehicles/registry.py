@@ -111,7 +111,17 @@ _HELICOPTER_FLOWN = {
     "duration_s": 3600.0,
     # clearance 4 m, not the paper-table files' 2 m: those fly a bias-free GPS, the default GPS
     # wanders ~2 m (1 sigma) in height, and a top just cleared is then clipped (docs/defaults.md).
-    "ssa": {"filter_tau_s": 1.0, "filter_rise_tau_s": 0.2, "tau_b_px": 15.0, "clearance_m": 4.0},
+    # horizon band 0.5 deg + 2 sigma of the attitude estimate: the bf_tree's non-sky row at the horizon
+    # and the estimate's error put a full row (16 px > tau_b) of open ground above the projected
+    # horizon; without the band it climbed 10 -> 74 m over the empty open field (docs/defaults.md).
+    "ssa": {
+        "filter_tau_s": 1.0,
+        "filter_rise_tau_s": 0.2,
+        "tau_b_px": 15.0,
+        "clearance_m": 4.0,
+        "horizon_band_deg": 0.5,
+        "horizon_band_sigmas": 2.0,
+    },
     "camera": {"offset_body_m": [0.15, 0.0, 0.45]},
 }
 _FIXED_WING_FLOWN = {
