@@ -33,6 +33,17 @@ class StrictModel(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
+def shipped_path(p: str | Path) -> Path:
+    """`p` as given when it exists (or is absolute), else the shipped file of that name under DATA_ROOT
+    when there is one (so `run experiments/simple_path.yaml` works from any folder), else `p` as given
+    (so an error names what the user typed)."""
+    path = Path(p)
+    if path.is_absolute() or path.exists():
+        return path
+    shipped = DATA_ROOT / path
+    return shipped if shipped.exists() else path
+
+
 _PARSED: dict[str, Any] = {}  # sha1 of a file's bytes -> its parsed YAML
 _PARSED_MAX = 512
 

@@ -8,7 +8,7 @@ import logging
 import os
 from pathlib import Path
 
-from ssa_sim.config import DATA_ROOT
+from ssa_sim.config import DATA_ROOT, shipped_path
 from ssa_sim.sweep.backend import DEFAULT_BACKEND
 
 DEFAULT_SMOKE = DATA_ROOT / "experiments" / "sweeps" / "smoke.yaml"
@@ -162,8 +162,9 @@ def _sweep(args) -> int:
     figures = figure_formats(args.figures)
     _quiet_dask(args.verbose)
     backend = resolve_backend(args.backend)
-    spec = _with_cli_overrides(load_sweep(args.sweep_file), args)
-    plan = expand(spec, args.sweep_file, backend)
+    source = shipped_path(args.sweep_file)  # a shipped sweep is found from any folder
+    spec = _with_cli_overrides(load_sweep(source), args)
+    plan = expand(spec, source, backend)
     # Absolute: workers (possibly on other hosts, sharing the file system) write the run folders.
     out = (args.out or Path("results") / "sweeps" / plan.name).resolve()
     cells = _selected_cells(plan, args.cells)

@@ -18,7 +18,7 @@ from typing import Any, Literal
 import yaml
 from pydantic import Field, PrivateAttr, field_validator, model_serializer
 
-from ssa_sim.config import DATA_ROOT, StrictModel, parse_model
+from ssa_sim.config import DATA_ROOT, StrictModel, parse_model, shipped_path
 from ssa_sim.errors import ConfigError
 from ssa_sim.estimation.config import EstimatorConfig
 from ssa_sim.policies.config import SsaConfig
@@ -224,7 +224,7 @@ def resolve_path(p: str) -> Path:
 def load_experiment(path: str | Path, overrides: Sequence[str] = ()) -> ExperimentConfig:
     """Read an experiment YAML (and the `base:` experiments it names), apply overrides, resolve the
     mission preset and validate."""
-    path = Path(path)
+    path = shipped_path(path)
     return experiment_from_dict(read_with_bases(path), path, overrides)
 
 

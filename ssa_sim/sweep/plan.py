@@ -15,6 +15,7 @@ from typing import Any
 
 import yaml
 
+from ssa_sim.config import shipped_path
 from ssa_sim.errors import ConfigError, InputError
 from ssa_sim.sweep.backend import Backend
 from ssa_sim.sweep.spec import BASE_KEY, SweepSpec, _level_label, load_sweep, resolve_path
@@ -208,6 +209,7 @@ def _cells(listed, per_axis, spec: SweepSpec, source: Path, default_base: Path, 
 
 def load_plan(path: str | Path, backend: Backend) -> SweepPlan:
     """load_sweep + expand."""
+    path = shipped_path(path)
     return expand(load_sweep(path), path, backend)
 
 

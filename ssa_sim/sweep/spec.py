@@ -33,7 +33,7 @@ from typing import Annotated, Any
 
 from pydantic import Field, model_validator
 
-from ssa_sim.config import StrictModel, load_model
+from ssa_sim.config import StrictModel, load_model, shipped_path
 from ssa_sim.errors import ConfigError
 
 BASE_KEY = "base"  # reserved key inside a named level: the experiment file of that level
@@ -101,7 +101,9 @@ class SweepSpec(StrictModel):
 
 
 def load_sweep(path: str | Path) -> SweepSpec:
-    """Read and validate a sweep file; any problem is a ConfigError naming the file and field."""
+    """Read and validate a sweep file (a shipped one from any folder); any problem is a ConfigError
+    naming the file and field."""
+    path = shipped_path(path)
     spec = load_model(SweepSpec, path)
     seeds = spec.seed_values()
     if not seeds:
