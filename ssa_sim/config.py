@@ -104,7 +104,7 @@ def did_you_mean(model_cls: type[BaseModel] | None, key: str) -> str:
     """' (did you mean 'x'?)' when `model_cls` has a field spelt like `key`, else ''."""
     if model_cls is None:
         return ""
-    close = difflib.get_close_matches(str(key), list(model_cls.model_fields), n=1, cutoff=0.6)
+    close = difflib.get_close_matches(str(key), list(model_cls.model_fields), n=1, cutoff=0.75)
     return f" (did you mean {close[0]!r}?)" if close else ""
 
 
