@@ -273,7 +273,10 @@ def test_issue16_named_inputs(tmp_path, override):
         cfg = load_experiment(f, [override, *RUN_FIXED])
         run_experiment(cfg, tmp_path / "out", progress=False)
     key = override.split("=")[0]
-    assert info.value.source == str(f), info.value.one_line()
+    # a field the --set gave is blamed on that --set (issue 30, item 11); a rate that clashes with it
+    # (camera_hz against a --set physics_hz) stays the file's
+    blamed = f"--set {override}" if info.value.field == key else str(f)
+    assert info.value.source == blamed, info.value.one_line()
     assert info.value.field == key or (key.startswith("rates.") and info.value.field.startswith("rates.")), (
         info.value.one_line()
     )

@@ -93,7 +93,7 @@ def test_fine_sky_texture(name):
     # the texture adds pixel-scale structure to the sky only, seeded; the mask does not change
     base = sky_presets.PRESETS[name]
     assert base.texture > 0.0 and base.texture_cloud > 0.0
-    flat = skymod.with_overrides(base, texture=0.0, texture_cloud=0.0)
+    flat = sky_presets.with_overrides(base, texture=0.0, texture_cloud=0.0)
     cam = CameraModel()
     from ssa_sim.frames import camera_pose_enu
 
@@ -124,7 +124,7 @@ def test_fog_and_layered_haze():
 def test_glare_brightens_geometry_towards_the_sun():
     # sun_glare's sun is at azimuth 90 deg (east), elevation 14: the camera looks east, pitched up 10 deg
     with_glare, _ = _composite("sun_glare", 50.0, pitch=math.radians(10), depth_value=300.0)
-    p = skymod.with_overrides(sky_presets.PRESETS["sun_glare"], glare=0.0, veil=0.0)
+    p = sky_presets.with_overrides(sky_presets.PRESETS["sun_glare"], glare=0.0, veil=0.0)
     cam = CameraModel()
     from ssa_sim.frames import camera_pose_enu
 

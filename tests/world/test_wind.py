@@ -44,7 +44,8 @@ DT = 1.0 / 120.0
 def test_out_of_range_wind_or_injection_names_the_field(override, field):
     with pytest.raises(ConfigError) as e:
         load_experiment(SIMPLE, [override])
-    assert e.value.field == field and e.value.source == str(SIMPLE)
+    # the value came from the command line, so the error names that --set (issue 30, item 11)
+    assert e.value.field == field and e.value.source == f"--set {override}"
 
 
 @pytest.mark.parametrize("text", ["wind: {speed_mps: -3}", "wind: {turbulence: gale}",
